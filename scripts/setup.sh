@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs texsim's build and test dependencies from Debian 12 packages (SPEC §2).
+# Safe to run again: apt-get skips what is already installed.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  clang libclang-rt-14-dev            # clang build, sanitizers and libFuzzer
+  libopenimageio-dev openimageio-tools # image I/O, EXR output, TextureSystem; tools: oiiotool, idiff
+  libopenexr-dev libimath-dev
+  libembree-dev libtbb-dev
+  libglm-dev nlohmann-json3-dev libcli11-dev doctest-dev
+)
+
+if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${packages[@]}"

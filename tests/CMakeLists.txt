@@ -1,0 +1,17 @@
+# One doctest executable per tests/test_*.cpp; CTest runs each test case on its own.
+include(${doctest_DIR}/doctest.cmake)
+
+add_library(texsim_doctest_main OBJECT doctest_main.cpp)
+target_link_libraries(texsim_doctest_main PUBLIC doctest::doctest)
+
+file(GLOB TEXSIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${TEXSIM_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE texsim_doctest_main texsim_sim doctest::doctest)
+  target_compile_definitions(${name} PRIVATE
+    TEXSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TEXSIM_BINARY="$<TARGET_FILE:texsim>")
+  add_dependencies(${name} texsim)
+  doctest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endforeach()
