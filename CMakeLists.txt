@@ -11,7 +11,14 @@ endif()
 option(TEXSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TEXSIM_TESTS "Build the test suite" ON)
 
-add_compile_options(-Wall -Wextra -Werror)
+# No FMA contraction: per-primitive setup in floating point must give the same bits with any
+# compiler (GCC contracts by default outside ISO mode, clang within expressions).
+add_compile_options(-Wall -Wextra -Werror -ffp-contract=off)
+# GCC 12 at -O3 warns falsely about std::string concatenation inside libstdc++ (-Wrestrict,
+# GCC bug 105329, fixed in GCC 13); the warning says nothing about this code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(TEXSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)

@@ -41,19 +41,29 @@ enum class Overflow : std::uint8_t {
 
 constexpr const char* to_string(Quant q) {
     switch (q) {
-    case Quant::Trunc: return "trunc";
-    case Quant::RoundHalfUp: return "round_half_up";
-    case Quant::RoundHalfEven: return "round_half_even";
+    case Quant::Trunc:
+        return "trunc";
+    case Quant::RoundHalfUp:
+        return "round_half_up";
+    case Quant::RoundHalfEven:
+        return "round_half_even";
     }
     return "?";
 }
-constexpr const char* to_string(Overflow o) { return o == Overflow::Wrap ? "wrap" : "saturate"; }
+constexpr const char* to_string(Overflow o) {
+    return o == Overflow::Wrap ? "wrap" : "saturate";
+}
 
 namespace detail {
 
-// Range of a W-bit raw value.
-constexpr i128 raw_min(int w, bool s) { return s ? -(i128(1) << (w - 1)) : i128(0); }
-constexpr i128 raw_max(int w, bool s) { return s ? (i128(1) << (w - 1)) - 1 : (i128(1) << w) - 1; }
+// Range of a W-bit raw value (w ≤ 128 signed, w ≤ 127 unsigned). Computed in u128 so that the
+// widest formats (s128, u127: full-precision products of 64-bit operands) do not overflow i128.
+constexpr i128 raw_min(int w, bool s) {
+    return s ? i128(~u128(0) << (w - 1)) : i128(0);
+}
+constexpr i128 raw_max(int w, bool s) {
+    return i128((u128(1) << (s ? w - 1 : w)) - 1);
+}
 
 // floor(r / 2^k) for k ≥ 0, defined for every k.
 constexpr i128 floor_shift(i128 r, int k) {
@@ -67,8 +77,11 @@ constexpr i128 drop_bits(i128 r, int k, Quant q) {
     if (k <= 0) return r;
     const i128 fl = floor_shift(r, k);
     if (q == Quant::Trunc) return fl;
-    if (k >= 127) return 0; // |r| < 2^126 < half an LSB: rounds to 0 in both modes
-    const i128 rem = r - (fl << k);
+    // k ≥ 128: −2^127 ≤ r < 2^127, so r / 2^k lies in [−1/2, 1/2) and rounds to 0 in both modes
+    // (the one tie, −1/2, goes up to 0 and is also even). k = 127 is not special: r / 2^127 lies
+    // in [−1, 1) and may round to ±1, so it takes the general path below.
+    if (k >= 128) return 0;
+    const i128 rem = i128(u128(r) & ((u128(1) << k) - 1)); // r − fl·2^k, in [0, 2^k)
     const i128 half = i128(1) << (k - 1);
     if (rem > half) return fl + 1;
     if (rem < half) return fl;
@@ -110,7 +123,7 @@ constexpr i128 convert(i128 r, int from_frac, int w, int to_frac, bool s, Quant 
 inline i128 from_double(double x, int w, int frac, bool s, Quant q, Overflow o) {
     if (x == 0.0) return 0;
     int e = 0;
-    const double m = std::frexp(x, &e); // x = m · 2^e, 0.5 ≤ |m| < 1
+    const double m = std::frexp(x, &e);                             // x = m · 2^e, 0.5 ≤ |m| < 1
     const auto mant = static_cast<std::int64_t>(std::ldexp(m, 53)); // exact: 53-bit integer
     // x = mant · 2^(e − 53); raw = x · 2^frac = mant · 2^(e − 53 + frac).
     return convert(i128(mant), 53 - e, w, frac, s, q, o);
@@ -119,12 +132,13 @@ inline i128 from_double(double x, int w, int frac, bool s, Quant q, Overflow o) 
 template <int W, bool S>
 using RawFor = std::conditional_t<(S ? W <= 64 : W <= 63), std::int64_t, i128>;
 
-constexpr int max_i(int a, int b) { return a > b ? a : b; }
+constexpr int max_i(int a, int b) {
+    return a > b ? a : b;
+}
 
 } // namespace detail
 
-template <int W, int I, Sign S = Sign::Signed, Quant Q = Quant::Trunc,
-          Overflow O = Overflow::Wrap>
+template <int W, int I, Sign S = Sign::Signed, Quant Q = Quant::Trunc, Overflow O = Overflow::Wrap>
 class Fixed {
     static_assert(W >= 1, "a fixed-point type needs at least one bit");
     static_assert(S == Sign::Signed ? W <= 128 : W <= 127,
@@ -168,8 +182,8 @@ public:
     // From any other fixed-point type: this type's Q and O apply.
     template <int W2, int I2, Sign S2, Quant Q2, Overflow O2>
     constexpr Fixed(const Fixed<W2, I2, S2, Q2, O2>& other) // NOLINT: implicit, like ac_fixed
-        : raw_(static_cast<Raw>(detail::convert(i128(other.raw()), W2 - I2, W, frac_bits,
-                                                is_signed, Q, O))) {}
+        : raw_(static_cast<Raw>(
+              detail::convert(i128(other.raw()), W2 - I2, W, frac_bits, is_signed, Q, O))) {}
 
     constexpr Raw raw() const { return raw_; }
     // The raw bits as an unsigned W-bit pattern (two's complement), for traces.
@@ -179,9 +193,7 @@ public:
     }
 
     // Exact when W ≤ 53; otherwise rounded to nearest by the conversion of the raw integer.
-    double to_double() const {
-        return std::ldexp(static_cast<double>(raw_), -frac_bits);
-    }
+    double to_double() const { return std::ldexp(static_cast<double>(raw_), -frac_bits); }
 
     // Number of leading zero bits within the W-bit pattern (W for zero). Unsigned types only:
     // the normalisation step of a reciprocal or a logarithm.
@@ -266,8 +278,8 @@ struct SumType {
 template <typename A, typename B>
 struct ProductType {
     static constexpr bool s = A::is_signed || B::is_signed;
-    using type = Fixed<A::width + B::width, A::int_bits + B::int_bits,
-                       s ? Sign::Signed : Sign::Unsigned>;
+    using type =
+        Fixed<A::width + B::width, A::int_bits + B::int_bits, s ? Sign::Signed : Sign::Unsigned>;
 };
 
 // Raw of x aligned to f fraction bits (f ≥ x's frac_bits), exact.
@@ -276,47 +288,57 @@ constexpr i128 aligned(const X& x, int f) {
     return i128(x.raw()) * (i128(1) << (f - X::frac_bits));
 }
 
+// Orders a · 2^-fa against b · 2^-fb exactly, for any fraction counts. Aligning both to the
+// finer grid could overflow i128 (s64.0 against s64.100 needs a 164-bit shift), so the finer
+// operand is floored onto the coarser grid instead, and its dropped bits break a tie.
+constexpr std::strong_ordering compare_raw(i128 a, int fa, i128 b, int fb) {
+    if (fa < fb) return 0 <=> compare_raw(b, fb, a, fa);
+    const int k = fa - fb;
+    const i128 fl = floor_shift(a, k); // floor(a / 2^k)
+    if (fl != b) return fl <=> b;
+    const u128 dropped = k >= 128 ? u128(a) : u128(a) & ((u128(1) << k) - 1);
+    return dropped != 0 ? std::strong_ordering::greater : std::strong_ordering::equal;
+}
+
 } // namespace detail
 
 template <typename A, typename B>
-    requires(detail::IsFixed<A>::value && detail::IsFixed<B>::value)
-constexpr auto operator+(const A& a, const B& b) {
+requires(detail::IsFixed<A>::value&& detail::IsFixed<B>::value) constexpr auto
+operator+(const A& a, const B& b) {
     using R = typename detail::SumType<A, B>::type;
     return R::from_raw(detail::aligned(a, R::frac_bits) + detail::aligned(b, R::frac_bits));
 }
 
 template <typename A, typename B>
-    requires(detail::IsFixed<A>::value && detail::IsFixed<B>::value)
-constexpr auto operator-(const A& a, const B& b) {
+requires(detail::IsFixed<A>::value&& detail::IsFixed<B>::value) constexpr auto
+operator-(const A& a, const B& b) {
     using R = typename detail::SumType<A, B>::difference;
     return R::from_raw(detail::aligned(a, R::frac_bits) - detail::aligned(b, R::frac_bits));
 }
 
 template <typename A, typename B>
-    requires(detail::IsFixed<A>::value && detail::IsFixed<B>::value)
-constexpr auto operator*(const A& a, const B& b) {
+requires(detail::IsFixed<A>::value&& detail::IsFixed<B>::value) constexpr auto
+operator*(const A& a, const B& b) {
     using R = typename detail::ProductType<A, B>::type;
     // R's width (≤ 128, checked by Fixed) bounds |a·b| below 2^127: no i128 overflow.
     return R::from_raw(i128(a.raw()) * i128(b.raw()));
 }
 
 template <typename A, typename B>
-    requires(detail::IsFixed<A>::value && detail::IsFixed<B>::value)
-constexpr std::strong_ordering operator<=>(const A& a, const B& b) {
-    constexpr int f = detail::max_i(A::frac_bits, B::frac_bits);
-    return detail::aligned(a, f) <=> detail::aligned(b, f);
+requires(detail::IsFixed<A>::value&& detail::IsFixed<B>::value) constexpr std::strong_ordering
+operator<=>(const A& a, const B& b) {
+    return detail::compare_raw(i128(a.raw()), A::frac_bits, i128(b.raw()), B::frac_bits);
 }
 
 template <typename A, typename B>
-    requires(detail::IsFixed<A>::value && detail::IsFixed<B>::value)
-constexpr bool operator==(const A& a, const B& b) {
+requires(detail::IsFixed<A>::value&& detail::IsFixed<B>::value) constexpr bool
+operator==(const A& a, const B& b) {
     return (a <=> b) == 0;
 }
 
 // "s16.8", "u0.8": signedness, integer bits, fraction bits; the notation of docs and traces.
 template <typename X>
-    requires(detail::IsFixed<X>::value)
-std::string format_name() {
+requires(detail::IsFixed<X>::value) std::string format_name() {
     return std::string(X::is_signed ? "s" : "u") + std::to_string(X::int_bits) + "." +
            std::to_string(X::frac_bits);
 }

@@ -1,0 +1,121 @@
+// Texture address stage (SPEC §4.3): texel indices, bilinear weights and texel addresses per
+// mip level, through the wrap modes.
+//
+// Per level L and coordinate (u shown; v alike):   s = u·2^−L − 0.5,  i0 = ⌊s⌋,  α = frac(s)
+// (Vulkan/D3D LINEAR; NEAREST uses i = ⌊u·2^−L⌋). s keeps u's 8 fraction bits plus L, α the top
+// address.subtexel_bits of them (truncated).
+//
+// The four numbers of each coordinate (the paper's Fig. 2, our reading; docs/stage_address.md):
+//   block  = i >> 3 at the fine level, i >> 2 at the coarse level   (the mip-pair block)
+//   local  = i & 7 (3 bits) at the fine level, i & 3 (2 bits) at the coarse level
+//   weight = α, address.subtexel_bits
+//   drop   = the fraction bits below α, dropped
+// with the paper's grid offset du = 0 (uncompressed maps): fu = ((fiu − du) & 7) + (du & 3).
+// i is the wrapped i0 (−1 for a border texel: block −1, local all ones).
+//
+// Addresses are byte offsets of 4-byte texels in the tiled layout: 4×4 blocks (texel index =
+// one nibble: v1 u1 v0 u0), blocks in Morton order inside 8×8-block superblocks (32×32
+// texels), superblocks row-major over the level width rounded up to whole superblocks, levels
+// one after another (each level a whole number of 4 KiB superblocks).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "texsim/fixed.hpp"
+#include "texsim/lod.hpp"
+#include "texsim/perspective.hpp"
+#include "texsim/scene.hpp"
+#include "texsim/texture.hpp"
+
+namespace texsim {
+
+// α, β: u0.8, 0 … 0.996 (address.subtexel_bits used).
+using TexelWeight = UFixed<8, 0>;
+
+struct CoordSplit {
+    std::int32_t block = 0; // i >> 3 (fine) or i >> 2 (coarse), after wrapping
+    std::uint8_t local = 0; // i & 7 (fine) or i & 3 (coarse)
+    TexelWeight weight;     // α
+    std::uint32_t drop = 0; // fraction bits below α (8 + L − subtexel_bits of them, ≤ 22)
+};
+
+// One level's bilinear footprint.
+struct LevelAddress {
+    std::uint8_t level = 0;
+    std::array<std::int32_t, 2> i{}, j{}; // wrapped texel indices (i0, i1), (j0, j1); −1 = border
+    TexelWeight alpha, beta;              // weights of i1 and j1 (0 for NEAREST)
+    CoordSplit su, sv;
+    std::array<std::uint32_t, 4> addr{}; // (i0,j0) (i1,j0) (i0,j1) (i1,j1); border texels: 0
+    std::uint8_t border_mask = 0;        // bit k: texel k is the border colour
+};
+
+struct AddressOut {
+    LevelAddress fine, coarse;
+    bool two_levels = false; // trilinear with γ > 0
+};
+
+// A wrap function bound at setup: texel index (any int64 within ±2^40) → 0 … size−1, or −1.
+using WrapFn = std::int32_t (*)(std::int64_t i, int size);
+
+// Per texture and binding, made once when the pipeline is built (wrap functions bound then).
+struct AddressSetup {
+    Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
+    WrapFn wrap_fn_s = nullptr, wrap_fn_t = nullptr; // resolved from wrap_s, wrap_t
+    Filter filter = Filter::Trilinear;
+    std::vector<std::array<int, 2>> level_size; // (w, h) per level
+    std::vector<std::uint32_t> level_base;      // byte offset of each level in the tiled layout
+    std::uint32_t tiled_bytes = 0;              // total size of the tiled layout
+    // Mip-pair layout: pair L holds level L in 8×8 regions, each with its level-(L+1) parent
+    // 4×4 (80 texels, 320 bytes); byte offset of each pair's region (one per level).
+    std::vector<std::uint32_t> pair_base;
+    std::uint32_t pair_bytes = 0;
+};
+AddressSetup make_address_setup(const MipChain& chain, const TextureBinding& b);
+WrapFn wrap_function(Wrap w);
+
+class AddressUnit {
+public:
+    explicit AddressUnit(const HardwareConfig& cfg);
+    // NEAREST and BILINEAR: lod.fine only; TRILINEAR: lod.fine and lod.coarse (two_levels
+    // when γ > 0 and the levels differ; `coarse` is computed in either case).
+    AddressOut compute(const AddressSetup& s, TexCoord u, TexCoord v, const LodOut& lod) const;
+    // `fine` selects the 3-bit (fine) or 2-bit (coarse) split; the footprint is the same.
+    LevelAddress level(const AddressSetup& s, TexCoord u, TexCoord v, int level, bool fine) const;
+    int subtexel_bits() const { return subtexel_bits_; }
+
+private:
+    int subtexel_bits_;
+};
+
+// Wrap of an integer texel index (Vulkan's formulas); clamp to border gives −1 outside.
+std::int32_t wrap_index(Wrap w, std::int64_t i, int size);
+// The paper's local coordinates (Fig. 3) with grid offset du: fine 3 bits, coarse 2 bits.
+//   fu = ((fiu − du) & 7) + (du & 3),  cu = ((ciu − du/2) & 3) + ((du/2) & 3).
+constexpr int paper_fine_local(std::int64_t fiu, int du = 0) {
+    return int((fiu - du) & 7) + (du & 3);
+}
+constexpr int paper_coarse_local(std::int64_t ciu, int du = 0) {
+    return int((ciu - du / 2) & 3) + ((du / 2) & 3);
+}
+// Tiled-layout byte offset of texel (i, j) inside a level of width w (in texels).
+std::uint32_t tiled_offset(int i, int j, int width);
+// Row-major byte offset of texel (i, j) inside a level of width w.
+std::uint32_t row_major_offset(int i, int j, int width);
+// Mip-pair byte offset inside pair region L (add pair_base[L]): `fine_width` is level L's
+// width; a fine texel (i, j) of level L, or (coarse) a texel (i, j) of level L+1. The region
+// is ⌈w_L/8⌉ × ⌈h_L/8⌉ blocks, row-major, of 80 texels: the 64 fine texels of the 8×8 region
+// at index (v2 u2 v1 u1 v0 u0) — four nibble-split 4×4 blocks — then its 16 coarse texels at
+// 64 + (v1 u1 v0 u0). So fu, fv, cu, cv (the locals) and one block number form each address.
+std::uint32_t mip_pair_offset(int i, int j, bool coarse, int fine_width);
+
+// Golden address (double): s = u·2^−L − 0.5 in double from the same u, floor and frac; wraps
+// by a separate floating-point formulation. α, β unquantised (0 for NEAREST).
+struct AddressGolden {
+    std::array<std::int64_t, 2> i{}, j{};
+    double alpha = 0, beta = 0;
+};
+AddressGolden address_golden(const AddressSetup& s, double u, double v, int level);
+
+} // namespace texsim

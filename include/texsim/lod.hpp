@@ -1,0 +1,107 @@
+// Level-of-detail stage (SPEC §4.2).
+//
+// The paper's filter diameter Ø = 2·δ·D²/d ≈ 2·δ·Z²/d (δ = 1/f, D eye-to-hit distance, d eye
+// to plane distance, Z = f/W), in texels Ø·s with s the texels per world unit along the denser
+// texture axis. With footprint factor F (lod.footprint: 1 = Vulkan's ρ_max, 2 = the paper's
+// two texels per pixel):
+//   λ = K_plane − 2·log2(W),   K_plane = log2(F·s·f/d)          (lod.distance = z)
+//   λ += log2(1 + (Xs² + Ys²)/f²)   (= log2(D²/Z²))             (lod.distance = exact)
+// log2 by leading-zero count (done by the perspective stage: W = w_mant·2^w_exp) plus a
+// 2^k-entry mantissa table with linear interpolation. Then the binding's bias and clamps,
+// fine level ⌊λ⌋, coarse = fine + 1, γ = frac(λ).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "texsim/config.hpp"
+#include "texsim/fixed.hpp"
+#include "texsim/perspective.hpp"
+#include "texsim/scene.hpp"
+#include "texsim/view.hpp"
+
+namespace texsim {
+
+// λ: s5.8, −16 … +15.996 levels (D3D11 8.8, radv/NVK 8 fraction bits); lod.lambda_frac_bits used.
+using Lambda = SFixed<13, 5, Quant::RoundHalfUp, Overflow::Saturate>;
+// γ = frac(λ), the coarse level's weight: u0.8, 0 … 0.996.
+using LodWeight = UFixed<8, 0>;
+// log2 values inside the stage: s8.16 container, lod.log2_frac_bits used; −128 … +127.99.
+using Log2Value = SFixed<24, 8, Quant::RoundHalfUp, Overflow::Saturate>;
+
+// Per plane and binding, made once by setup.
+struct LodSetup {
+    Log2Value k_plane;                 // log2(F·s·f/d), quantised
+    double k_plane_exact = 0;          // the same in double
+    Lambda bias, min_lod, max_lod;     // the binding's, quantised
+    int levels = 1;                    // mip levels of the texture (≥ 1)
+    Filter filter = Filter::Trilinear; // trilinear: two levels; else one (nearest level)
+    // exact-D term: 1/f² as u0.40 (f ≥ 1 pixel)
+    UFixed<40, 0> inv_focal2;
+    double focal = 1;          // setup only
+    int width = 1, height = 1; // screen size, for 2·Xs = 2x + 1 − width, 2·Ys = height − 2y − 1
+};
+
+enum LodFlags : std::uint8_t {
+    kMagnified = 1,   // λ < 0: level 0 only, λ goes on to the contour stage
+    kClampedLow = 2,  // λ hit min_lod (after bias)
+    kClampedHigh = 4, // λ hit max_lod, or the selected level was clamped to the last level
+    kNoW = 8,         // w_mant = 0 (pixel behind the eye): no log2; outputs are zero
+};
+
+struct LodOut {
+    Lambda lambda;           // after bias and clamps
+    std::uint8_t fine = 0;   // level of the first lookup, 0 … levels−1
+    std::uint8_t coarse = 0; // fine + 1 clamped (== fine for one-level filters)
+    LodWeight gamma;         // weight of the coarse level (0 for one-level filters)
+    std::uint8_t flags = 0;
+};
+
+struct LodIn {
+    WMantissa w_mant; // from the perspective stage
+    std::int32_t w_exp = 0;
+    int x = 0, y = 0; // pixel, for the exact-D term
+};
+
+class LodUnit {
+public:
+    explicit LodUnit(const HardwareConfig& cfg);
+    LodOut compute(const LodSetup& s, const LodIn& in) const;
+    // log2 of a normalised mantissa m ∈ [0.5, 1) by table and interpolation: −1 … 0.
+    Log2Value log2_mantissa(WMantissa m) const;
+
+private:
+    int table_bits_, log2_frac_bits_, lambda_frac_bits_;
+    bool interpolate_, exact_distance_;
+    std::vector<std::int64_t> table_; // log2(1 + i/2^k), raw with log2_frac_bits, 2^k + 1 entries
+};
+
+// K_plane from the exact geometry: F·s·f/d with s = max(tex_width/|u_axis|,
+// tex_height/|v_axis|) texels per world unit and d the eye's distance to the plane (a plane
+// through the eye gets the largest K_plane). levels ≥ 1.
+LodSetup make_lod_setup(const View& view, const Object& plane, int tex_width, int tex_height,
+                        int levels, const TextureBinding& binding, const HardwareConfig& cfg);
+
+// Golden LOD (double).
+struct LodGolden {
+    double lambda = 0; // after bias and clamps, same formula as the hardware (stage-local)
+    double gamma = 0;
+    int fine = 0, coarse = 0;
+};
+// Stage-local: the same inputs (quantised K_plane, w_mant, w_exp), exact log2.
+LodGolden lod_golden_local(const LodSetup& s, const LodIn& in, const HardwareConfig& cfg);
+
+// The three diameters of the LOD study, as unclamped λ = log2(F·Ø_tex) from exact geometry:
+struct LodStudy {
+    double paper_exact_d = 0; // 2δD²/d with the true D
+    double paper_z = 0;       // 2δZ²/d
+    double ellipse = 0;       // F × the major axis of the pixel's footprint ellipse (Jacobian)
+};
+LodStudy lod_study(const View& view, const Object& plane, int tex_width, int tex_height,
+                   const HardwareConfig& cfg, double x, double y);
+// From a golden λ before the bias: adds the bias, clamps to [min_lod, max_lod], then selects
+// levels and γ the way the hardware does (trilinear: ⌊λ⌋ and ⌊λ⌋+1; one-level filters:
+// Vulkan's nearest level ⌈λ + 0.5⌉ − 1).
+LodGolden lod_select(const LodSetup& s, double lambda_unbiased);
+
+} // namespace texsim

@@ -1,0 +1,106 @@
+// A scene as read from its JSON file: camera, textures, objects with their texture bindings,
+// effects and the hardware configuration. The loader is strict (docs/scenes.md): an unknown
+// key, a wrong type, an out-of-range or non-finite value, a missing or unreadable file all
+// throw InputError naming the file and the JSON path.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "texsim/config.hpp"
+
+namespace texsim {
+
+using Rgba8 = std::array<std::uint8_t, 4>; // R, G, B, T (transparency/alpha), 0..255
+
+struct Camera {
+    glm::dvec3 position{0, 0, 0};
+    glm::dvec3 look_at{0, 0, 1};
+    glm::dvec3 up{0, 1, 0};
+    double fov_y_deg = 60; // vertical field of view, (0, 180)
+    int width = 640;       // pixels, 1..16384
+    int height = 480;
+};
+
+enum class TextureKind { Image, Checker, MipColors, ContourGlyphs };
+
+struct TextureDesc {
+    std::string name;
+    TextureKind kind = TextureKind::Checker;
+    std::string file; // Image: resolved path
+    int width = 256;  // procedural kinds: level-0 size in texels, 1..16384
+    int height = 256;
+    int squares = 8; // Checker: squares along each side
+    std::array<Rgba8, 2> colors{Rgba8{255, 255, 255, 255}, Rgba8{0, 0, 0, 255}}; // Checker
+    std::string text = "A"; // ContourGlyphs: the glyphs drawn, left to right
+};
+
+enum class Wrap { Repeat, MirroredRepeat, ClampToEdge, ClampToBorder };
+enum class Filter { Nearest, Bilinear, Trilinear };
+
+// How an object samples a texture (a Vulkan sampler, roughly).
+struct TextureBinding {
+    std::size_t texture = 0; // index into Scene::textures
+    Wrap wrap_s = Wrap::Repeat;
+    Wrap wrap_t = Wrap::Repeat;
+    Filter filter = Filter::Trilinear;
+    double lod_bias = 0;  // levels, added to lambda
+    double min_lod = -16; // clamps on lambda after the bias
+    double max_lod = 15.99609375;
+    Rgba8 border{0, 0, 0, 0}; // ClampToBorder colour
+};
+
+// A contour texture (SPEC §4.5): the distance-like T channel of `shape` cuts the surface into
+// an inside layer and an outside layer, each a full-colour texture or a constant colour.
+struct ContourLayer {
+    std::optional<TextureBinding> texture;
+    Rgba8 color{255, 255, 255, 255}; // when there is no texture
+};
+struct ContourBinding {
+    TextureBinding shape;
+    ContourLayer inside, outside;
+};
+
+enum class ObjectKind { Plane };
+
+struct Object {
+    ObjectKind kind = ObjectKind::Plane;
+    // Plane: P(s, t) = origin + s·u_axis + t·v_axis, with (s, t) ∈ [0, 1]² spanning the texture
+    // once (t = 0 is the texture's top row, as OpenImageIO and Vulkan).
+    glm::dvec3 origin{0, 0, 0};
+    glm::dvec3 u_axis{1, 0, 0};
+    glm::dvec3 v_axis{0, 0, 1};
+    Rgba8 color{128, 128, 128, 255}; // answered when the object has no texture
+    std::optional<TextureBinding> texture;
+    std::optional<ContourBinding> contour;
+};
+
+// Scene-wide switches of the effects the pipeline can simulate (SPEC §1: an unused effect
+// costs nothing).
+struct Effects {
+    bool mipmap = true;  // off: every trilinear binding samples level 0 only
+    bool contour = true; // off: contour bindings show their inside layer
+};
+
+struct Scene {
+    std::string file; // the scene file as given
+    Camera camera;
+    std::vector<TextureDesc> textures;
+    std::vector<Object> objects;
+    Effects effects;
+    Rgba8 background{0, 0, 0, 0};
+    HardwareConfig hardware;
+};
+
+Scene load_scene(const std::string& path);
+
+const char* to_string(Wrap w);
+const char* to_string(Filter f);
+const char* to_string(TextureKind k);
+
+} // namespace texsim

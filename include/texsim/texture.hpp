@@ -1,0 +1,64 @@
+// Texture images and their mip chains (SPEC §4.3): 8-bit RGBT texels, level 0 from an image
+// file (any format OpenImageIO reads) or a procedural generator, levels 1… by a bit-exact 2×2
+// box filter with rounding.
+//
+// Non-power-of-two sizes: level L+1 is max(1, ⌊w_L/2⌋) × max(1, ⌊h_L/2⌋) (Vulkan's rule); each
+// texel averages the 2×2 block at (2i, 2j) of level L, and a last odd row or column of level L
+// is dropped. A side of 1 averages its single column (row) pairwise. The chain ends at 1×1.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "texsim/scene.hpp"
+
+namespace texsim {
+
+struct MipLevel {
+    int width = 0, height = 0;
+    std::vector<Rgba8> texels; // row-major, row 0 = t 0 (top)
+    const Rgba8& at(int i, int j) const { return texels[std::size_t(j) * width + i]; }
+    Rgba8& at(int i, int j) { return texels[std::size_t(j) * width + i]; }
+};
+
+struct MipChain {
+    std::string name;
+    std::vector<MipLevel> levels; // level 0 first
+    int levels_count() const { return int(levels.size()); }
+};
+
+// (sum of the four + 2) >> 2 per channel; the same in the golden (exact integers).
+MipLevel box_filter(const MipLevel& fine);
+MipChain build_mip_chain(std::string name, MipLevel level0);
+// Sizes of every level of a w × h chain (the rule above), level 0 first.
+std::vector<std::array<int, 2>> mip_sizes(int width, int height);
+// From the scene's description: loads the image (InputError naming the file on failure) or
+// runs the generator. MipColors gives each level its own flat colour (palette in docs).
+MipChain make_texture(const TextureDesc& desc);
+
+// An image file as level 0: any format OpenImageIO reads, converted to 8 bits per channel by
+// OpenImageIO (no colour-space conversion). 1 channel: gray → RGB, T = 255; 2: gray, alpha;
+// 3: RGB, T = 255; 4+: RGB and the alpha channel (channel 3 if the file names none).
+MipLevel load_image(const std::string& file);
+// Checker of `squares` × `squares` squares, colors[0] at the top left: texel (i, j) is in square
+// (⌊i·n/w⌋, ⌊j·n/h⌋), colour colors[(sx + sy) & 1].
+MipLevel make_checker(int width, int height, int squares, const std::array<Rgba8, 2>& colors);
+// The MipColors palette: level L is mip_palette()[L] (16 distinct opaque colours; a chain has at
+// most 15 levels).
+const std::array<Rgba8, 16>& mip_palette();
+
+// Contour glyphs: a distance-like T channel, 0.5 (0x80) on the edge, rising 1/1.5 per texel
+// inside (so that the rendered edge is 1.5 pixels wide under magnification), RGB white.
+// T = clamp(0.5 + sd/1.5, 0, 1) stored as min(255, ⌊T·256 + 0.5⌋), sd the signed distance in
+// texels from the texel centre to the stroke outline (inside positive). Glyphs (stroke font
+// on a 4 × 6 unit grid in a 6 × 8 unit cell, stroke 1 unit wide) fill the texture left to
+// right, one cell of width w/n per character, scaled uniformly by k = min(w/n/6, h/8) and
+// centred in the cell. Characters: A E I M S T X 0-9 + - o (circle) and space; any other
+// throws InputError.
+MipLevel make_glyph_texture(const std::string& text, int width, int height);
+// The supported glyph characters, for validation and docs.
+const std::string& glyph_charset();
+
+} // namespace texsim

@@ -1,0 +1,54 @@
+#include "cli/cli.hpp"
+
+#include <exception>
+#include <ostream>
+
+#include "cli/commands.hpp"
+#include "texsim/error.hpp"
+
+namespace texsim::cli {
+
+int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+    CLI::App app{"texsim: cycle-accurate, bit-exact simulator of a texture-mapping unit, with a "
+                 "double-precision golden model of every stage",
+                 "texsim"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", std::string("texsim ") + TEXSIM_VERSION);
+    std::vector<Command> commands;
+    add_render_commands(app, commands);
+    add_info_command(app, commands);
+    add_config_command(app, commands);
+    add_diff_command(app, commands);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp&) {
+        out << app.help();
+        return 0;
+    } catch (const CLI::CallForAllHelp&) {
+        out << app.help("", CLI::AppFormatMode::All);
+        return 0;
+    } catch (const CLI::CallForVersion&) {
+        out << app.version() << "\n";
+        return 0;
+    } catch (const CLI::ParseError& e) {
+        err << "texsim: " << e.what() << "\n";
+        err << "Run with --help for more information.\n";
+        return 2;
+    }
+    for (const Command& c : commands) {
+        if (!c.app->parsed()) continue;
+        try {
+            return c.action(out, err);
+        } catch (const InputError& e) {
+            err << "texsim " << c.app->get_name() << ": error: " << e.what() << "\n";
+            return 2;
+        } catch (const std::exception& e) {
+            err << "texsim " << c.app->get_name() << ": internal error: " << e.what() << "\n";
+            return 2;
+        }
+    }
+    return 2;
+}
+
+} // namespace texsim::cli

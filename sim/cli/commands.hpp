@@ -1,0 +1,25 @@
+// Each subcommand registers its options and the action that runs once parsing succeeded.
+#pragma once
+
+#include <functional>
+#include <iosfwd>
+#include <memory>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace texsim::cli {
+
+using Action = std::function<int(std::ostream& out, std::ostream& err)>;
+
+struct Command {
+    CLI::App* app;
+    Action action;
+};
+
+void add_info_command(CLI::App& app, std::vector<Command>& commands);
+void add_config_command(CLI::App& app, std::vector<Command>& commands);
+void add_diff_command(CLI::App& app, std::vector<Command>& commands);
+void add_render_commands(CLI::App& app, std::vector<Command>& commands);
+
+} // namespace texsim::cli

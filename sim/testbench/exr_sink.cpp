@@ -1,0 +1,196 @@
+// EXR output: the final colour and every stage's values and errors as channels, streamed one
+// scanline at a time (memory does not grow with the frame).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <unistd.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include "testbench/testbench.hpp"
+#include "texsim/error.hpp"
+
+namespace texsim {
+
+namespace {
+
+using Extract = std::function<float(const PixelResult&)>;
+
+struct ExrChannel {
+    std::string name;
+    Extract value;
+    bool half = false;
+};
+
+const SampleResult* first_sample(const PixelResult& px) {
+    if (px.texture) return &*px.texture;
+    if (px.contour) return &px.contour->shape;
+    return nullptr;
+}
+
+float max_color_error(const Rgba8& c, const std::array<double, 4>& g) {
+    double e = 0;
+    for (int k = 0; k < 4; ++k) e = std::max(e, std::fabs(double(c[k]) - g[k]));
+    return float(e);
+}
+
+// ExrChannel of the first texture lookup's values; 0 where there is none.
+ExrChannel sample_channel(std::string name, std::function<float(const SampleResult&)> f) {
+    return {std::move(name), [f](const PixelResult& px) {
+                const SampleResult* s = first_sample(px);
+                return s ? f(*s) : 0.0f;
+            }};
+}
+
+std::vector<ExrChannel> make_channels(const Pipeline& p) {
+    std::vector<ExrChannel> c;
+    for (int k = 0; k < 4; ++k) {
+        c.push_back({std::string(1, "RGBA"[k]),
+                     [k](const PixelResult& px) { return float(px.color[k]) / 255.0f; }, true});
+    }
+    c.push_back({"object", [](const PixelResult& px) { return float(px.object); }});
+    c.push_back({"persp.u", [](const PixelResult& px) { return float(px.persp.u.to_double()); }});
+    c.push_back({"persp.v", [](const PixelResult& px) { return float(px.persp.v.to_double()); }});
+    c.push_back({"persp.w", [](const PixelResult& px) {
+                     return float(std::ldexp(px.persp.w_mant.to_double(), px.persp.w_exp));
+                 }});
+    c.push_back({"persp.flags", [](const PixelResult& px) { return float(px.persp.flags); }});
+    c.push_back(sample_channel(
+        "lod.lambda", [](const SampleResult& s) { return float(s.lod.lambda.to_double()); }));
+    c.push_back(
+        sample_channel("lod.level", [](const SampleResult& s) { return float(s.lod.fine); }));
+    c.push_back(
+        sample_channel("lod.coarse", [](const SampleResult& s) { return float(s.lod.coarse); }));
+    c.push_back(sample_channel(
+        "lod.gamma", [](const SampleResult& s) { return float(s.lod.gamma.to_double()); }));
+    c.push_back(
+        sample_channel("addr.i0", [](const SampleResult& s) { return float(s.addr.fine.i[0]); }));
+    c.push_back(
+        sample_channel("addr.j0", [](const SampleResult& s) { return float(s.addr.fine.j[0]); }));
+    c.push_back(sample_channel(
+        "addr.alpha", [](const SampleResult& s) { return float(s.addr.fine.alpha.to_double()); }));
+    c.push_back(sample_channel(
+        "addr.beta", [](const SampleResult& s) { return float(s.addr.fine.beta.to_double()); }));
+    if (p.has_contour()) {
+        c.push_back({"contour.T", [](const PixelResult& px) {
+                         return px.contour ? float(px.contour->out.t.to_double()) : 0.0f;
+                     }});
+    }
+    // Errors, in LSBs of each stage's format.
+    c.push_back({"err.persp.u", [](const PixelResult& px) {
+                     return px.object < 0
+                                ? 0.0f
+                                : float(std::fabs(px.persp.u.to_double() - px.persp_local.u) * 256);
+                 }});
+    c.push_back({"err.persp.v", [](const PixelResult& px) {
+                     return px.object < 0
+                                ? 0.0f
+                                : float(std::fabs(px.persp.v.to_double() - px.persp_local.v) * 256);
+                 }});
+    c.push_back(sample_channel("err.lod.lambda", [](const SampleResult& s) {
+        return float(std::fabs(s.lod.lambda.to_double() - s.lambda_local) * 256);
+    }));
+    c.push_back(sample_channel("err.trilinear", [](const SampleResult& s) {
+        return max_color_error(s.tri.color, s.color_local);
+    }));
+    if (p.has_contour()) {
+        const double lsb = std::ldexp(1.0, int(p.scene().hardware.contour_frac_bits));
+        c.push_back({"err.contour", [lsb](const PixelResult& px) {
+                         return px.contour ? float(std::fabs(px.contour->out.t.to_double() -
+                                                             px.contour->t_local) *
+                                                   lsb)
+                                           : 0.0f;
+                     }});
+    }
+    c.push_back({"e2e.persp.u", [](const PixelResult& px) {
+                     return px.object < 0
+                                ? 0.0f
+                                : float(std::fabs(px.persp.u.to_double() - px.persp_e2e.u) * 256);
+                 }});
+    c.push_back(sample_channel("e2e.lod.lambda", [](const SampleResult& s) {
+        return float(std::fabs(s.lod.lambda.to_double() - s.lambda_e2e) * 256);
+    }));
+    c.push_back({"e2e.color",
+                 [](const PixelResult& px) { return max_color_error(px.color, px.color_e2e); }});
+    return c;
+}
+
+} // namespace
+
+struct ExrSink::Impl {
+    std::string path, tmp;
+    std::vector<ExrChannel> channels;
+    std::unique_ptr<OIIO::ImageOutput> out;
+    std::vector<float> row;
+    int width = 0, x = 0;
+    bool done = false;
+};
+
+std::vector<std::string> ExrSink::channel_names(const Pipeline& p) {
+    std::vector<std::string> n;
+    for (const ExrChannel& c : make_channels(p)) n.push_back(c.name);
+    return n;
+}
+
+ExrSink::ExrSink(const Pipeline& p, const std::string& path) : impl_(std::make_unique<Impl>()) {
+    check_writable(path, true);
+    Impl& m = *impl_;
+    m.path = path;
+    // The temporary keeps the .exr ending so that OpenImageIO picks the EXR writer.
+    const std::filesystem::path fp(path);
+    std::string tmp_name = ".";
+    tmp_name += fp.stem().string();
+    tmp_name += ".tmp";
+    tmp_name += std::to_string(::getpid());
+    tmp_name += ".exr";
+    m.tmp = (fp.parent_path() / tmp_name).string();
+    m.channels = make_channels(p);
+    m.width = p.scene().camera.width;
+    OIIO::ImageSpec spec(m.width, p.scene().camera.height, int(m.channels.size()),
+                         OIIO::TypeDesc::FLOAT);
+    spec.channelnames.clear();
+    for (const ExrChannel& c : m.channels) {
+        spec.channelnames.push_back(c.name);
+        spec.channelformats.push_back(c.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+    }
+    spec.alpha_channel = 3;
+    spec.attribute("compression", "zip");
+    spec.attribute("texsim:scene", p.scene().file);
+    spec.attribute("texsim:config", hash_hex(config_hash(p.scene().hardware)));
+    m.out = OIIO::ImageOutput::create("exr");
+    if (!m.out || !m.out->open(m.tmp, spec))
+        throw InputError(path,
+                         "cannot write EXR: " + (m.out ? m.out->geterror() : OIIO::geterror()));
+    m.row.assign(std::size_t(m.width) * m.channels.size(), 0.0f);
+}
+
+ExrSink::~ExrSink() {
+    if (impl_ && !impl_->done) {
+        if (impl_->out) impl_->out->close();
+        std::remove(impl_->tmp.c_str());
+    }
+}
+
+void ExrSink::pixel(const PixelResult& px) {
+    Impl& m = *impl_;
+    float* dst = &m.row[std::size_t(px.x) * m.channels.size()];
+    for (std::size_t c = 0; c < m.channels.size(); ++c) dst[c] = m.channels[c].value(px);
+}
+
+void ExrSink::end_row(int y) {
+    Impl& m = *impl_;
+    if (!m.out->write_scanline(y, 0, OIIO::TypeDesc::FLOAT, m.row.data()))
+        throw InputError(m.path, "cannot write EXR scanline: " + m.out->geterror());
+}
+
+void ExrSink::finish() {
+    Impl& m = *impl_;
+    if (!m.out->close()) throw InputError(m.path, "cannot finish EXR: " + m.out->geterror());
+    std::error_code ec;
+    std::filesystem::rename(m.tmp, m.path, ec);
+    if (ec) throw InputError(m.path, "cannot move the finished EXR into place: " + ec.message());
+    m.done = true;
+}
+
+} // namespace texsim

@@ -1,0 +1,219 @@
+#include "testbench/pipeline.hpp"
+
+namespace texsim {
+
+namespace {
+
+std::array<double, 4> to_double(const Rgba8& c) {
+    return {double(c[0]), double(c[1]), double(c[2]), double(c[3])};
+}
+
+// The golden lookup of one level: bilinear (or nearest) from double coordinates.
+std::array<double, 4> golden_level(const BoundTexture& t, double u, double v, int level) {
+    const AddressGolden a = address_golden(t.address, u, v, level);
+    const MipLevel& l = t.chain->levels[level];
+    Quad q;
+    for (int k = 0; k < 4; ++k) {
+        const std::int32_t i = wrap_index(t.binding.wrap_s, a.i[k & 1], l.width);
+        const std::int32_t j = wrap_index(t.binding.wrap_t, a.j[k >> 1], l.height);
+        q[k] = (i < 0 || j < 0) ? t.binding.border : l.at(i, j);
+    }
+    if (t.binding.filter == Filter::Nearest) return to_double(q[0]);
+    return bilinear_golden(q, a.alpha, a.beta);
+}
+
+// Nearest visible plane first: the larger W = 1/τ is the nearer hit. Compared on the
+// normalised (exponent, mantissa) pair, in integers.
+bool nearer(const PerspectiveOut& a, const PerspectiveOut& b) {
+    if (a.w_exp != b.w_exp) return a.w_exp > b.w_exp;
+    return a.w_mant.raw() > b.w_mant.raw();
+}
+
+} // namespace
+
+Quad fetch_quad(const MipChain& chain, const LevelAddress& a, const Rgba8& border) {
+    const MipLevel& l = chain.levels[a.level];
+    Quad q;
+    for (int k = 0; k < 4; ++k) {
+        q[k] = (a.border_mask >> k & 1) ? border : l.at(a.i[k & 1], a.j[k >> 1]);
+    }
+    return q;
+}
+
+BoundTexture Pipeline::bind(const Object& plane, const TextureBinding& b) {
+    BoundTexture t;
+    t.plane = &plane;
+    t.chain = &chains_[b.texture];
+    t.binding = b;
+    // The mipmap effect switched off: every binding samples level 0 only.
+    const int levels = scene_.effects.mipmap ? t.chain->levels_count() : 1;
+    const MipLevel& l0 = t.chain->levels[0];
+    t.persp = make_perspective_setup(view_, plane, l0.width, l0.height, scene_.hardware);
+    t.address = make_address_setup(*t.chain, b);
+    t.lod = make_lod_setup(view_, plane, l0.width, l0.height, levels, b, scene_.hardware);
+    return t;
+}
+
+Pipeline::Pipeline(const Scene& scene)
+    : scene_(scene), view_(make_view(scene.camera)), persp_(scene.hardware), lod_(scene.hardware),
+      address_(scene.hardware), trilinear_(scene.hardware), contour_(scene.hardware) {
+    chains_.reserve(scene_.textures.size());
+    for (const TextureDesc& d : scene_.textures) chains_.push_back(make_texture(d));
+    planes_.reserve(scene_.objects.size());
+    for (const Object& o : scene_.objects) {
+        PlaneSetup p;
+        p.color = o.color;
+        p.persp = make_perspective_setup(view_, o, 1, 1, scene_.hardware);
+        if (o.texture) p.texture = bind(o, *o.texture);
+        if (o.contour) {
+            has_contour_ = has_contour_ || scene_.effects.contour;
+            p.shape = bind(o, o.contour->shape);
+            if (o.contour->inside.texture) p.inside = bind(o, *o.contour->inside.texture);
+            if (o.contour->outside.texture) p.outside = bind(o, *o.contour->outside.texture);
+        }
+        planes_.push_back(std::move(p));
+    }
+    // Row sets, after planes_ stops moving.
+    for (PlaneSetup& p : planes_) {
+        p.rows = row_sets_.size();
+        row_sets_.push_back(&p.persp);
+        for (std::optional<BoundTexture>* t : {&p.texture, &p.shape, &p.inside, &p.outside}) {
+            if (!*t) continue;
+            (*t)->rows = row_sets_.size();
+            row_sets_.push_back(&(*t)->persp);
+        }
+    }
+}
+
+std::vector<PerspectiveNumerators> Pipeline::start_row(int x0, int y) const {
+    std::vector<PerspectiveNumerators> n;
+    n.reserve(row_sets_.size());
+    for (const PerspectiveSetup* s : row_sets_) n.push_back(PerspectiveUnit::evaluate(*s, x0, y));
+    return n;
+}
+
+void Pipeline::step_row(std::vector<PerspectiveNumerators>& rows) const {
+    for (std::size_t i = 0; i < row_sets_.size(); ++i)
+        PerspectiveUnit::step_x(*row_sets_[i], rows[i]);
+}
+
+SampleResult Pipeline::sample(const BoundTexture& t, const std::vector<PerspectiveNumerators>& rows,
+                              int x, int y, PerspectiveOut* persp_out, PerspectiveGolden* local,
+                              PerspectiveGolden* e2e_out) const {
+    SampleResult r;
+    const PerspectiveNumerators& n = rows[t.rows];
+    const PerspectiveOut p = persp_.divide(t.persp, n);
+    const PerspectiveGolden e2e = perspective_golden_exact(t.persp, x, y);
+    if (persp_out) *persp_out = p;
+    if (local) *local = perspective_golden_local(t.persp, n);
+    if (e2e_out) *e2e_out = e2e;
+
+    const LodIn li{p.w_mant, p.w_exp, x, y};
+    r.lod = lod_.compute(t.lod, li);
+    r.lambda_local = lod_golden_local(t.lod, li, scene_.hardware).lambda;
+    r.addr = address_.compute(t.address, p.u, p.v, r.lod);
+
+    const Quad fine = fetch_quad(*t.chain, r.addr.fine, t.binding.border);
+    const LevelAddress& f = r.addr.fine;
+    if (t.binding.filter == Filter::Nearest) {
+        r.tri = trilinear_.nearest(fine);
+        r.color_local = to_double(fine[0]);
+    } else if (!r.addr.two_levels) {
+        r.tri = trilinear_.bilinear(fine, f.alpha, f.beta);
+        r.color_local = bilinear_golden(fine, f.alpha.to_double(), f.beta.to_double());
+    } else {
+        const Quad coarse = fetch_quad(*t.chain, r.addr.coarse, t.binding.border);
+        const LevelAddress& c = r.addr.coarse;
+        r.tri = trilinear_.trilinear(
+            TrilinearIn{fine, coarse, f.alpha, f.beta, c.alpha, c.beta, r.lod.gamma});
+        r.color_local =
+            trilinear_golden(fine, coarse, f.alpha.to_double(), f.beta.to_double(),
+                             c.alpha.to_double(), c.beta.to_double(), r.lod.gamma.to_double());
+    }
+
+    // End to end: exact plane → exact λ (by the formula the configuration selects) → double
+    // address and blend.
+    const MipLevel& l0 = t.chain->levels[0];
+    const LodStudy study = lod_study(view_, *t.plane, l0.width, l0.height, scene_.hardware, x, y);
+    const double unbiased = scene_.hardware.lod_distance ? study.paper_exact_d : study.paper_z;
+    const LodGolden g = lod_select(t.lod, unbiased);
+    r.lambda_e2e = g.lambda;
+    r.color_e2e = golden_level(t, e2e.u, e2e.v, g.fine);
+    if (g.coarse != g.fine && g.gamma > 0) {
+        const auto c = golden_level(t, e2e.u, e2e.v, g.coarse);
+        for (int k = 0; k < 4; ++k) r.color_e2e[k] += g.gamma * (c[k] - r.color_e2e[k]);
+    }
+    return r;
+}
+
+PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumerators>& rows) const {
+    PixelResult px;
+    px.x = x;
+    px.y = y;
+    px.color = scene_.background;
+    px.color_e2e = to_double(scene_.background);
+
+    PerspectiveOut best;
+    for (std::size_t i = 0; i < planes_.size(); ++i) {
+        const PerspectiveOut p = persp_.divide(planes_[i].persp, rows[planes_[i].rows]);
+        if (!p.valid()) continue;
+        if (px.object < 0 || nearer(p, best)) {
+            px.object = int(i);
+            best = p;
+        }
+    }
+    if (px.object < 0) return px;
+    const PlaneSetup& plane = planes_[std::size_t(px.object)];
+    px.persp = best;
+    px.persp_local = perspective_golden_local(plane.persp, rows[plane.rows]);
+    px.persp_e2e = perspective_golden_exact(plane.persp, x, y);
+    px.color = plane.color;
+    px.color_e2e = to_double(plane.color);
+
+    if (plane.texture) {
+        // The first texture's coordinates are the pixel's reported perspective values.
+        px.texture = sample(*plane.texture, rows, x, y, &px.persp, &px.persp_local, &px.persp_e2e);
+        px.color = px.texture->tri.color;
+        px.color_e2e = px.texture->color_e2e;
+    }
+    if (plane.shape) {
+        const ContourBinding& cb = *scene_.objects[std::size_t(px.object)].contour;
+        ContourResult c;
+        c.shape = sample(*plane.shape, rows, x, y, plane.texture ? nullptr : &px.persp,
+                         plane.texture ? nullptr : &px.persp_local,
+                         plane.texture ? nullptr : &px.persp_e2e);
+        Rgba8 in = cb.inside.color, out = cb.outside.color;
+        std::array<double, 4> in_e2e = to_double(in), out_e2e = to_double(out);
+        if (plane.inside) {
+            c.inside = sample(*plane.inside, rows, x, y);
+            c.inside_textured = true;
+            in = c.inside.tri.color;
+            in_e2e = c.inside.color_e2e;
+        }
+        if (plane.outside) {
+            c.outside = sample(*plane.outside, rows, x, y);
+            c.outside_textured = true;
+            out = c.outside.tri.color;
+            out_e2e = c.outside.color_e2e;
+        }
+        if (scene_.effects.contour) {
+            const Blend t = c.shape.tri.unrounded[3];
+            const Lambda lambda = c.shape.lod.lambda;
+            c.out = contour_.compute(t, lambda, in, out);
+            const double td = t.to_double() / 256.0, ld = lambda.to_double();
+            c.t_local = contour_golden_shift_add(td, ld);
+            c.t_exact = contour_golden_exact(td, ld);
+            c.t_e2e = contour_golden_exact(c.shape.color_e2e[3] / 256.0, c.shape.lambda_e2e);
+            px.color = c.out.color;
+            for (int k = 0; k < 4; ++k)
+                px.color_e2e[k] = out_e2e[k] + c.t_e2e * (in_e2e[k] - out_e2e[k]);
+        } else {
+            px.color = in;
+            px.color_e2e = in_e2e;
+        }
+        px.contour = c;
+    }
+    return px;
+}
+
+} // namespace texsim

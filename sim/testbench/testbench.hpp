@@ -1,0 +1,73 @@
+// The testbench (SPEC §6): walks the screen's pixels in scanline order, runs the pipeline
+// (fixed and golden), and hands each PixelResult to its sinks: error statistics, the EXR
+// writer, the stage-trace writer.
+#pragma once
+
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "testbench/error_stats.hpp"
+#include "testbench/pipeline.hpp"
+#include "texsim/trace.hpp"
+
+namespace texsim {
+
+class FrameSink {
+public:
+    virtual ~FrameSink() = default;
+    virtual void pixel(const PixelResult& px) = 0;
+    virtual void end_row(int /*y*/) {}
+    virtual void finish() {} // the frame is complete: publish outputs
+};
+
+// Renders the frame through every sink; progress (a line on stderr-like `progress`,
+// updated in place) when the frame takes longer than a second.
+void run_frame(const Pipeline& p, const std::vector<FrameSink*>& sinks, std::ostream* progress);
+
+class StatsSink : public FrameSink {
+public:
+    explicit StatsSink(const Pipeline& p) : stats(p) {}
+    void pixel(const PixelResult& px) override { stats.add(px); }
+    ErrorStats stats;
+};
+
+// Streams scanlines to an EXR through OpenImageIO: RGBA (half) and one float channel per
+// stage value and per stage error. Writes to a temporary file renamed on finish(); the
+// destructor removes it if the frame did not complete.
+class ExrSink : public FrameSink {
+public:
+    ExrSink(const Pipeline& p, const std::string& path); // InputError if it cannot be written
+    ~ExrSink() override;
+    void pixel(const PixelResult& px) override;
+    void end_row(int y) override;
+    void finish() override;
+    static std::vector<std::string> channel_names(const Pipeline& p);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// Writes the stage trace: one record per pixel per stage present at that pixel.
+class TraceSink : public FrameSink {
+public:
+    TraceSink(const Pipeline& p, const std::string& path);
+    void pixel(const PixelResult& px) override;
+    void finish() override { writer_.commit(); }
+    static trace::Header make_header(const Pipeline& p);
+
+private:
+    trace::Header header_;
+    trace::Writer writer_;
+    std::vector<std::uint64_t> bits_;
+    std::size_t stage_ids_[16]{};
+};
+
+// Checks before any work that `path` can be created (its folder exists and is writable).
+// With regular_only, an existing path must be a regular file (EXRs are written to a
+// temporary beside it and renamed, which a device or a pipe cannot take).
+void check_writable(const std::string& path, bool regular_only);
+
+} // namespace texsim

@@ -1,0 +1,185 @@
+// The stage trace of a frame: which stages and fields a pipeline records (docs/trace_format.md
+// lists them), and the records of each pixel.
+#include "testbench/testbench.hpp"
+
+namespace texsim {
+
+namespace {
+
+using trace::field;
+using trace::FieldSpec;
+using trace::StageSpec;
+
+using U1 = UFixed<1, 1>;
+using U3 = UFixed<3, 3>;
+using U4 = UFixed<4, 4>;
+using U8 = UFixed<8, 8>;
+using U16 = UFixed<16, 16>;
+using U32 = UFixed<32, 32>;
+using S8 = SFixed<8, 8>;
+using S16 = SFixed<16, 16>;
+using S32 = SFixed<32, 32>;
+
+// Stage slots of a pipeline's trace; a scene declares only the ones its pipeline has.
+enum Slot {
+    kPixel,
+    kPersp,
+    kTexLod,
+    kTexAddr,
+    kTexTri,
+    kShapeLod,
+    kShapeAddr,
+    kShapeTri,
+    kInsideTri,
+    kOutsideTri,
+    kContour,
+    kSlotCount
+};
+
+std::vector<FieldSpec> lod_fields() {
+    return {field<Lambda>("lambda"), field<U4>("fine"), field<U4>("coarse"),
+            field<LodWeight>("gamma"), field<U3>("flags")};
+}
+
+std::vector<FieldSpec> addr_fields() {
+    std::vector<FieldSpec> f;
+    for (const char* lvl : {"f", "c"}) {
+        const std::string l = lvl;
+        for (const char* c : {"u", "v"}) {
+            f.push_back(field<S16>(l + "block" + c));
+            f.push_back(field<U3>(l + "local" + c));
+            f.push_back(field<TexelWeight>(l + "weight" + c));
+            f.push_back(field<U16>(l + "drop" + c));
+        }
+        for (int k = 0; k < 4; ++k) f.push_back(field<U32>(l + "addr" + std::to_string(k)));
+        f.push_back(field<U4>(l + "border"));
+    }
+    f.push_back(field<U1>("two_levels"));
+    return f;
+}
+
+std::vector<FieldSpec> tri_fields() {
+    return {field<U8>("r"), field<U8>("g"), field<U8>("b"), field<U8>("t"),
+            field<Blend>("t_unrounded")};
+}
+
+void push_lod(std::vector<std::uint64_t>& b, const LodOut& l) {
+    b = {trace::bits_of(l.lambda), l.fine, l.coarse, trace::bits_of(l.gamma), l.flags};
+}
+
+void push_split(std::vector<std::uint64_t>& b, const CoordSplit& s) {
+    b.push_back(trace::bits_of(S16::from_raw(s.block)));
+    b.push_back(s.local);
+    b.push_back(trace::bits_of(s.weight));
+    b.push_back(s.drop);
+}
+
+void push_addr(std::vector<std::uint64_t>& b, const AddressOut& a) {
+    b.clear();
+    for (const LevelAddress* l : {&a.fine, &a.coarse}) {
+        push_split(b, l->su);
+        push_split(b, l->sv);
+        for (int k = 0; k < 4; ++k) b.push_back(l->addr[k]);
+        b.push_back(l->border_mask);
+    }
+    b.push_back(a.two_levels ? 1 : 0);
+}
+
+void push_tri(std::vector<std::uint64_t>& b, const TrilinearOut& t) {
+    b = {t.color[0], t.color[1], t.color[2], t.color[3], trace::bits_of(t.unrounded[3])};
+}
+
+} // namespace
+
+trace::Header TraceSink::make_header(const Pipeline& p) {
+    trace::Header h;
+    h.model_version = TEXSIM_VERSION;
+    h.config_hash = config_hash(p.scene().hardware);
+    h.scene = p.scene().file;
+    h.width = p.scene().camera.width;
+    h.height = p.scene().camera.height;
+    bool any_texture = false, any_shape = false, any_inside = false, any_outside = false;
+    for (const PlaneSetup& s : p.planes()) {
+        any_texture = any_texture || s.texture.has_value();
+        any_shape = any_shape || s.shape.has_value();
+        any_inside = any_inside || s.inside.has_value();
+        any_outside = any_outside || s.outside.has_value();
+    }
+    h.stages.push_back(StageSpec{
+        "pixel",
+        {field<S8>("object"), field<U8>("r"), field<U8>("g"), field<U8>("b"), field<U8>("a")}});
+    h.stages.push_back(
+        StageSpec{"persp",
+                  {field<TexCoord>("u"), field<TexCoord>("v"), field<WMantissa>("w_mant"),
+                   field<S16>("w_exp"), field<Reciprocal>("recip"), field<U3>("flags")}});
+    if (any_texture) {
+        h.stages.push_back(StageSpec{"tex.lod", lod_fields()});
+        h.stages.push_back(StageSpec{"tex.addr", addr_fields()});
+        h.stages.push_back(StageSpec{"tex.tri", tri_fields()});
+    }
+    if (any_shape) {
+        h.stages.push_back(StageSpec{"shape.lod", lod_fields()});
+        h.stages.push_back(StageSpec{"shape.addr", addr_fields()});
+        h.stages.push_back(StageSpec{"shape.tri", tri_fields()});
+        if (any_inside) h.stages.push_back(StageSpec{"inside.tri", tri_fields()});
+        if (any_outside) h.stages.push_back(StageSpec{"outside.tri", tri_fields()});
+        if (p.has_contour())
+            h.stages.push_back(StageSpec{"contour",
+                                         {field<ContourT>("T"), field<U8>("t8"), field<U8>("r"),
+                                          field<U8>("g"), field<U8>("b"), field<U8>("a")}});
+    }
+    return h;
+}
+
+TraceSink::TraceSink(const Pipeline& p, const std::string& path)
+    : header_(make_header(p)), writer_(path, header_) {
+    static const char* names[kSlotCount] = {"pixel",      "persp",       "tex.lod",    "tex.addr",
+                                            "tex.tri",    "shape.lod",   "shape.addr", "shape.tri",
+                                            "inside.tri", "outside.tri", "contour"};
+    for (int s = 0; s < kSlotCount; ++s) stage_ids_[s] = header_.find_stage(names[s]);
+}
+
+void TraceSink::pixel(const PixelResult& px) {
+    auto emit = [&](Slot s) {
+        if (stage_ids_[s] < header_.stages.size()) writer_.write(px.x, px.y, stage_ids_[s], bits_);
+    };
+    bits_ = {trace::bits_of(S8::from_raw(px.object)), px.color[0], px.color[1], px.color[2],
+             px.color[3]};
+    emit(kPixel);
+    if (px.object < 0) return;
+    const PerspectiveOut& p = px.persp;
+    bits_ = {trace::bits_of(p.u),      trace::bits_of(p.v),
+             trace::bits_of(p.w_mant), trace::bits_of(S16::from_raw(p.w_exp)),
+             trace::bits_of(p.recip),  p.flags};
+    emit(kPersp);
+    if (px.texture) {
+        push_lod(bits_, px.texture->lod);
+        emit(kTexLod);
+        push_addr(bits_, px.texture->addr);
+        emit(kTexAddr);
+        push_tri(bits_, px.texture->tri);
+        emit(kTexTri);
+    }
+    if (px.contour) {
+        const ContourResult& c = *px.contour;
+        push_lod(bits_, c.shape.lod);
+        emit(kShapeLod);
+        push_addr(bits_, c.shape.addr);
+        emit(kShapeAddr);
+        push_tri(bits_, c.shape.tri);
+        emit(kShapeTri);
+        if (c.inside_textured) {
+            push_tri(bits_, c.inside.tri);
+            emit(kInsideTri);
+        }
+        if (c.outside_textured) {
+            push_tri(bits_, c.outside.tri);
+            emit(kOutsideTri);
+        }
+        bits_ = {trace::bits_of(c.out.t), c.out.t8,       c.out.color[0],
+                 c.out.color[1],          c.out.color[2], c.out.color[3]};
+        emit(kContour);
+    }
+}
+
+} // namespace texsim

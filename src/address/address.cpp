@@ -1,0 +1,230 @@
+// Texture address unit (SPEC §4.3): per-level texel indices and weights from u, v in s16.8
+// level-0 texels, the wrap modes, the paper's four-number split and the memory layouts.
+// Integer arithmetic only per pixel; the golden at the end is double.
+#include "texsim/address.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace texsim {
+namespace {
+
+constexpr int kUvFracBits = TexCoord::frac_bits; // 8
+static_assert(kUvFracBits == 8, "the address arithmetic assumes u, v in s16.8");
+
+// Vulkan's wrap formulas (textures.adoc, "Wrapping Operation"), on int64 so that any s16.8
+// coordinate at any level is in range.
+std::int64_t pos_mod(std::int64_t a, std::int64_t m) {
+    const std::int64_t r = a % m;
+    return r < 0 ? r + m : r;
+}
+std::int32_t wrap_repeat(std::int64_t i, int size) {
+    return std::int32_t(pos_mod(i, size));
+}
+std::int32_t wrap_mirrored(std::int64_t i, int size) {
+    const std::int64_t n = pos_mod(i, 2 * std::int64_t(size)) - size;
+    const std::int64_t mirror = n >= 0 ? n : -(1 + n);
+    return std::int32_t((size - 1) - mirror);
+}
+std::int32_t wrap_clamp_edge(std::int64_t i, int size) {
+    return std::int32_t(std::clamp<std::int64_t>(i, 0, size - 1));
+}
+std::int32_t wrap_clamp_border(std::int64_t i, int size) {
+    // clamp(i, −1, size): both ends are the border texel, reported as −1.
+    return i < 0 || i >= size ? -1 : std::int32_t(i);
+}
+
+// Texel index inside a 4×4 block: the nibble v1 u1 v0 u0.
+constexpr std::uint32_t nibble(int i, int j) {
+    return std::uint32_t(((j >> 1 & 1) << 3) | ((i >> 1 & 1) << 2) | ((j & 1) << 1) | (i & 1));
+}
+// Morton (Z) order of a block inside its 8×8-block superblock: v2 u2 v1 u1 v0 u0.
+constexpr std::uint32_t morton3(int bx, int by) {
+    std::uint32_t m = 0;
+    for (int b = 0; b < 3; ++b)
+        m |= std::uint32_t(((bx >> b & 1) << (2 * b)) | ((by >> b & 1) << (2 * b + 1)));
+    return m;
+}
+
+constexpr int kSuperblockTexels = 32; // 8 blocks of 4 texels
+constexpr std::uint32_t kSuperblockBytes = 32 * 32 * 4;
+constexpr std::uint32_t kPairBlockTexels = 64 + 16;
+
+std::uint32_t tiled_level_bytes(int w, int h) {
+    const std::uint32_t sx = std::uint32_t(w + kSuperblockTexels - 1) / kSuperblockTexels;
+    const std::uint32_t sy = std::uint32_t(h + kSuperblockTexels - 1) / kSuperblockTexels;
+    return sx * sy * kSuperblockBytes;
+}
+std::uint32_t pair_region_bytes(int w, int h) {
+    return std::uint32_t((w + 7) / 8) * std::uint32_t((h + 7) / 8) * kPairBlockTexels * 4;
+}
+
+// Golden wraps: the same modes written as periodic tiling in floating point (independent of
+// the integer formulas above).
+double golden_wrap(Wrap w, double i, int size) {
+    const double n = size;
+    switch (w) {
+    case Wrap::Repeat:
+        return i - n * std::floor(i / n);
+    case Wrap::MirroredRepeat: {
+        const double m = i - 2 * n * std::floor(i / (2 * n)); // position in a 2n period
+        return m < n ? m : 2 * n - 1 - m;
+    }
+    case Wrap::ClampToEdge:
+        return std::min(std::max(i, 0.0), n - 1);
+    case Wrap::ClampToBorder:
+        return i < 0 || i > n - 1 ? -1.0 : i;
+    }
+    return i;
+}
+
+} // namespace
+
+WrapFn wrap_function(Wrap w) {
+    switch (w) {
+    case Wrap::Repeat:
+        return wrap_repeat;
+    case Wrap::MirroredRepeat:
+        return wrap_mirrored;
+    case Wrap::ClampToEdge:
+        return wrap_clamp_edge;
+    case Wrap::ClampToBorder:
+        return wrap_clamp_border;
+    }
+    return wrap_repeat;
+}
+
+std::int32_t wrap_index(Wrap w, std::int64_t i, int size) {
+    return wrap_function(w)(i, size);
+}
+
+std::uint32_t tiled_offset(int i, int j, int width) {
+    const std::uint32_t supers_per_row =
+        std::uint32_t(width + kSuperblockTexels - 1) / kSuperblockTexels;
+    const std::uint32_t super = std::uint32_t(j >> 5) * supers_per_row + std::uint32_t(i >> 5);
+    const std::uint32_t block = morton3((i >> 2) & 7, (j >> 2) & 7);
+    return ((super * 64 + block) * 16 + nibble(i, j)) * 4;
+}
+
+std::uint32_t row_major_offset(int i, int j, int width) {
+    return (std::uint32_t(j) * std::uint32_t(width) + std::uint32_t(i)) * 4;
+}
+
+std::uint32_t mip_pair_offset(int i, int j, bool coarse, int fine_width) {
+    const std::uint32_t blocks_per_row = std::uint32_t(fine_width + 7) / 8;
+    const int shift = coarse ? 2 : 3; // a coarse texel covers 2×2 fine ones: same block
+    const std::uint32_t block =
+        std::uint32_t(j >> shift) * blocks_per_row + std::uint32_t(i >> shift);
+    const std::uint32_t in_block =
+        coarse ? 64 + nibble(i, j)
+               : std::uint32_t(((j >> 2 & 1) << 5) | ((i >> 2 & 1) << 4)) | nibble(i, j);
+    return (block * kPairBlockTexels + in_block) * 4;
+}
+
+AddressSetup make_address_setup(const MipChain& chain, const TextureBinding& b) {
+    AddressSetup s;
+    s.wrap_s = b.wrap_s;
+    s.wrap_t = b.wrap_t;
+    s.wrap_fn_s = wrap_function(b.wrap_s);
+    s.wrap_fn_t = wrap_function(b.wrap_t);
+    s.filter = b.filter;
+    std::uint32_t tiled = 0, pair = 0;
+    for (const MipLevel& l : chain.levels) {
+        s.level_size.push_back({l.width, l.height});
+        s.level_base.push_back(tiled);
+        s.pair_base.push_back(pair);
+        tiled += tiled_level_bytes(l.width, l.height);
+        pair += pair_region_bytes(l.width, l.height);
+    }
+    s.tiled_bytes = tiled;
+    s.pair_bytes = pair;
+    return s;
+}
+
+AddressUnit::AddressUnit(const HardwareConfig& cfg)
+    : subtexel_bits_(int(cfg.address_subtexel_bits)) {}
+
+LevelAddress AddressUnit::level(const AddressSetup& s, TexCoord u, TexCoord v, int level,
+                                bool fine) const {
+    level = std::clamp(level, 0, int(s.level_size.size()) - 1);
+    const int w = s.level_size[std::size_t(level)][0], h = s.level_size[std::size_t(level)][1];
+    const bool nearest = s.filter == Filter::Nearest;
+    // u·2^−L keeps all of u's bits: the same raw integer read with 8 + L fraction bits.
+    const int frac_bits = kUvFracBits + level;
+    const std::int64_t frac_mask = (std::int64_t(1) << frac_bits) - 1;
+    const int drop_bits = frac_bits - subtexel_bits_;
+    const std::int64_t half = nearest ? 0 : std::int64_t(1) << (frac_bits - 1); // the −0.5
+
+    LevelAddress out;
+    out.level = std::uint8_t(level);
+    std::int64_t first[2];
+    CoordSplit* split[2] = {&out.su, &out.sv};
+    const std::int64_t raw[2] = {std::int64_t(u.raw()), std::int64_t(v.raw())};
+    for (int c = 0; c < 2; ++c) {
+        const std::int64_t sr = raw[c] - half;
+        first[c] = sr >> frac_bits; // floor (arithmetic shift)
+        const std::int64_t frac = sr & frac_mask;
+        if (nearest) {
+            split[c]->weight = TexelWeight::from_raw(0);
+            split[c]->drop = std::uint32_t(frac);
+        } else {
+            const std::int64_t a = frac >> drop_bits; // top subtexel_bits, truncated
+            split[c]->weight =
+                TexelWeight::from_raw(a << (TexelWeight::frac_bits - subtexel_bits_));
+            split[c]->drop = std::uint32_t(frac & ((std::int64_t(1) << drop_bits) - 1));
+        }
+    }
+    const int step = nearest ? 0 : 1;
+    out.i = {s.wrap_fn_s(first[0], w), s.wrap_fn_s(first[0] + step, w)};
+    out.j = {s.wrap_fn_t(first[1], h), s.wrap_fn_t(first[1] + step, h)};
+    out.alpha = out.su.weight;
+    out.beta = out.sv.weight;
+    // The four numbers: block and local of the wrapped i0 (j0), du = dv = 0.
+    const int shift = fine ? 3 : 2;
+    out.su.block = out.i[0] >> shift;
+    out.sv.block = out.j[0] >> shift;
+    out.su.local = std::uint8_t(fine ? paper_fine_local(out.i[0]) : paper_coarse_local(out.i[0]));
+    out.sv.local = std::uint8_t(fine ? paper_fine_local(out.j[0]) : paper_coarse_local(out.j[0]));
+    const std::uint32_t base = s.level_base[std::size_t(level)];
+    for (int k = 0; k < 4; ++k) {
+        const int ti = out.i[std::size_t(k & 1)], tj = out.j[std::size_t(k >> 1)];
+        if (ti < 0 || tj < 0) {
+            out.border_mask = std::uint8_t(out.border_mask | (1 << k));
+            out.addr[std::size_t(k)] = 0;
+        } else {
+            out.addr[std::size_t(k)] = base + tiled_offset(ti, tj, w);
+        }
+    }
+    return out;
+}
+
+AddressOut AddressUnit::compute(const AddressSetup& s, TexCoord u, TexCoord v,
+                                const LodOut& lod) const {
+    AddressOut out;
+    out.fine = level(s, u, v, lod.fine, true);
+    if (s.filter == Filter::Trilinear) {
+        out.coarse = level(s, u, v, lod.coarse, false);
+        out.two_levels = lod.gamma.raw() > 0 && out.coarse.level != out.fine.level;
+    }
+    return out;
+}
+
+AddressGolden address_golden(const AddressSetup& s, double u, double v, int level) {
+    level = std::clamp(level, 0, int(s.level_size.size()) - 1);
+    const int w = s.level_size[std::size_t(level)][0], h = s.level_size[std::size_t(level)][1];
+    const bool nearest = s.filter == Filter::Nearest;
+    const double su = std::ldexp(u, -level) - (nearest ? 0.0 : 0.5);
+    const double sv = std::ldexp(v, -level) - (nearest ? 0.0 : 0.5);
+    const double i0 = std::floor(su), j0 = std::floor(sv);
+    AddressGolden g;
+    const double step = nearest ? 0 : 1;
+    g.i = {std::int64_t(golden_wrap(s.wrap_s, i0, w)),
+           std::int64_t(golden_wrap(s.wrap_s, i0 + step, w))};
+    g.j = {std::int64_t(golden_wrap(s.wrap_t, j0, h)),
+           std::int64_t(golden_wrap(s.wrap_t, j0 + step, h))};
+    g.alpha = nearest ? 0 : su - i0;
+    g.beta = nearest ? 0 : sv - j0;
+    return g;
+}
+
+} // namespace texsim

@@ -1,0 +1,111 @@
+// LOD setup (per plane and binding, double), the stage's golden models and the LOD study.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+
+#include "perspective/plane_inverse.hpp"
+#include "texsim/lod.hpp"
+
+namespace texsim {
+
+namespace {
+
+double footprint_factor(const HardwareConfig& cfg) {
+    return cfg.lod_footprint == 0 ? 1.0 : 2.0;
+}
+
+// s: texels per world unit along the denser texture axis.
+double texel_density(const Object& plane, int tex_width, int tex_height) {
+    return std::max(tex_width / glm::length(plane.u_axis), tex_height / glm::length(plane.v_axis));
+}
+
+// d: the eye's distance to the plane (0 for a degenerate plane).
+double eye_plane_distance(const View& view, const Object& plane) {
+    const glm::dvec3 n = glm::cross(plane.u_axis, plane.v_axis);
+    const double len = glm::length(n);
+    if (!(len > 0)) return 0;
+    return std::fabs(glm::dot(n / len, plane.origin - view.eye));
+}
+
+} // namespace
+
+LodSetup make_lod_setup(const View& view, const Object& plane, int tex_width, int tex_height,
+                        int levels, const TextureBinding& binding, const HardwareConfig& cfg) {
+    LodSetup s;
+    const double d = eye_plane_distance(view, plane);
+    const double k = std::log2(footprint_factor(cfg) * texel_density(plane, tex_width, tex_height) *
+                               view.focal / d);
+    s.k_plane_exact = k;
+    s.k_plane = std::isfinite(k) ? Log2Value::from_double(k).keep_frac(int(cfg.lod_log2_frac_bits))
+                                 : Log2Value::highest();
+    s.bias = Lambda::from_double(binding.lod_bias);
+    s.min_lod = Lambda::from_double(binding.min_lod);
+    s.max_lod = Lambda::from_double(binding.max_lod);
+    s.levels = std::max(1, levels);
+    s.filter = binding.filter;
+    const double inv_f2 = 1.0 / (view.focal * view.focal);
+    s.inv_focal2 = UFixed<40, 0>::from_double(
+        std::isfinite(inv_f2) ? std::min(inv_f2, UFixed<40, 0>::highest().to_double()) : 0.0);
+    s.focal = view.focal;
+    s.width = view.width;
+    s.height = view.height;
+    return s;
+}
+
+LodGolden lod_select(const LodSetup& s, double lambda_unbiased) {
+    LodGolden g;
+    g.lambda = std::clamp(lambda_unbiased + s.bias.to_double(), s.min_lod.to_double(),
+                          s.max_lod.to_double());
+    const int last = s.levels - 1;
+    if (s.filter == Filter::Trilinear) {
+        const double fl = std::floor(g.lambda);
+        g.fine = int(std::clamp(fl, 0.0, double(last)));
+        g.coarse = std::min(g.fine + 1, last);
+        g.gamma = (g.lambda >= 0 && g.coarse != g.fine) ? g.lambda - fl : 0.0;
+    } else {
+        g.fine = g.coarse = int(std::clamp(std::ceil(g.lambda + 0.5) - 1, 0.0, double(last)));
+    }
+    return g;
+}
+
+LodGolden lod_golden_local(const LodSetup& s, const LodIn& in, const HardwareConfig& cfg) {
+    if (in.w_mant.raw() == 0) return {};
+    double lam = s.k_plane.to_double() - 2 * (std::log2(in.w_mant.to_double()) + in.w_exp);
+    if (cfg.lod_distance == 1) {
+        const double dx = 2.0 * in.x + 1 - s.width, dy = 2.0 * in.y + 1 - s.height;
+        lam += std::log2(1 + (dx * dx + dy * dy) * 0.25 * s.inv_focal2.to_double());
+    }
+    return lod_select(s, lam);
+}
+
+LodStudy lod_study(const View& view, const Object& plane, int tex_width, int tex_height,
+                   const HardwareConfig& cfg, double x, double y) {
+    LodStudy st;
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    const double F = footprint_factor(cfg);
+    const double s = texel_density(plane, tex_width, tex_height);
+    const double d = eye_plane_distance(view, plane);
+    const detail::CameraPlane cp = detail::camera_plane(view, plane, tex_width, tex_height);
+    const glm::dvec3 p(view.xs(x), view.ys(y), view.focal); // the ray in camera coordinates
+    const double w = cp.ok ? glm::dot(cp.rows[2], p) : 0.0; // W = 1/τ
+    if (!(w > 0) || !(d > 0)) return {kNaN, kNaN, kNaN};
+    const double tau = 1 / w;
+    const double D = tau * glm::length(p), Z = tau * view.focal;
+    st.paper_exact_d = std::log2(F * s * D * D / (view.focal * d));
+    st.paper_z = std::log2(F * s * Z * Z / (view.focal * d));
+    // Jacobian of (u, v) = (N_u, N_v)/N_w in (Xs, Ys): ∂u/∂Xs = (m_u.x·W − N_u·m_w.x)/W².
+    const double nu = glm::dot(cp.rows[0], p), nv = glm::dot(cp.rows[1], p);
+    const auto& mu = cp.rows[0];
+    const auto& mv = cp.rows[1];
+    const auto& mw = cp.rows[2];
+    const double ux = (mu.x * w - nu * mw.x) / (w * w), uy = (mu.y * w - nu * mw.y) / (w * w);
+    const double vx = (mv.x * w - nv * mw.x) / (w * w), vy = (mv.y * w - nv * mw.y) / (w * w);
+    const double A = ux * ux + vx * vx, C = uy * uy + vy * vy, B = 2 * (ux * uy + vx * vy);
+    const double major = std::sqrt((A + C + std::sqrt((A - C) * (A - C) + B * B)) / 2);
+    st.ellipse = std::log2(F * major);
+    return st;
+}
+
+} // namespace texsim
