@@ -191,9 +191,9 @@ TEST_CASE("weight 0 gives exactly the first operand") {
 }
 
 TEST_CASE("10^6 random trilinear cases: range of the texels used and error against the golden") {
-    // Per lerp the floor loses < 2^−G, so the unrounded result lies in (golden − 3·2^−G,
-    // golden] (two lerps deep per level, one more across levels, each weighted ≤ 1); the
-    // final rounding adds ±1/2. ≤ 1 LSB thus holds from G = 3 on.
+    // The α lerps are exact; the β and γ lerps each floor, losing < 2^−G, so the unrounded
+    // result lies in (golden − 2·2^−G, golden] (each weighted ≤ 1); the final rounding adds
+    // ±1/2. ≤ 1 LSB thus holds from G = 2 on.
     for (int g = 0; g <= 8; ++g) {
         const TrilinearUnit u = unit_with(g);
         const int cases = (g == 4 || g == 8) ? 1000000 : 200000;
@@ -218,7 +218,7 @@ TEST_CASE("10^6 random trilinear cases: range of the texels used and error again
                 out_of_range += unrounded < lo || unrounded > hi;
                 grid += (r.unrounded[c].raw() & ((1 << (8 - g)) - 1)) != 0;
                 const double eu = unrounded - gold[c];
-                out_of_bound += eu > 0 || eu <= -3 * std::ldexp(1.0, -g);
+                out_of_bound += eu > 0 || eu <= -2 * std::ldexp(1.0, -g);
                 max_unrounded = std::max(max_unrounded, -eu);
                 const double e = std::fabs(r.color[c] - gold[c]);
                 max_err = std::max(max_err, e);
@@ -232,7 +232,7 @@ TEST_CASE("10^6 random trilinear cases: range of the texels used and error again
         CHECK(out_of_range == 0);
         CHECK(out_of_bound == 0);
         CHECK(grid == 0);
-        if (g >= 3) CHECK(max_err <= 1.0);
+        if (g >= 2) CHECK(max_err <= 1.0);
     }
 }
 

@@ -72,6 +72,16 @@ std::vector<ExrChannel> make_channels(const Pipeline& p) {
         "addr.alpha", [](const SampleResult& s) { return float(s.addr.fine.alpha.to_double()); }));
     c.push_back(sample_channel(
         "addr.beta", [](const SampleResult& s) { return float(s.addr.fine.beta.to_double()); }));
+    // The LOD study (golden, unclamped λ of the three diameters).
+    c.push_back(sample_channel("study.exact_d", [](const SampleResult& s) {
+        return float(s.study.paper_exact_d);
+    }));
+    c.push_back(sample_channel("study.z", [](const SampleResult& s) {
+        return float(s.study.paper_z);
+    }));
+    c.push_back(sample_channel("study.ellipse", [](const SampleResult& s) {
+        return float(s.study.ellipse);
+    }));
     if (p.has_contour()) {
         c.push_back({"contour.T", [](const PixelResult& px) {
                          return px.contour ? float(px.contour->out.t.to_double()) : 0.0f;

@@ -56,7 +56,8 @@ BoundTexture Pipeline::bind(const Object& plane, const TextureBinding& b) {
 
 Pipeline::Pipeline(const Scene& scene)
     : scene_(scene), view_(make_view(scene.camera)), persp_(scene.hardware), lod_(scene.hardware),
-      address_(scene.hardware), trilinear_(scene.hardware), contour_(scene.hardware) {
+      address_(scene.hardware), trilinear_(scene.hardware), contour_(scene.hardware),
+      footprint_levels_(Lambda::from_int(scene.hardware.lod_footprint == 1 ? 1 : 0)) {
     chains_.reserve(scene_.textures.size());
     for (const TextureDesc& d : scene_.textures) chains_.push_back(make_texture(d));
     planes_.reserve(scene_.objects.size());
@@ -134,8 +135,8 @@ SampleResult Pipeline::sample(const BoundTexture& t, const std::vector<Perspecti
     // End to end: exact plane → exact λ (by the formula the configuration selects) → double
     // address and blend.
     const MipLevel& l0 = t.chain->levels[0];
-    const LodStudy study = lod_study(view_, *t.plane, l0.width, l0.height, scene_.hardware, x, y);
-    const double unbiased = scene_.hardware.lod_distance ? study.paper_exact_d : study.paper_z;
+    r.study = lod_study(view_, *t.plane, l0.width, l0.height, scene_.hardware, x, y);
+    const double unbiased = scene_.hardware.lod_distance ? r.study.paper_exact_d : r.study.paper_z;
     const LodGolden g = lod_select(t.lod, unbiased);
     r.lambda_e2e = g.lambda;
     r.color_e2e = golden_level(t, e2e.u, e2e.v, g.fine);
@@ -197,13 +198,17 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
             out_e2e = c.outside.color_e2e;
         }
         if (scene_.effects.contour) {
+            // The contour stage wants log2 Ps, Ps the pixel's footprint in texels: λ without
+            // the paper's filter-diameter factor 2 (lod.footprint = paper), so that an edge
+            // stays 1.5 pixels wide rather than 3.
             const Blend t = c.shape.tri.unrounded[3];
-            const Lambda lambda = c.shape.lod.lambda;
-            c.out = contour_.compute(t, lambda, in, out);
-            const double td = t.to_double() / 256.0, ld = lambda.to_double();
+            const Lambda log2_ps = c.shape.lod.lambda - footprint_levels_;
+            c.out = contour_.compute(t, log2_ps, in, out);
+            const double td = t.to_double() / 256.0, ld = log2_ps.to_double();
             c.t_local = contour_golden_shift_add(td, ld);
             c.t_exact = contour_golden_exact(td, ld);
-            c.t_e2e = contour_golden_exact(c.shape.color_e2e[3] / 256.0, c.shape.lambda_e2e);
+            c.t_e2e = contour_golden_exact(c.shape.color_e2e[3] / 256.0,
+                                           c.shape.lambda_e2e - footprint_levels_.to_double());
             px.color = c.out.color;
             for (int k = 0; k < 4; ++k)
                 px.color_e2e[k] = out_e2e[k] + c.t_e2e * (in_e2e[k] - out_e2e[k]);

@@ -33,6 +33,7 @@ struct SampleResult {
     double lambda_local = 0;             // stage-local golden λ (same inputs)
     std::array<double, 4> color_local{}; // stage-local golden blend (same texels and weights)
     double lambda_e2e = 0;               // end-to-end golden λ (exact plane)
+    LodStudy study;                      // the three diameters, unclamped (docs/stage_lod.md)
     std::array<double, 4> color_e2e{};   // end-to-end golden colour
 };
 
@@ -112,6 +113,7 @@ private:
     TrilinearUnit trilinear_;
     ContourUnit contour_;
     bool has_contour_ = false;
+    Lambda footprint_levels_; // log2 of lod.footprint's factor: 1 for paper, 0 for vulkan
 };
 
 // Texels of one level's footprint, border colour where the address says so.
