@@ -192,11 +192,13 @@ TEST_CASE("every knob is declared once with a default inside its range") {
         CHECK(!k.doc.empty());
         if (!k.choices.empty()) CHECK(std::int64_t(k.choice_names().size()) == k.max + 1);
     }
-    // docs/configuration.md lists every knob.
+    // docs/configuration.md holds the table `texsim config --markdown` prints, verbatim.
     std::ifstream doc(texsim::testing::source_path("docs/configuration.md"));
     const std::string text((std::istreambuf_iterator<char>(doc)), std::istreambuf_iterator<char>());
-    for (const auto& k : texsim::knobs())
-        CHECK_MESSAGE(text.find("`" + k.name() + "`") != std::string::npos, k.name());
+    const auto md = run_cli({"config", "--markdown"});
+    REQUIRE(md.code == 0);
+    CHECK_MESSAGE(text.find(md.out) != std::string::npos,
+                  "docs/configuration.md is out of date: paste `texsim config --markdown`");
     // config --dump round-trips through the strict loader.
     const auto r = run_cli({"config", "--dump"});
     REQUIRE(r.code == 0);

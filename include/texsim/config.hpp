@@ -47,7 +47,42 @@ namespace texsim {
     X(trilinear_guard_bits, "trilinear", "guard_bits", 4, 0, 8, "bits", "",                        \
       "extra fraction bits kept between the lerps before the one final rounding")                  \
     X(contour_frac_bits, "contour", "frac_bits", 12, 8, 16, "bits", "",                            \
-      "fraction bits of (t - 0.5) in the shift-add datapath")
+      "fraction bits of (t - 0.5) in the shift-add datapath")                                      \
+    X(volume_cordic_iterations, "volume", "cordic_iterations", 16, 4, 30, "iterations", "",        \
+      "CORDIC iterations of the atan2 in the cylindrical and spherical mappings")                  \
+    X(volume_angle_frac_bits, "volume", "angle_frac_bits", 16, 8, 24, "bits", "",                  \
+      "fraction bits of angles in turns (U, V of the angular mappings)")                           \
+    X(volume_coord_frac_bits, "volume", "coord_frac_bits", 16, 8, 24, "bits", "",                  \
+      "fraction bits of object coordinates X, Y, Z and of the mapped U, V, W")                     \
+    X(timing_mul_latency, "timing", "mul_latency", 3, 1, 16, "cycles", "",                         \
+      "latency of one multiplier stage (Newton-Raphson steps, interpolations)")                    \
+    X(timing_address_latency, "timing", "address_latency", 2, 1, 16, "cycles", "",                 \
+      "latency of the address stage (wrap, split, layout)")                                        \
+    X(timing_filter_latency, "timing", "filter_latency", 4, 1, 16, "cycles", "",                   \
+      "latency of one bilinear filter pass")                                                       \
+    X(timing_bilinear_units, "timing", "bilinear_units", 1, 1, 2, "units", "",                     \
+      "bilinear filter units: 1 makes trilinear half rate, 2 full rate")                           \
+    X(timing_fifo_depth, "timing", "fifo_depth", 4, 1, 256, "entries", "",                         \
+      "depth of the FIFO between two pipeline stages")                                             \
+    X(timing_fragment_fifo, "timing", "fragment_fifo", 64, 1, 4096, "entries", "",                 \
+      "fragment FIFO / reorder buffer: pixels in flight while texel misses are outstanding")       \
+    X(timing_raster, "timing", "raster", 0, 0, 1, "", "scanline|tiled",                            \
+      "order in which pixels enter the unit")                                                      \
+    X(timing_tile_size, "timing", "tile_size", 8, 2, 64, "pixels", "",                             \
+      "side of a raster tile (timing.raster = tiled)")                                             \
+    X(timing_layout, "timing", "layout", 1, 0, 2, "", "row_major|tiled|mip_pair",                  \
+      "texture memory layout the texel addresses of the cache model follow")                       \
+    X(cache_size_kib, "cache", "size_kib", 16, 1, 1024, "KiB", "", "texel cache capacity")         \
+    X(cache_ways, "cache", "ways", 4, 1, 64, "ways", "", "texel cache associativity (LRU)")        \
+    X(cache_line_bytes, "cache", "line_bytes", 64, 16, 1024, "bytes", "", "texel cache line size") \
+    X(cache_ports, "cache", "ports", 4, 1, 16, "lines/cycle", "",                                  \
+      "cache lines the texel cache can look up per cycle (banks)")                                 \
+    X(memory_latency, "memory", "latency", 200, 0, 10000, "cycles", "",                            \
+      "cycles from a cache miss's request to its line arriving")                                   \
+    X(memory_bytes_per_cycle, "memory", "bytes_per_cycle", 16, 1, 1024, "bytes/cycle", "",         \
+      "memory bandwidth")                                                                          \
+    X(memory_max_outstanding, "memory", "max_outstanding", 32, 1, 1024, "misses", "",              \
+      "cache misses in flight at once")
 
 struct HardwareConfig {
 #define TEXSIM_KNOB_MEMBER(member, group, key, def, lo, hi, unit, choices, doc)                    \
@@ -91,5 +126,7 @@ HardwareConfig load_config_file(const std::string& path);
 
 // A table of every knob: name, default, range, unit, description.
 void print_knob_table(std::ostream& out);
+// The same as a Markdown table (docs/configuration.md holds it verbatim).
+void print_knob_markdown(std::ostream& out);
 
 } // namespace texsim

@@ -15,6 +15,9 @@ void add_config_command(CLI::App& app, std::vector<Command>& commands) {
     auto dump = std::make_shared<bool>(false);
     auto scene = std::make_shared<std::string>();
     auto file = std::make_shared<std::string>();
+    auto markdown = std::make_shared<bool>(false);
+    sub->add_flag("--markdown", *markdown,
+                  "Print the knob table as Markdown (the table of docs/configuration.md)");
     sub->add_flag("--dump", *dump,
                   "Print the configuration as JSON (the defaults, or the --scene's/--file's), "
                   "usable as a configuration file");
@@ -24,7 +27,9 @@ void add_config_command(CLI::App& app, std::vector<Command>& commands) {
                             HardwareConfig c;
                             if (!scene->empty()) c = load_scene(*scene).hardware;
                             if (!file->empty()) c = load_config_file(*file);
-                            if (*dump) {
+                            if (*markdown) {
+                                print_knob_markdown(out);
+                            } else if (*dump) {
                                 out << to_json(c).dump(2) << "\n";
                             } else {
                                 print_knob_table(out);

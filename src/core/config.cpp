@@ -157,4 +157,15 @@ void print_knob_table(std::ostream& out) {
     }
 }
 
+void print_knob_markdown(std::ostream& out) {
+    out << "| knob | default | range | unit | description |\n|---|---|---|---|---|\n";
+    for (const auto& k : knobs()) {
+        const std::string range = k.choices.empty()
+                                      ? std::to_string(k.min) + " … " + std::to_string(k.max)
+                                      : std::string(k.choices);
+        out << "| `" << k.name() << "` | " << k.value_name(k.def) << " | " << range << " | "
+            << k.unit << " | " << k.doc << " |\n";
+    }
+}
+
 } // namespace texsim
