@@ -10,6 +10,7 @@ endif()
 
 option(TEXSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TEXSIM_TESTS "Build the test suite" ON)
+option(TEXSIM_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 # No FMA contraction: per-primitive setup in floating point must give the same bits with any
 # compiler (GCC contracts by default outside ISO mode, clang within expressions).
@@ -31,4 +32,7 @@ add_subdirectory(sim)
 if(TEXSIM_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(TEXSIM_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -16,14 +16,15 @@ foreach(src ${TEXSIM_TESTS})
   doctest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
 
-# Regression: each scene of scenes/regress/ traced and diffed against its golden trace
-# (scripts/regress.sh --refresh rewrites them on purpose; docs/regression.md).
+# Regression: each scene of scenes/regress/ traced (with the timing model: its per-pixel issue
+# and retire cycles are in the trace, so a timing change is caught) and diffed against its
+# golden trace (scripts/regress.sh --refresh rewrites them on purpose; docs/regression.md).
 file(GLOB TEXSIM_REGRESS_SCENES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/regress/*.json)
 foreach(scene ${TEXSIM_REGRESS_SCENES})
   get_filename_component(name ${scene} NAME_WE)
   set(out "${CMAKE_CURRENT_BINARY_DIR}/regress-${name}.trace")
   add_test(NAME regression.${name}
-    COMMAND sh -c "\"$1\" trace scenes/regress/${name}.json -o \"${out}\" --check --quiet && \"$1\" diff tests/golden/${name}.trace \"${out}\""
+    COMMAND sh -c "\"$1\" trace scenes/regress/${name}.json -o \"${out}\" --timing --check --quiet && \"$1\" diff tests/golden/${name}.trace \"${out}\""
             sh $<TARGET_FILE:texsim>
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()

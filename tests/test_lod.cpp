@@ -12,31 +12,17 @@
 
 #include <glm/geometric.hpp>
 
+#include "scene_builders.hpp"
 #include "texsim/lod.hpp"
 
 using namespace texsim;
+using texsim::testing::camera;
+using texsim::testing::plane;
 
 namespace {
 
 constexpr double kLsb = 1.0 / 256; // of s5.8
 
-Camera camera(glm::dvec3 pos, glm::dvec3 at, double fov, int w, int h) {
-    Camera c;
-    c.position = pos;
-    c.look_at = at;
-    c.fov_y_deg = fov;
-    c.width = w;
-    c.height = h;
-    return c;
-}
-
-Object plane(glm::dvec3 o, glm::dvec3 u, glm::dvec3 v) {
-    Object p;
-    p.origin = o;
-    p.u_axis = u;
-    p.v_axis = v;
-    return p;
-}
 
 struct Scene1 {
     Camera cam;

@@ -12,9 +12,12 @@
 
 #include <glm/geometric.hpp>
 
+#include "scene_builders.hpp"
 #include "texsim/perspective.hpp"
 
 using namespace texsim;
+using texsim::testing::camera;
+using texsim::testing::plane;
 
 namespace {
 
@@ -27,23 +30,6 @@ struct Case {
     int tw, th;
 };
 
-Camera camera(glm::dvec3 pos, glm::dvec3 at, double fov, int w, int h) {
-    Camera c;
-    c.position = pos;
-    c.look_at = at;
-    c.fov_y_deg = fov;
-    c.width = w;
-    c.height = h;
-    return c;
-}
-
-Object plane(glm::dvec3 o, glm::dvec3 u, glm::dvec3 v) {
-    Object p;
-    p.origin = o;
-    p.u_axis = u;
-    p.v_axis = v;
-    return p;
-}
 
 std::vector<Case> cases(int w, int h) {
     return {

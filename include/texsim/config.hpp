@@ -64,7 +64,7 @@ namespace texsim {
       "bilinear filter units: 1 makes trilinear half rate, 2 full rate")                           \
     X(timing_fifo_depth, "timing", "fifo_depth", 4, 1, 256, "entries", "",                         \
       "depth of the FIFO between two pipeline stages")                                             \
-    X(timing_fragment_fifo, "timing", "fragment_fifo", 64, 1, 4096, "entries", "",                 \
+    X(timing_fragment_fifo, "timing", "fragment_fifo", 256, 1, 4096, "entries", "",                \
       "fragment FIFO / reorder buffer: pixels in flight while texel misses are outstanding")       \
     X(timing_raster, "timing", "raster", 0, 0, 1, "", "scanline|tiled",                            \
       "order in which pixels enter the unit")                                                      \

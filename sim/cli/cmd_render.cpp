@@ -1,10 +1,15 @@
-// `texsim render` and `texsim trace`: run a scene through the testbench.
+// `texsim render` and `texsim trace`: run a scene through the testbench, and on request through
+// the timing model (sim/timing, docs/timing.md).
 #include <optional>
 #include <ostream>
 
 #include "cli/commands.hpp"
 #include "testbench/testbench.hpp"
+#include "texsim/error.hpp"
 #include "texsim/scene.hpp"
+#include "timing/frame_timing.hpp"
+#include "timing/timing_study.hpp"
+#include "timing/vcd_writer.hpp"
 
 namespace texsim::cli {
 
@@ -13,28 +18,106 @@ namespace {
 struct RenderArgs {
     std::string scene, exr, trace;
     bool check = false, quiet = false;
+    bool timing = false;
+    std::string stats_json, vcd, vcd_window;
+    std::vector<std::string> sets; // "group.key=value"
 };
 
+struct CycleWindow {
+    std::uint64_t first = 0, last = 999;
+};
+
+std::uint64_t parse_cycle(const std::string& s, const std::string& option,
+                          const std::string& value) {
+    if (s.empty() || s.size() > 18 || s.find_first_not_of("0123456789") != std::string::npos)
+        throw InputError(option, "bad value '" + value + "' (expected FIRST:LAST, cycles)");
+    return std::stoull(s);
+}
+
+CycleWindow parse_window(const std::string& v) {
+    const std::string option = "--vcd-window";
+    const std::size_t colon = v.find(':');
+    if (colon == std::string::npos)
+        throw InputError(option, "bad value '" + v + "' (expected FIRST:LAST, cycles)");
+    CycleWindow w;
+    w.first = parse_cycle(v.substr(0, colon), option, v);
+    w.last = parse_cycle(v.substr(colon + 1), option, v);
+    if (w.first > w.last) throw InputError(option, "bad value '" + v + "': FIRST is after LAST");
+    return w;
+}
+
+void apply_sets(Scene& scene, const std::vector<std::string>& sets) {
+    for (const std::string& s : sets) {
+        const std::size_t eq = s.find('=');
+        const KnobInfo* k = eq == std::string::npos ? nullptr : find_knob(s.substr(0, eq));
+        if (!k)
+            throw InputError("--set", "bad value '" + s +
+                                          "' (expected KNOB=VALUE, a knob "
+                                          "of `texsim config`)");
+        scene.hardware.*(k->member) = parse_knob_value(*k, s.substr(eq + 1), "--set " + s);
+    }
+}
+
 int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
-    // Outputs are checked before any work starts.
+    // Options and outputs are checked before any work starts.
+    std::optional<CycleWindow> window;
+    if (!a.vcd_window.empty()) {
+        if (a.vcd.empty()) throw InputError("--vcd-window", "needs --vcd FILE");
+        window = parse_window(a.vcd_window);
+    }
     if (!a.exr.empty()) check_writable(a.exr, true);
     if (!a.trace.empty()) check_writable(a.trace, false);
-    const Scene scene = load_scene(a.scene);
+    if (!a.stats_json.empty()) check_writable(a.stats_json, true);
+    if (!a.vcd.empty()) check_writable(a.vcd, true);
+    Scene scene = load_scene(a.scene);
+    apply_sets(scene, a.sets);
     const Pipeline pipeline(scene);
+
+    const bool run_timing = a.timing || !a.stats_json.empty() || !a.vcd.empty();
+    std::optional<timing::FrameTiming> frame_timing;
+    if (run_timing) {
+        std::optional<timing::VcdObserver> vcd;
+        if (!a.vcd.empty()) {
+            const CycleWindow w = window.value_or(CycleWindow{});
+            vcd.emplace(a.vcd, w.first, w.last);
+        }
+        frame_timing = timing::run_frame_timing(pipeline, vcd ? &*vcd : nullptr);
+    }
+
     std::vector<FrameSink*> sinks;
     StatsSink stats(pipeline);
     sinks.push_back(&stats);
     std::optional<ExrSink> exr;
     std::optional<TraceSink> trace;
     if (!a.exr.empty()) sinks.push_back(&exr.emplace(pipeline, a.exr));
-    if (!a.trace.empty()) sinks.push_back(&trace.emplace(pipeline, a.trace));
+    if (!a.trace.empty())
+        sinks.push_back(
+            &trace.emplace(pipeline, a.trace, frame_timing ? &frame_timing->cycles : nullptr));
     run_frame(pipeline, sinks, a.quiet ? nullptr : &err);
     if (!a.quiet) stats.stats.print(out);
     const bool ok = stats.stats.passed();
     out << (ok ? "accuracy: all targets met\n" : "accuracy: targets MISSED\n");
+    if (a.timing) timing::print_timing_stats(frame_timing->stats, out);
+    if (!a.stats_json.empty()) {
+        timing::write_timing_json(frame_timing->stats, a.stats_json);
+        out << "wrote " << a.stats_json << "\n";
+    }
+    if (!a.vcd.empty()) out << "wrote " << a.vcd << "\n";
     if (!a.exr.empty()) out << "wrote " << a.exr << "\n";
     if (!a.trace.empty()) out << "wrote " << a.trace << "\n";
     return (a.check && !ok) ? 1 : 0;
+}
+
+void add_timing_options(CLI::App* sub, RenderArgs& a) {
+    sub->add_flag("--timing", a.timing,
+                  "Also run the cycle-accurate timing model and print its statistics "
+                  "(docs/timing.md); the trace then has a per-pixel `timing` stage");
+    sub->add_option("--stats", a.stats_json, "Write the timing statistics as JSON to this file");
+    sub->add_option("--vcd", a.vcd, "Write a VCD waveform of the timing model's handshakes");
+    sub->add_option("--vcd-window", a.vcd_window,
+                    "Cycles FIRST:LAST the VCD covers (default 0:999)");
+    sub->add_option("--set", a.sets,
+                    "Override a hardware knob, KNOB=VALUE (e.g. memory.latency=0); repeatable");
 }
 
 } // namespace
@@ -51,6 +134,7 @@ void add_render_commands(CLI::App& app, std::vector<Command>& commands) {
         sub->add_option("--trace", a->trace, "Also write the stage trace to this file");
         sub->add_flag("--check", a->check, "Exit 1 if an accuracy target of SPEC §7 is missed");
         sub->add_flag("-q,--quiet", a->quiet, "No progress and no error table");
+        add_timing_options(sub, *a);
         commands.push_back(
             {sub, [a](std::ostream& out, std::ostream& err) { return render(*a, out, err); }});
     }
@@ -63,8 +147,28 @@ void add_render_commands(CLI::App& app, std::vector<Command>& commands) {
         sub->add_option("-o,--output", a->trace, "Trace file to write")->required();
         sub->add_flag("--check", a->check, "Exit 1 if an accuracy target of SPEC §7 is missed");
         sub->add_flag("-q,--quiet", a->quiet, "No progress and no error table");
+        add_timing_options(sub, *a);
         commands.push_back(
             {sub, [a](std::ostream& out, std::ostream& err) { return render(*a, out, err); }});
+    }
+    {
+        auto* sub = app.add_subcommand(
+            "timing-study", "Latency hiding by fragment FIFO depth and texel-cache hit rate by "
+                            "layout, raster order and cache size; writes Markdown and SVG plots "
+                            "(docs/timing_study.md)");
+        auto o = std::make_shared<timing::StudyOptions>();
+        sub->add_option("SCENES", o->scenes, "Scene files")->required();
+        sub->add_option("--markdown", o->markdown, "Markdown file to write")->required();
+        sub->add_option("--images", o->image_dir, "Folder for the SVG plots")->required();
+        sub->add_option("--image-link", o->image_link,
+                        "How the Markdown links to that folder (default img)");
+        sub->add_option("--divide", o->divide, "Divide the scenes' resolution by this")
+            ->check(CLI::Range(1, 64));
+        commands.push_back({sub, [o](std::ostream& out, std::ostream& err) {
+                                timing::run_timing_study(*o, err);
+                                out << "wrote " << o->markdown << "\n";
+                                return 0;
+                            }});
     }
 }
 

@@ -33,7 +33,9 @@ void run_frame(const Pipeline& p, const std::vector<FrameSink*>& sinks, std::ost
         }
     }
     if (shown) *progress << "\rrendering: row " << h << "/" << h << " (100%)\n" << std::flush;
-    for (FrameSink* s : sinks) s->finish();
+    // Last sink first: the CLI adds the trace (which can still fail at its commit, e.g. on
+    // /dev/full) after the EXR, whose temporary is then removed instead of published.
+    for (auto s = sinks.rbegin(); s != sinks.rend(); ++s) (*s)->finish();
 }
 
 void check_writable(const std::string& path, bool regular_only) {

@@ -50,17 +50,27 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-// Writes the stage trace: one record per pixel per stage present at that pixel.
+// Per pixel of a frame (index y·width + x), from the timing model (sim/timing): the cycle the
+// pixel entered the unit and the cycle it left.
+struct PixelCycles {
+    std::uint32_t issue = 0, retire = 0;
+};
+
+// Writes the stage trace: one record per pixel per stage present at that pixel. With
+// `timing` (one entry per pixel of the frame), every pixel also gets a `timing` record
+// (issue, retire: u32.0 cycles).
 class TraceSink : public FrameSink {
 public:
-    TraceSink(const Pipeline& p, const std::string& path);
+    TraceSink(const Pipeline& p, const std::string& path,
+              const std::vector<PixelCycles>* timing = nullptr);
     void pixel(const PixelResult& px) override;
     void finish() override { writer_.commit(); }
-    static trace::Header make_header(const Pipeline& p);
+    static trace::Header make_header(const Pipeline& p, bool with_timing = false);
 
 private:
     trace::Header header_;
     trace::Writer writer_;
+    const std::vector<PixelCycles>* timing_;
     std::vector<std::uint64_t> bits_;
     std::size_t stage_ids_[16]{};
 };

@@ -33,6 +33,7 @@ enum Slot {
     kInsideTri,
     kOutsideTri,
     kContour,
+    kTiming,
     kSlotCount
 };
 
@@ -91,7 +92,7 @@ void push_tri(std::vector<std::uint64_t>& b, const TrilinearOut& t) {
 
 } // namespace
 
-trace::Header TraceSink::make_header(const Pipeline& p) {
+trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
     trace::Header h;
     h.model_version = TEXSIM_VERSION;
     h.config_hash = config_hash(p.scene().hardware);
@@ -108,6 +109,9 @@ trace::Header TraceSink::make_header(const Pipeline& p) {
     h.stages.push_back(StageSpec{
         "pixel",
         {field<S8>("object"), field<U8>("r"), field<U8>("g"), field<U8>("b"), field<U8>("a")}});
+    // The timing model's cycles of the pixel (sim/timing, docs/timing.md), when it ran.
+    if (with_timing)
+        h.stages.push_back(StageSpec{"timing", {field<U32>("issue"), field<U32>("retire")}});
     h.stages.push_back(
         StageSpec{"persp",
                   {field<TexCoord>("u"), field<TexCoord>("v"), field<WMantissa>("w_mant"),
@@ -131,11 +135,12 @@ trace::Header TraceSink::make_header(const Pipeline& p) {
     return h;
 }
 
-TraceSink::TraceSink(const Pipeline& p, const std::string& path)
-    : header_(make_header(p)), writer_(path, header_) {
+TraceSink::TraceSink(const Pipeline& p, const std::string& path,
+                     const std::vector<PixelCycles>* timing)
+    : header_(make_header(p, timing != nullptr)), writer_(path, header_), timing_(timing) {
     static const char* names[kSlotCount] = {"pixel",      "persp",       "tex.lod",    "tex.addr",
                                             "tex.tri",    "shape.lod",   "shape.addr", "shape.tri",
-                                            "inside.tri", "outside.tri", "contour"};
+                                            "inside.tri", "outside.tri", "contour",    "timing"};
     for (int s = 0; s < kSlotCount; ++s) stage_ids_[s] = header_.find_stage(names[s]);
 }
 
@@ -146,6 +151,12 @@ void TraceSink::pixel(const PixelResult& px) {
     bits_ = {trace::bits_of(S8::from_raw(px.object)), px.color[0], px.color[1], px.color[2],
              px.color[3]};
     emit(kPixel);
+    if (timing_) {
+        const PixelCycles& c =
+            (*timing_)[std::size_t(px.y) * std::size_t(header_.width) + std::size_t(px.x)];
+        bits_ = {c.issue, c.retire};
+        emit(kTiming);
+    }
     if (px.object < 0) return;
     const PerspectiveOut& p = px.persp;
     bits_ = {trace::bits_of(p.u),      trace::bits_of(p.v),

@@ -60,14 +60,18 @@ std::uint32_t pair_region_bytes(int w, int h) {
 }
 
 // Golden wraps: the same modes written as periodic tiling in floating point (independent of
-// the integer formulas above).
+// the integer formulas above). i is an integer-valued double; std::fmod is exact, so the result
+// is exact and inside the level for any such i (i − n·⌊i/n⌋ is not, beyond 2^53).
 double golden_wrap(Wrap w, double i, int size) {
     const double n = size;
     switch (w) {
-    case Wrap::Repeat:
-        return i - n * std::floor(i / n);
+    case Wrap::Repeat: {
+        const double r = std::fmod(i, n);
+        return r < 0 ? r + n : r;
+    }
     case Wrap::MirroredRepeat: {
-        const double m = i - 2 * n * std::floor(i / (2 * n)); // position in a 2n period
+        double m = std::fmod(i, 2 * n); // position in a 2n period
+        if (m < 0) m += 2 * n;
         return m < n ? m : 2 * n - 1 - m;
     }
     case Wrap::ClampToEdge:
@@ -213,8 +217,11 @@ AddressGolden address_golden(const AddressSetup& s, double u, double v, int leve
     level = std::clamp(level, 0, int(s.level_size.size()) - 1);
     const int w = s.level_size[std::size_t(level)][0], h = s.level_size[std::size_t(level)][1];
     const bool nearest = s.filter == Filter::Nearest;
-    const double su = std::ldexp(u, -level) - (nearest ? 0.0 : 0.5);
-    const double sv = std::ldexp(v, -level) - (nearest ? 0.0 : 0.5);
+    // Coordinates (from the exact plane, toward a horizon) may be huge or infinite: limited to
+    // ±2^62 texels, so that every index below converts to int64 (NaN counts as −2^62).
+    const auto limit = [](double x) { return x >= -0x1p62 ? std::min(x, 0x1p62) : -0x1p62; };
+    const double su = limit(std::ldexp(u, -level) - (nearest ? 0.0 : 0.5));
+    const double sv = limit(std::ldexp(v, -level) - (nearest ? 0.0 : 0.5));
     const double i0 = std::floor(su), j0 = std::floor(sv);
     AddressGolden g;
     const double step = nearest ? 0 : 1;

@@ -53,6 +53,7 @@ Camera parse_camera(const JsonNode& node) {
     o.finish();
     const glm::dvec3 fwd = c.look_at - c.position;
     if (glm::length(fwd) < 1e-9) node.fail("look_at must differ from position");
+    if (!(glm::length(c.up) > 0)) node.fail("up must be a non-zero vector");
     if (glm::length(glm::cross(fwd, c.up)) < 1e-9 * glm::length(fwd) * glm::length(c.up))
         node.fail("up must not be parallel to the viewing direction");
     return c;

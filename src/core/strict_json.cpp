@@ -206,6 +206,13 @@ private:
         return true;
     }
     bool open(nlohmann::json container) {
+        // Deeper documents are refused: later steps (error messages quote values) recurse.
+        if (stack_.size() >= kMaxDepth) {
+            std::string where = file_ + ": ";
+            for (const std::string& s : sel_) where += s;
+            throw InputError(where,
+                             "JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
+        }
         nlohmann::json* s = slot();
         *s = std::move(container);
         stack_.push_back(s);
@@ -218,6 +225,7 @@ private:
         return true;
     }
 
+    static constexpr std::size_t kMaxDepth = 64;
     const std::string& file_;
     std::vector<nlohmann::json*> stack_;
     std::vector<std::string> sel_; // per open container: ".key" or "[i]"

@@ -56,6 +56,9 @@ LodSetup make_lod_setup(const View& view, const Object& plane, int tex_width, in
 
 LodGolden lod_select(const LodSetup& s, double lambda_unbiased) {
     LodGolden g;
+    // No exact footprint (NaN: the exact ray misses the plane, beside a horizon where the
+    // quantised W is still positive) is the horizon's limit, λ = +∞: the clamp gives max_lod.
+    if (std::isnan(lambda_unbiased)) lambda_unbiased = std::numeric_limits<double>::infinity();
     g.lambda = std::clamp(lambda_unbiased + s.bias.to_double(), s.min_lod.to_double(),
                           s.max_lod.to_double());
     const int last = s.levels - 1;

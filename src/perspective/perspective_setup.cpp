@@ -19,9 +19,13 @@ View make_view(const Camera& c) {
     const glm::dvec3 dir = c.look_at - c.position;
     if (!(glm::length(dir) > 0)) throw std::invalid_argument("camera look_at equals position");
     v.forward = glm::normalize(dir);
-    // Right-handed, as gluLookAt: right = forward × up.
-    const glm::dvec3 r = glm::cross(v.forward, c.up);
-    if (!(glm::length(r) > 1e-12 * glm::length(c.up)))
+    // Right-handed, as gluLookAt: right = forward × up, with up scaled to a largest component of
+    // ±1 first (exact for the usual unit axes), so that a tiny up vector cannot underflow.
+    const double up_max = std::max({std::fabs(c.up.x), std::fabs(c.up.y), std::fabs(c.up.z)});
+    if (!(up_max > 0)) throw std::invalid_argument("camera up is the zero vector");
+    const glm::dvec3 up = c.up / up_max;
+    const glm::dvec3 r = glm::cross(v.forward, up);
+    if (!(glm::length(r) > 1e-12 * glm::length(up)))
         throw std::invalid_argument("camera up is parallel to the view direction");
     v.right = glm::normalize(r);
     v.up = glm::cross(v.right, v.forward);

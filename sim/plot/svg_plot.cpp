@@ -1,0 +1,188 @@
+#include "plot/svg_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "texsim/error.hpp"
+
+namespace texsim::plot {
+
+namespace {
+
+constexpr const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
+                                   "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+constexpr const char* kDashes[] = {"", "6,3", "2,2", "8,3,2,3"};
+
+std::string escape(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        switch (c) {
+        case '<':
+            o += "&lt;";
+            break;
+        case '>':
+            o += "&gt;";
+            break;
+        case '&':
+            o += "&amp;";
+            break;
+        case '"':
+            o += "&quot;";
+            break;
+        default:
+            o += c;
+        }
+    }
+    return o;
+}
+
+std::string num(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1f", v);
+    return b;
+}
+
+std::string tick_label(double v) {
+    char b[32];
+    if (std::fabs(v - std::round(v)) < 1e-9 && std::fabs(v) < 1e9)
+        std::snprintf(b, sizeof b, "%.0f", v);
+    else
+        std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+}
+
+// "Nice" linear ticks covering [lo, hi].
+std::vector<double> linear_ticks(double lo, double hi) {
+    const double span = hi - lo > 0 ? hi - lo : 1.0;
+    const double raw = span / 5;
+    const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+    double step = mag;
+    for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+        if (m * mag >= raw) {
+            step = m * mag;
+            break;
+        }
+    std::vector<double> t;
+    for (double v = std::ceil(lo / step) * step; v <= hi + step * 1e-9; v += step) t.push_back(v);
+    return t;
+}
+
+} // namespace
+
+std::string to_svg(const LinePlot& p) {
+    const double left = 70, right = 190, top = 40, bottom = 55;
+    const double pw = p.width - left - right, ph = p.height - top - bottom;
+    double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+    for (const Series& s : p.series)
+        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+            const double x = p.log2_x ? std::log2(std::max(s.x[i], 1e-300)) : s.x[i];
+            xlo = std::min(xlo, x);
+            xhi = std::max(xhi, x);
+            ylo = std::min(ylo, s.y[i]);
+            yhi = std::max(yhi, s.y[i]);
+        }
+    for (const ReferenceLine& r : p.references) {
+        ylo = std::min(ylo, r.y);
+        yhi = std::max(yhi, r.y);
+    }
+    if (!(xlo <= xhi)) xlo = 0, xhi = 1;
+    if (!(ylo <= yhi)) ylo = 0, yhi = 1;
+    if (xhi == xlo) xhi = xlo + 1;
+    const double pad = (yhi - ylo) * 0.05 + (yhi == ylo ? 1 : 0);
+    ylo = p.y_min.value_or(ylo - pad);
+    yhi = p.y_max.value_or(yhi + pad);
+    const auto sx = [&](double x) {
+        const double v = p.log2_x ? std::log2(std::max(x, 1e-300)) : x;
+        return left + (v - xlo) / (xhi - xlo) * pw;
+    };
+    const auto sy = [&](double y) { return top + (yhi - y) / (yhi - ylo) * ph; };
+
+    std::ostringstream o;
+    o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << p.width << "\" height=\""
+      << p.height << "\" viewBox=\"0 0 " << p.width << " " << p.height
+      << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+    o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+    o << "<text x=\"" << num(left + pw / 2) << "\" y=\"22\" text-anchor=\"middle\" "
+      << "font-size=\"14\">" << escape(p.title) << "</text>\n";
+    // Grid and ticks.
+    std::vector<double> xt;
+    if (p.log2_x)
+        for (double e = std::ceil(xlo); e <= xhi + 1e-9; e += 1) xt.push_back(std::exp2(e));
+    else
+        xt = linear_ticks(xlo, xhi);
+    for (double x : xt) {
+        const double X = sx(x);
+        o << "<line x1=\"" << num(X) << "\" y1=\"" << num(top) << "\" x2=\"" << num(X) << "\" y2=\""
+          << num(top + ph) << "\" stroke=\"#e0e0e0\"/>\n";
+        o << "<text x=\"" << num(X) << "\" y=\"" << num(top + ph + 16)
+          << "\" text-anchor=\"middle\">" << tick_label(x) << "</text>\n";
+    }
+    for (double y : linear_ticks(ylo, yhi)) {
+        const double Y = sy(y);
+        o << "<line x1=\"" << num(left) << "\" y1=\"" << num(Y) << "\" x2=\"" << num(left + pw)
+          << "\" y2=\"" << num(Y) << "\" stroke=\"#e0e0e0\"/>\n";
+        o << "<text x=\"" << num(left - 6) << "\" y=\"" << num(Y + 4) << "\" text-anchor=\"end\">"
+          << tick_label(y) << "</text>\n";
+    }
+    o << "<rect x=\"" << num(left) << "\" y=\"" << num(top) << "\" width=\"" << num(pw)
+      << "\" height=\"" << num(ph) << "\" fill=\"none\" stroke=\"black\"/>\n";
+    o << "<text x=\"" << num(left + pw / 2) << "\" y=\"" << num(p.height - 12.0)
+      << "\" text-anchor=\"middle\">" << escape(p.x_label) << "</text>\n";
+    o << "<text transform=\"translate(16," << num(top + ph / 2)
+      << ") rotate(-90)\" text-anchor=\"middle\">" << escape(p.y_label) << "</text>\n";
+    for (const ReferenceLine& r : p.references) {
+        const double Y = sy(r.y);
+        o << "<line x1=\"" << num(left) << "\" y1=\"" << num(Y) << "\" x2=\"" << num(left + pw)
+          << "\" y2=\"" << num(Y) << "\" stroke=\"#555\" stroke-dasharray=\"4,4\"/>\n";
+        o << "<text x=\"" << num(left + 4) << "\" y=\"" << num(Y - 4) << "\" fill=\"#555\">"
+          << escape(r.label) << "</text>\n";
+    }
+    // Series and legend.
+    for (std::size_t k = 0; k < p.series.size(); ++k) {
+        const Series& s = p.series[k];
+        const char* color = kColors[k % std::size(kColors)];
+        const char* dash = kDashes[(k / std::size(kColors)) % std::size(kDashes)];
+        o << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.8\"";
+        if (*dash) o << " stroke-dasharray=\"" << dash << "\"";
+        o << " points=\"";
+        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+            o << (i ? " " : "") << num(sx(s.x[i])) << "," << num(sy(s.y[i]));
+        o << "\"/>\n";
+        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+            o << "<circle cx=\"" << num(sx(s.x[i])) << "\" cy=\"" << num(sy(s.y[i]))
+              << "\" r=\"2.5\" fill=\"" << color << "\"/>\n";
+        const double ly = top + 10 + 18.0 * double(k);
+        o << "<line x1=\"" << num(left + pw + 12) << "\" y1=\"" << num(ly) << "\" x2=\""
+          << num(left + pw + 36) << "\" y2=\"" << num(ly) << "\" stroke=\"" << color
+          << "\" stroke-width=\"1.8\"";
+        if (*dash) o << " stroke-dasharray=\"" << dash << "\"";
+        o << "/>\n<text x=\"" << num(left + pw + 40) << "\" y=\"" << num(ly + 4) << "\">"
+          << escape(s.label) << "</text>\n";
+    }
+    o << "</svg>\n";
+    return o.str();
+}
+
+void write_svg(const LinePlot& plot, const std::string& path) {
+    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+    {
+        std::ofstream out(tmp, std::ios::binary);
+        if (!out) throw InputError(path, "cannot create the plot file");
+        out << to_svg(plot);
+        out.close();
+        if (!out) {
+            std::remove(tmp.c_str());
+            throw InputError(path, "cannot write the plot file");
+        }
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        std::remove(tmp.c_str());
+        throw InputError(path, "cannot rename the plot file into place");
+    }
+}
+
+} // namespace texsim::plot

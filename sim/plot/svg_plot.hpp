@@ -1,0 +1,36 @@
+// A small, dependency-free SVG line plot: several labelled series of (x, y) points on linear
+// or log2 x axes, with axes, ticks, a legend and optional horizontal reference lines. Used by
+// the timing study and the accuracy sweep.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace texsim::plot {
+
+struct Series {
+    std::string label;
+    std::vector<double> x, y; // same length; points joined in order
+};
+
+struct ReferenceLine {
+    double y = 0;
+    std::string label;
+};
+
+struct LinePlot {
+    std::string title, x_label, y_label;
+    bool log2_x = false;                // x ticks at powers of two
+    std::optional<double> y_min, y_max; // default: the data's range, padded
+    std::vector<Series> series;
+    std::vector<ReferenceLine> references;
+    int width = 720, height = 440; // pixels
+};
+
+// The SVG document (deterministic: same plot, same bytes).
+std::string to_svg(const LinePlot& plot);
+// Writes it to PATH (through a temporary file renamed onto it); InputError on failure.
+void write_svg(const LinePlot& plot, const std::string& path);
+
+} // namespace texsim::plot

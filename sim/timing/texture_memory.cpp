@@ -1,0 +1,108 @@
+#include "timing/texture_memory.hpp"
+
+#include <algorithm>
+
+#include "texsim/address.hpp"
+
+namespace texsim::timing {
+
+namespace {
+constexpr std::uint64_t kTextureAlign = 4096;
+std::uint64_t align_up(std::uint64_t v) {
+    return (v + kTextureAlign - 1) / kTextureAlign * kTextureAlign;
+}
+} // namespace
+
+TextureMemory::TextureMemory(const Pipeline& p, Layout layout, int line_bytes)
+    : pipeline_(p), layout_(layout), line_bytes_(line_bytes) {
+    std::uint64_t next = 0;
+    for (const MipChain& chain : p.textures()) {
+        const AddressSetup setup = make_address_setup(chain, TextureBinding{});
+        TextureRange r;
+        r.base = next;
+        r.size = setup.level_size;
+        std::uint64_t bytes = 0;
+        switch (layout) {
+        case Layout::RowMajor: {
+            for (const auto& s : setup.level_size) {
+                r.level_base.push_back(bytes);
+                bytes += std::uint64_t(s[0]) * std::uint64_t(s[1]) * 4;
+            }
+            break;
+        }
+        case Layout::Tiled:
+            r.level_base.assign(setup.level_base.begin(), setup.level_base.end());
+            bytes = setup.tiled_bytes;
+            break;
+        case Layout::MipPair:
+            r.level_base.assign(setup.pair_base.begin(), setup.pair_base.end());
+            bytes = setup.pair_bytes;
+            break;
+        }
+        next = align_up(next + bytes);
+        textures_.push_back(std::move(r));
+    }
+    total_bytes_ = next;
+}
+
+std::uint64_t TextureMemory::texel_address(std::size_t texture, int level, int i, int j,
+                                           int pair_fine) const {
+    const TextureRange& r = textures_[texture];
+    const int w = r.size[std::size_t(level)][0];
+    switch (layout_) {
+    case Layout::RowMajor:
+        return r.base + r.level_base[std::size_t(level)] + row_major_offset(i, j, w);
+    case Layout::Tiled:
+        return r.base + r.level_base[std::size_t(level)] + tiled_offset(i, j, w);
+    case Layout::MipPair: {
+        const bool coarse = pair_fine != level;
+        const int fine_w = r.size[std::size_t(pair_fine)][0];
+        return r.base + r.level_base[std::size_t(pair_fine)] +
+               mip_pair_offset(i, j, coarse, fine_w);
+    }
+    }
+    return 0;
+}
+
+void TextureMemory::add_level(std::size_t texture, const LevelAddress& a, int pair_fine,
+                              PixelWork& w) const {
+    for (int k = 0; k < 4; ++k) {
+        if (a.border_mask >> k & 1) continue;
+        const std::uint64_t addr = texel_address(texture, a.level, a.i[std::size_t(k & 1)],
+                                                 a.j[std::size_t(k >> 1)], pair_fine);
+        const std::uint64_t line = addr / std::uint64_t(line_bytes_);
+        if (std::find(w.lines.begin(), w.lines.end(), line) == w.lines.end())
+            w.lines.push_back(line);
+    }
+}
+
+void TextureMemory::add_lookup(const BoundTexture& t, const SampleResult& s, PixelWork& w) const {
+    const std::size_t texture = std::size_t(t.chain - pipeline_.textures().data());
+    add_level(texture, s.addr.fine, s.addr.fine.level, w);
+    w.filter_passes += 1;
+    if (s.addr.two_levels) {
+        add_level(texture, s.addr.coarse, s.addr.fine.level, w);
+        w.filter_passes += 1;
+    }
+}
+
+PixelWork TextureMemory::describe(const PixelResult& px) const {
+    PixelWork w;
+    if (px.object < 0) return w;
+    const PlaneSetup& plane = pipeline_.planes()[std::size_t(px.object)];
+    if (px.texture && plane.texture) {
+        add_lookup(*plane.texture, *px.texture, w);
+        w.level = px.texture->addr.fine.level;
+    }
+    if (px.contour && plane.shape) {
+        add_lookup(*plane.shape, px.contour->shape, w);
+        if (!px.texture) w.level = px.contour->shape.addr.fine.level;
+        if (px.contour->inside_textured && plane.inside)
+            add_lookup(*plane.inside, px.contour->inside, w);
+        if (px.contour->outside_textured && plane.outside)
+            add_lookup(*plane.outside, px.contour->outside, w);
+    }
+    return w;
+}
+
+} // namespace texsim::timing

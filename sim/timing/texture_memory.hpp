@@ -1,0 +1,51 @@
+// Texture memory as the texel cache sees it (SPEC §4.3 layouts, timing.layout): every texture
+// of the pipeline in its own address range, and the byte address of each texel a pixel touches
+// computed from the address stage's indices with the layout functions of src/address.
+//
+//   row_major: level L at row_base[L], texel (i, j) at + row_major_offset(i, j, w_L)
+//   tiled:     level L at AddressSetup::level_base[L] + tiled_offset(i, j, w_L)
+//   mip_pair:  a lookup of level L alone, or the fine level L of a trilinear pair, reads pair
+//              region L (fine texels); the coarse level L+1 of that pair reads the same region
+//              (its 16 coarse texels per 8×8 block): pair_base[L] + mip_pair_offset(…)
+// Texture k starts at the sum of the sizes of textures 0 … k−1 in this layout, each rounded up
+// to 4 KiB. Border texels are not fetched.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "testbench/pipeline.hpp"
+#include "timing/transaction.hpp"
+
+namespace texsim::timing {
+
+enum class Layout { RowMajor = 0, Tiled = 1, MipPair = 2 };
+
+class TextureMemory {
+public:
+    TextureMemory(const Pipeline& p, Layout layout, int line_bytes);
+
+    // Byte address of texel (i, j) of `level` of texture `texture`; `pair_fine` is the fine
+    // level of the trilinear pair the texel belongs to (mip_pair), or `level` itself.
+    std::uint64_t texel_address(std::size_t texture, int level, int i, int j, int pair_fine) const;
+    // The pixel's lines and filter passes, from every lookup it made.
+    PixelWork describe(const PixelResult& px) const;
+    std::uint64_t total_bytes() const { return total_bytes_; }
+
+private:
+    struct TextureRange {
+        std::uint64_t base = 0;
+        std::vector<std::array<int, 2>> size;  // (w, h) per level
+        std::vector<std::uint64_t> level_base; // per level, in this layout
+    };
+    void add_lookup(const BoundTexture& t, const SampleResult& s, PixelWork& w) const;
+    void add_level(std::size_t texture, const LevelAddress& a, int pair_fine, PixelWork& w) const;
+
+    const Pipeline& pipeline_;
+    Layout layout_;
+    int line_bytes_;
+    std::vector<TextureRange> textures_;
+    std::uint64_t total_bytes_ = 0;
+};
+
+} // namespace texsim::timing

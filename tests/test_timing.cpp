@@ -1,0 +1,213 @@
+// The clocked timing model on hand-made transactions: every expected cycle count is derived by
+// hand in the comment above it from the stage formulas of sim/timing/stage_timing.hpp and the
+// handshake rules of pipe_stage.hpp / timed_fifo.hpp (docs/timing.md).
+//
+// Default knobs: mul_latency 3, newton_steps 2, log2_interpolate 1, address_latency 2,
+// filter_latency 4, fifo_depth 4, cache.ports 4, memory.latency 200, line 64 B, 16 B/cycle.
+//   perspective L = 2 + (2·2 + 1)·3 = 17      lod L = 3 + 3 = 6      address L = 2
+//   tag L = 1 (≤ 4 lines)   read L = 1   filter L = 4 + II − 1 (II = ⌈passes/units⌉)
+// A pixel issued at cycle k is accepted by perspective at k + 1 and each stage's successor
+// accepts it L cycles after it; it retires in the last stage's cycle t + L − 1, so with no
+// stall its latency is ΣL and N pixels one per cycle take N + ΣL cycles (cycles 0 … N−1+ΣL).
+// Bilinear: ΣL = 17 + 6 + 2 + 1 + 1 + 4 = 31.
+#include <doctest/doctest.h>
+
+#include <vector>
+
+#include "timing/memory_model.hpp"
+#include "timing/texel_cache.hpp"
+#include "timing/timing_model.hpp"
+
+using namespace texsim;
+using namespace texsim::timing;
+
+namespace {
+
+constexpr std::uint64_t kBilinearLatency = 31;
+
+// N pixels, each touching the cache lines `lines` with `passes` filter passes.
+TimingStats run_pixels(const HardwareConfig& cfg, int n, std::vector<std::uint64_t> lines,
+                       int passes, bool warm, std::vector<Transaction>* retired = nullptr) {
+    TimingModel m(cfg, false);
+    if (warm)
+        for (std::uint64_t l : lines) m.cache().warm(l);
+    int issued = 0;
+    const auto source = [&](Transaction& x) {
+        if (issued == n) return false;
+        x.result.x = issued++;
+        x.work.lines = lines;
+        x.work.filter_passes = passes;
+        return true;
+    };
+    const auto sink = [&](Transaction&& x) {
+        if (retired) retired->push_back(std::move(x));
+    };
+    return m.run(source, sink);
+}
+
+} // namespace
+
+TEST_CASE("timing: stage latencies follow the configuration") {
+    const HardwareConfig cfg;
+    const StageTiming t = stage_timing(cfg);
+    CHECK(t.perspective == 17); // 2 + (2·newton_steps + 1)·mul_latency
+    CHECK(t.lod == 6);          // 3 + mul_latency (log2 interpolation on)
+    CHECK(t.address == 2);
+    CHECK(t.line_transfer == 4); // ⌈64 / 16⌉
+    CHECK(t.filter_interval(2) == 2);
+    CHECK(t.filter_latency(2) == 5);
+    HardwareConfig c3 = cfg;
+    c3.persp_newton_steps = 3;
+    c3.timing_mul_latency = 4;
+    CHECK(stage_timing(c3).perspective == 2 + 7 * 4);
+}
+
+TEST_CASE("timing: N bilinear pixels, all hits, one unit: N + 31 cycles, every latency 31") {
+    const HardwareConfig cfg;
+    for (int n : {1, 2, 50}) {
+        std::vector<Transaction> out;
+        const TimingStats s = run_pixels(cfg, n, {7}, 1, true, &out);
+        CHECK(s.cycles == std::uint64_t(n) + kBilinearLatency);
+        CHECK(s.cache_misses == 0);
+        CHECK(s.latency.max() == kBilinearLatency);
+        CHECK(s.latency.percentile(0.5) == kBilinearLatency);
+        REQUIRE(out.size() == std::size_t(n));
+        for (int k = 0; k < n; ++k) {
+            CHECK(out[std::size_t(k)].result.x == k); // in order
+            CHECK(out[std::size_t(k)].issue == std::uint64_t(k));
+        }
+        // Each stage busy / stall / starve covers every cycle.
+        for (const StageStats& st : s.stages) CHECK(st.busy + st.stall + st.starve == s.cycles);
+    }
+}
+
+TEST_CASE(
+    "timing: trilinear with one bilinear unit takes twice the filter cycles; two units none") {
+    // One unit: the filter's II is 2 and its latency 4 + 1 = 5. It takes pixel 0 at
+    // b = 1 + 17 + 6 + 2 + 1 + 1 = 28 and pixel k at 28 + 2k (its input never runs dry: the
+    // stages upstream deliver one per cycle), so the last retires at 28 + 2(N−1) + 5 − 1:
+    // cycles = 2N + 31 = (N + 31) + N.
+    HardwareConfig cfg;
+    const int n = 50;
+    const TimingStats bi = run_pixels(cfg, n, {7}, 1, true);
+    const TimingStats tri = run_pixels(cfg, n, {7}, 2, true);
+    CHECK(bi.cycles == 81);
+    CHECK(tri.cycles == 2 * n + 31);
+    CHECK(tri.cycles - bi.cycles == std::uint64_t(n));
+    CHECK(bi.stage("filter")->issue_cycles == std::uint64_t(n));
+    CHECK(tri.stage("filter")->issue_cycles == std::uint64_t(2 * n));
+    // Two units: II 1, latency 4: the same as bilinear.
+    cfg.timing_bilinear_units = 2;
+    const TimingStats tri2 = run_pixels(cfg, n, {7}, 2, true);
+    CHECK(tri2.cycles == bi.cycles);
+    CHECK(tri2.stage("filter")->issue_cycles == std::uint64_t(n));
+}
+
+TEST_CASE("timing: one miss with nothing to hide it adds memory.latency + the line transfer") {
+    // Cold cache, every pixel reads line 7: pixel 0 misses at its tag check (cycle t), the
+    // request leaves at t + 1, the line's first byte comes 200 cycles later and the 64-byte
+    // line takes ⌈64/16⌉ = 4 cycles: usable at t + 1 + 204, where a hit is usable at t + 1.
+    // All later pixels hit (on the line in flight) and wait behind pixel 0 in order; once it
+    // goes, the read stage takes one per cycle (its fragment FIFO never runs dry), so
+    // cycles = N + 31 + 204 = 285 for N = 50, with a fragment FIFO of 64 (all 50 fit) or of 8
+    // (the stages upstream stall, then resume at one per cycle).
+    HardwareConfig cfg;
+    for (int fifo : {64, 8}) {
+        cfg.timing_fragment_fifo = fifo;
+        const TimingStats s = run_pixels(cfg, 50, {7}, 1, false);
+        CHECK(s.cycles == 50 + kBilinearLatency + 204);
+        CHECK(s.cache_misses == 1);
+        CHECK(s.cache_hits == 49);
+        CHECK(s.bytes_read == 64);
+        CHECK(s.latency.max() == kBilinearLatency + 204); // pixel 0
+    }
+    // Memory latency 0 still pays the transfer: + 4.
+    cfg.memory_latency = 0;
+    CHECK(run_pixels(cfg, 50, {7}, 1, false).cycles == 50 + kBilinearLatency + 4);
+}
+
+TEST_CASE("timing: a full FIFO stalls the stage upstream for exactly the cycles it is full") {
+    // Trilinear, one unit, all hits, fifo_depth D = 4, N = 20. The read stage (latency 1)
+    // pushes pixel k into the read→filter FIFO at a + k while it has room; the filter pops
+    // pixel j at a + 1 + 2j. Flags are registered: a push at cycle t needs fewer than D
+    // entries at the start of t. At the start of a + k the FIFO holds k − ⌊k/2⌋ = ⌈k/2⌉, so
+    // pixels 0 … 2D − 2 go at a + k and pixel k ≥ 2D − 1 waits for the pop of pixel k − D
+    // (at a + 1 + 2(k − D)): it goes at a + 2 + 2(k − D), one cycle after it was ready. So
+    // the read stage stalls N − (2D − 1) = 13 cycles, each one a cycle the FIFO is full; the
+    // FIFO is full once more, the cycle after the last push, with nothing waiting: 14.
+    HardwareConfig cfg;
+    const int n = 20, d = 4;
+    const TimingStats s = run_pixels(cfg, n, {7}, 2, true);
+    CHECK(s.stage("read")->stall == std::uint64_t(n - (2 * d - 1)));
+    CHECK(s.fifo("read->filter")->full_cycles == std::uint64_t(n - 2 * d + 2));
+    CHECK(s.stage("filter")->stall == 0);
+}
+
+TEST_CASE("timing: fragment FIFO of one entry: no latency hiding, half rate at best") {
+    // A depth-1 FIFO with registered flags passes one entry every two cycles.
+    HardwareConfig cfg;
+    cfg.timing_fragment_fifo = 1;
+    const TimingStats s = run_pixels(cfg, 50, {7}, 1, true);
+    // The read stage takes pixel k at 28 + 2k (tag pushes at 27 + 2k), retires at 28 + 2k + 3.
+    CHECK(s.cycles == 28 + 2 * 49 + 3 + 1);
+}
+
+TEST_CASE("timing: texel cache: LRU eviction order on a hand-made sequence") {
+    // 2 ways × 2 sets of 64-byte lines (256 bytes); line n goes to set n mod 2.
+    TexelCache c(256, 2, 64);
+    REQUIRE(c.sets() == 2);
+    // Set 0, contents listed least recently used first:
+    //   0 miss {0}; 2 miss {0,2}; 0 hit {2,0}; 4 miss, evicts 2 {0,4}; 2 miss, evicts 0
+    //   {4,2}; 4 hit {2,4}; 0 miss, evicts 2 {4,0}; 4 hit {0,4}; 2 miss, evicts 0 {4,2}.
+    // Set 1: 1 miss {1}; 1 hit {1}; 3 miss {1,3}.  → 4 hits, 8 misses.
+    struct Step {
+        std::uint64_t line;
+        bool hit;
+    };
+    const Step seq[] = {{0, false}, {2, false}, {0, true},  {4, false}, {2, false}, {4, true},
+                        {0, false}, {4, true},  {2, false}, {1, false}, {1, true},  {3, false}};
+    int hits = 0;
+    for (const Step& s : seq) {
+        INFO("line " << s.line);
+        CHECK(c.access(s.line, 0).hit == s.hit);
+        hits += s.hit;
+    }
+    CHECK(hits == 4);
+    CHECK(c.hits() == std::uint64_t(hits));
+    CHECK(c.misses() == std::size(seq) - std::uint64_t(hits));
+    CHECK_THROWS(TexelCache(64, 2, 64)); // one line, two ways
+}
+
+TEST_CASE("timing: memory: the return bus serialises lines - outstanding misses are bounded") {
+    // latency 10, transfer 4: requests at cycles 0 and 0 arrive at 0 + 1 + 10 + 4 = 15 and 19.
+    MemoryModel m(10, 4, 2, 64);
+    CHECK(m.request(0) == 15);
+    CHECK(m.request(0) == 19);
+    CHECK(!m.can_request(14)); // two in flight
+    CHECK(m.can_request(15));  // the first arrived
+    CHECK(m.outstanding(19) == 0);
+    CHECK(m.bytes_read() == 128);
+}
+
+TEST_CASE("timing: one outstanding miss: a pixel with two missing lines waits for the first") {
+    // Pixel 0 touches lines 1 and 2, cold; max_outstanding 1. Tag check at cycle 26 (issue 0,
+    // perspective 1, lod 18, address 24, tag 26): line 1 requested, arrives 26 + 1 + 204 =
+    // 231; line 2 waits for the slot (cycles 27 … 230: 204 stall cycles), is requested at 231
+    // and arrives 231 + 205 = 436. The read stage takes the pixel at 436, the filter at 437,
+    // and it retires at 437 + 4 − 1 = 440: 441 cycles.
+    HardwareConfig cfg;
+    cfg.memory_max_outstanding = 1;
+    const TimingStats s = run_pixels(cfg, 1, {1, 2}, 1, false);
+    CHECK(s.cycles == 441);
+    CHECK(s.stage("tag")->stall == 204);
+    CHECK(s.cache_misses == 2);
+}
+
+TEST_CASE("timing: latency percentiles by nearest rank") {
+    LatencyHistogram h;
+    for (int l = 1; l <= 100; ++l) h.add(std::uint64_t(l));
+    CHECK(h.percentile(0.5) == 50);
+    CHECK(h.percentile(0.9) == 90);
+    CHECK(h.percentile(0.99) == 99);
+    CHECK(h.max() == 100);
+}
