@@ -21,7 +21,7 @@ mkdir -p "$findings"
 # OpenImageIO 2.4 keeps a per-thread error string after a failed open: the suppressions of the
 # test suite (tests/lsan.supp) apply here too.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1}
-export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tests/lsan.supp:print_suppressions=0}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tests/lsan.supp:fast_unwind_on_malloc=0:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 
 status=0
