@@ -66,10 +66,40 @@ struct ContourBinding {
     ContourLayer inside, outside;
 };
 
-enum class ObjectKind { Plane };
+// Plane: the planar pipeline's object (perspective unit). The others are free forms, hit by
+// Embree (sim/geometry) and mapped to texture space by a volume mapping (SPEC §4.6). Their
+// canonical shapes in object space (r = radii.x, h = radii.z; every radius and h in (0, 1], so
+// object coordinates stay inside the mapping's −2 … 2 range):
+//   Sphere       |p| = r
+//   Ellipsoid    (x/a)² + (y/b)² + (z/c)² = 1, (a, b, c) = radii
+//   Cylinder     x² + y² = r², |z| ≤ h, open at both ends
+//   Cone         x² + y² = (r·(h − z)/(2h))², |z| ≤ h: apex at z = h, radius r at z = −h, open
+//   Paraboloid   z = −h + 2h·(x² + y²)/r², z ≤ h: vertex at z = −h, radius r at z = h, open
+//   HeightNet    z = heights(x, y) over x, y ∈ [−1, 1], bilinear samples on a regular grid
+enum class ObjectKind { Plane, Sphere, Ellipsoid, Cylinder, Cone, Paraboloid, HeightNet };
+bool is_free_form(ObjectKind k);
+
+// Where a free form sits: p_world = translate + R·(scale ⊙ p_object), R = Rz·Ry·Rx of
+// rotate_deg (rotation about X first, then Y, then Z; degrees, right-handed).
+struct Placement {
+    glm::dvec3 translate{0, 0, 0};
+    glm::dvec3 rotate_deg{0, 0, 0};
+    glm::dvec3 scale{1, 1, 1}; // each > 0
+};
+
+// A height net's samples: z[j·width + i] at x = −1 + 2i/(width − 1), y = −1 + 2j/(height − 1),
+// object units, |z| ≤ 1. width, height ≥ 2.
+struct HeightField {
+    int width = 0, height = 0;
+    std::vector<double> z;
+};
 
 struct Object {
     ObjectKind kind = ObjectKind::Plane;
+    // Free forms: shape parameters (see ObjectKind), placement and height samples.
+    glm::dvec3 radii{1, 1, 1};
+    Placement placement;
+    HeightField heights;
     // Plane: P(s, t) = origin + s·u_axis + t·v_axis, with (s, t) ∈ [0, 1]² spanning the texture
     // once (t = 0 is the texture's top row, as OpenImageIO and Vulkan).
     glm::dvec3 origin{0, 0, 0};

@@ -256,4 +256,6 @@ const char* to_string(TextureKind k) {
     return "?";
 }
 
+bool is_free_form(ObjectKind k) { return k != ObjectKind::Plane; }
+
 } // namespace texsim
