@@ -75,8 +75,10 @@ struct ContourBinding {
 //   Cylinder     x² + y² = r², |z| ≤ h, open at both ends
 //   Cone         x² + y² = (r·(h − z)/(2h))², |z| ≤ h: apex at z = h, radius r at z = −h, open
 //   Paraboloid   z = −h + 2h·(x² + y²)/r², z ≤ h: vertex at z = −h, radius r at z = h, open
-//   HeightNet    z = heights(x, y) over x, y ∈ [−1, 1], bilinear samples on a regular grid
-enum class ObjectKind { Plane, Sphere, Ellipsoid, Cylinder, Cone, Paraboloid, HeightNet };
+//   Box          |x| ≤ a, |y| ≤ b, |z| ≤ c, (a, b, c) = radii, closed (six faces): solid
+//                textures and the bounds of a ray-marched volume (entry and exit hits)
+//   HeightNet    z = heights(x, y) over x, y ∈ [−1, 1], a regular grid of samples
+enum class ObjectKind { Plane, Sphere, Ellipsoid, Cylinder, Cone, Paraboloid, Box, HeightNet };
 bool is_free_form(ObjectKind k);
 
 // Where a free form sits: p_world = translate + R·(scale ⊙ p_object), R = Rz·Ry·Rx of
