@@ -258,27 +258,8 @@ TexCoord coord(std::int64_t raw) {
     return TexCoord::from_raw(raw);
 }
 
-// Independent expectations for the address unit: ⌊(raw − 2^(7+L)) / 2^(8+L)⌋ by integer
-// division rounded toward −∞, and the wrap modes as modular arithmetic.
-std::int64_t floor_div(std::int64_t a, std::int64_t b) {
-    const std::int64_t q = a / b;
-    return (a % b != 0 && (a < 0) != (b < 0)) ? q - 1 : q;
-}
-std::int64_t expect_wrap(Wrap w, std::int64_t i, std::int64_t n) {
-    switch (w) {
-    case Wrap::Repeat:
-        return ((i % n) + n) % n;
-    case Wrap::MirroredRepeat: {
-        const std::int64_t m = ((i % (2 * n)) + 2 * n) % (2 * n); // position in a 2n period
-        return m < n ? m : 2 * n - 1 - m;
-    }
-    case Wrap::ClampToEdge:
-        return std::clamp<std::int64_t>(i, 0, n - 1);
-    case Wrap::ClampToBorder:
-        return i < 0 || i >= n ? -1 : i;
-    }
-    return -2;
-}
+using texsim::testing::expect_wrap;
+using texsim::testing::floor_div;
 
 AddressSetup address_setup(int w, int h, Wrap ws, Wrap wt, Filter f = Filter::Bilinear) {
     TextureBinding b;

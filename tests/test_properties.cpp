@@ -15,6 +15,8 @@
 // on 10^6 random coordinates against an independent integer derivation (it had ~10^5).
 #include <doctest/doctest.h>
 
+#include "test_util.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -32,25 +34,8 @@ namespace {
 
 constexpr double kLsb = 1.0 / 256; // of s16.8 and of s5.8
 
-std::int64_t floor_div(std::int64_t a, std::int64_t b) {
-    const std::int64_t q = a / b;
-    return (a % b != 0 && (a < 0) != (b < 0)) ? q - 1 : q;
-}
-std::int64_t expect_wrap(Wrap w, std::int64_t i, std::int64_t n) {
-    switch (w) {
-    case Wrap::Repeat:
-        return ((i % n) + n) % n;
-    case Wrap::MirroredRepeat: {
-        const std::int64_t m = ((i % (2 * n)) + 2 * n) % (2 * n);
-        return m < n ? m : 2 * n - 1 - m;
-    }
-    case Wrap::ClampToEdge:
-        return std::clamp<std::int64_t>(i, 0, n - 1);
-    case Wrap::ClampToBorder:
-        return i < 0 || i >= n ? -1 : i;
-    }
-    return -2;
-}
+using texsim::testing::expect_wrap;
+using texsim::testing::floor_div;
 
 } // namespace
 

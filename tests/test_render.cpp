@@ -13,27 +13,13 @@
 #include "texsim/scene.hpp"
 #include "texsim/trace.hpp"
 
+using texsim::testing::read_all;
 using texsim::testing::run_cli;
 using texsim::testing::source_path;
 using texsim::testing::TempDir;
 
-namespace {
-
-const char* kRegressionScenes[] = {"scenes/regress/plane_checker.json",
-                                   "scenes/regress/plane_mips.json",
-                                   "scenes/regress/plane_contour.json"};
-
-std::string read_all(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-} // namespace
-
 TEST_CASE("SPEC §7 accuracy rows hold on every pixel of every regression scene") {
-    for (const char* rel : kRegressionScenes) {
+    for (const std::string& rel : texsim::testing::planar_regression_scenes()) {
         const texsim::Scene scene = texsim::load_scene(source_path(rel));
         const texsim::Pipeline p(scene);
         texsim::StatsSink stats(p);

@@ -19,22 +19,12 @@
 #include "timing/vcd_writer.hpp"
 
 using namespace texsim;
+using texsim::testing::read_all;
 using texsim::testing::run_cli;
 using texsim::testing::source_path;
 using texsim::testing::TempDir;
 
 namespace {
-
-const char* kRegressionScenes[] = {"scenes/regress/plane_checker.json",
-                                   "scenes/regress/plane_mips.json",
-                                   "scenes/regress/plane_contour.json"};
-
-std::string read_all(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 // Replays stored PixelResults (in scanline order) into sinks, like run_frame.
 void replay(const std::vector<PixelResult>& px, FrameSink& sink, int width) {
@@ -66,7 +56,7 @@ TEST_CASE("timing: raster orders visit every pixel once - tiles are tile_size sq
 
 TEST_CASE("timing: pixels leaving the timing model are the functional model's, bit for bit") {
     TempDir dir;
-    for (const char* rel : kRegressionScenes) {
+    for (const std::string& rel : texsim::testing::regression_scenes()) {
         for (int raster : {0, 1}) {
             for (int layout : {0, 1, 2}) {
                 if (raster == 0 && layout != 1) continue; // layouts only move addresses

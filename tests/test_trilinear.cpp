@@ -9,6 +9,8 @@
 
 #include <doctest/doctest.h>
 
+#include "test_util.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -37,34 +39,7 @@ std::int64_t floor_to_guard_raw(double x, int g) {
     return std::int64_t(std::floor(std::ldexp(x, g))) << (8 - g);
 }
 
-// Deterministic random bytes (mt19937_64's output is specified by the standard).
-struct Rng {
-    std::mt19937_64 gen{0x7e78f2d87be9482aULL};
-    int byte() { return int(gen() & 255); }
-    int below(int n) { return int(gen() % std::uint64_t(n)); }
-    // A weight with the edge values 0 and 255 over-represented.
-    int weight() {
-        const int k = below(16);
-        return k == 0 ? 0 : k == 1 ? 255 : byte();
-    }
-    // A quad of texels: fully random, narrow around a base, or constant.
-    Quad quad() {
-        Quad q{};
-        const int kind = below(8);
-        Rgba8 base{};
-        for (auto& c : base) c = std::uint8_t(byte());
-        for (auto& t : q)
-            for (std::size_t c = 0; c < 4; ++c) {
-                if (kind == 0)
-                    t[c] = base[c];
-                else if (kind <= 2)
-                    t[c] = std::uint8_t(std::clamp(base[c] + below(7) - 3, 0, 255));
-                else
-                    t[c] = std::uint8_t(byte());
-            }
-        return q;
-    }
-};
+using Rng = texsim::testing::TestRng;
 
 // How far a sequence is from monotonic (0 = monotonic in one direction): the smaller of its
 // largest drop below a running maximum and its largest rise above a running minimum.
@@ -169,7 +144,7 @@ TEST_CASE("weight 0 gives exactly the first operand") {
         const TrilinearUnit u = unit_with(g);
         long bad = 0;
         for (int n = 0; n < 20000; ++n) {
-            const Quad f = rng.quad(), c = rng.quad();
+            const Quad f = rng.texels<4>(), c = rng.texels<4>();
             const int fa = rng.weight(), fb = rng.weight();
             // γ = 0: the fine level's bilinear result, bit for bit (guard bits included).
             const TrilinearOut fine = u.bilinear(f, wt(fa), wt(fb));
@@ -201,7 +176,7 @@ TEST_CASE("10^6 random trilinear cases: range of the texels used and error again
         long out_of_range = 0, out_of_bound = 0, grid = 0;
         double max_err = 0, sum_err = 0, max_unrounded = 0;
         for (int n = 0; n < cases; ++n) {
-            const TrilinearIn in{rng.quad(),       rng.quad(),       wt(rng.weight()),
+            const TrilinearIn in{rng.texels<4>(),  rng.texels<4>(),  wt(rng.weight()),
                                  wt(rng.weight()), wt(rng.weight()), wt(rng.weight()),
                                  wt(rng.weight())};
             const TrilinearOut r = u.trilinear(in);
@@ -243,7 +218,7 @@ TEST_CASE("bilinear golden agrees with the unit at 8 guard bits up to the last l
     Rng rng;
     long bad = 0;
     for (int n = 0; n < 200000; ++n) {
-        const Quad q = rng.quad();
+        const Quad q = rng.texels<4>();
         const int a = rng.weight(), b = rng.weight();
         const auto gold = bilinear_golden(q, a / 256.0, b / 256.0);
         const TrilinearOut r = u.bilinear(q, wt(a), wt(b));
@@ -264,7 +239,7 @@ TEST_CASE("monotonic in each weight with the others fixed") {
         long gamma_beta_bad = 0, alpha_cases = 0, alpha_viol = 0, alpha_viol8 = 0;
         std::int64_t alpha_worst = 0, alpha_worst8 = 0;
         for (int n = 0; n < 1500; ++n) {
-            TrilinearIn base{rng.quad(),       rng.quad(),       wt(rng.weight()), wt(rng.weight()),
+            TrilinearIn base{rng.texels<4>(),  rng.texels<4>(),  wt(rng.weight()), wt(rng.weight()),
                              wt(rng.weight()), wt(rng.weight()), wt(rng.weight())};
             for (int which = 0; which < 5; ++which) {
                 std::array<std::vector<std::int64_t>, 4> seq, seq8;
@@ -312,7 +287,7 @@ TEST_CASE("monotonic in alpha exhaustively for bilinear rows sloping the same wa
     Rng rng;
     long bad = 0;
     for (int n = 0; n < 3000; ++n) {
-        Quad q = rng.quad();
+        Quad q = rng.texels<4>();
         for (std::size_t c = 0; c < 4; ++c) {
             if (q[1][c] < q[0][c]) std::swap(q[0][c], q[1][c]);
             if (q[3][c] < q[2][c]) std::swap(q[2][c], q[3][c]);

@@ -1,6 +1,10 @@
 // Helpers shared by the tests: temporary folders and in-process runs of the CLI.
 #pragma once
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -9,6 +13,7 @@
 #include <vector>
 
 #include "cli/cli.hpp"
+#include "texsim/scene.hpp"
 
 namespace texsim::testing {
 
@@ -55,5 +60,87 @@ inline CliResult run_cli(std::vector<std::string> args) {
 inline std::string source_path(const std::string& rel) {
     return std::string(TEXSIM_SOURCE_DIR) + "/" + rel;
 }
+
+// A whole file as bytes ("" when it cannot be read: the comparison that follows fails).
+inline std::string read_all(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+// The regression scenes of the planar pipeline (SPEC §7's accuracy rows apply to them).
+inline const std::vector<std::string>& planar_regression_scenes() {
+    static const std::vector<std::string> scenes{"scenes/regress/plane_checker.json",
+                                                 "scenes/regress/plane_mips.json",
+                                                 "scenes/regress/plane_contour.json"};
+    return scenes;
+}
+
+// Every scene of scenes/regress/ (what CI traces), relative to the source folder, sorted.
+inline std::vector<std::string> regression_scenes() {
+    std::vector<std::string> out;
+    for (const auto& e : std::filesystem::directory_iterator(source_path("scenes/regress")))
+        if (e.path().extension() == ".json")
+            out.push_back("scenes/regress/" + e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+// Independent expectations for the address unit: integer division rounded toward −∞, and
+// each wrap mode as modular arithmetic on texel index i of a level n texels wide (−1: the
+// border).
+inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+    const std::int64_t q = a / b;
+    return (a % b != 0 && (a < 0) != (b < 0)) ? q - 1 : q;
+}
+inline std::int64_t expect_wrap(Wrap w, std::int64_t i, std::int64_t n) {
+    switch (w) {
+    case Wrap::Repeat:
+        return ((i % n) + n) % n;
+    case Wrap::MirroredRepeat: {
+        const std::int64_t m = ((i % (2 * n)) + 2 * n) % (2 * n); // position in a 2n period
+        return m < n ? m : 2 * n - 1 - m;
+    }
+    case Wrap::ClampToEdge:
+        return std::clamp<std::int64_t>(i, 0, n - 1);
+    case Wrap::ClampToBorder:
+        return i < 0 || i >= n ? -1 : i;
+    }
+    return -2;
+}
+
+// Deterministic random inputs for the datapath tests (mt19937_64's output is specified by the
+// standard, so every platform draws the same cases).
+struct TestRng {
+    std::mt19937_64 gen{0x7e78f2d87be9482aULL};
+    int byte() { return int(gen() & 255); }
+    int below(int n) { return int(gen() % std::uint64_t(n)); }
+    double unit() { return std::ldexp(double(gen() >> 11), -53); } // [0, 1)
+    // A blend weight with the edge values 0 and 255 over-represented.
+    int weight() {
+        const int k = below(16);
+        return k == 0 ? 0 : k == 1 ? 255 : byte();
+    }
+    // N texels (a bilinear quad, a trilinear or 3D group), per channel fully random (5/8),
+    // narrow ±3 around a base (2/8) or constant (1/8).
+    template <std::size_t N>
+    std::array<Rgba8, N> texels() {
+        std::array<Rgba8, N> q{};
+        const int kind = below(8);
+        Rgba8 base{};
+        for (auto& c : base) c = std::uint8_t(byte());
+        for (auto& t : q)
+            for (std::size_t c = 0; c < 4; ++c) {
+                if (kind == 0)
+                    t[c] = base[c];
+                else if (kind <= 2)
+                    t[c] = std::uint8_t(std::clamp(base[c] + below(7) - 3, 0, 255));
+                else
+                    t[c] = std::uint8_t(byte());
+            }
+        return q;
+    }
+};
 
 } // namespace texsim::testing

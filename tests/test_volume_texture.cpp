@@ -7,6 +7,8 @@
 
 #include <doctest/doctest.h>
 
+#include "test_util.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -23,33 +25,7 @@ constexpr std::array<VolumeWrap, 3> kClamp{VolumeWrap::ClampToEdge, VolumeWrap::
 constexpr std::array<VolumeWrap, 3> kRepeat{VolumeWrap::Repeat, VolumeWrap::Repeat,
                                             VolumeWrap::Repeat};
 
-struct Rng {
-    std::mt19937_64 gen{0x7e78f2d87be9482aULL};
-    int byte() { return int(gen() & 255); }
-    int below(int n) { return int(gen() % std::uint64_t(n)); }
-    int weight() {
-        const int k = below(16);
-        return k == 0 ? 0 : k == 1 ? 255 : byte();
-    }
-    double unit() { return std::ldexp(double(gen() >> 11), -53); }
-    // Fully random (5/8), narrow ±3 around a base (2/8) or constant (1/8), per channel.
-    Voxels8 voxels() {
-        Voxels8 v{};
-        const int kind = below(8);
-        Rgba8 base{};
-        for (auto& c : base) c = std::uint8_t(byte());
-        for (auto& t : v)
-            for (std::size_t c = 0; c < 4; ++c) {
-                if (kind == 0)
-                    t[c] = base[c];
-                else if (kind <= 2)
-                    t[c] = std::uint8_t(std::clamp(base[c] + below(7) - 3, 0, 255));
-                else
-                    t[c] = std::uint8_t(byte());
-            }
-        return v;
-    }
-};
+using Rng = texsim::testing::TestRng;
 
 BlendWeight wt(int raw) {
     return BlendWeight::from_raw(raw);
@@ -88,7 +64,7 @@ TEST_CASE("8-voxel interpolation: <= 1 LSB stage-local, between min and max, con
         double max_err = 0, sum_err = 0;
         int count = 0;
         for (int i = 0; i < (guard == 4 ? 300000 : 60000); ++i) {
-            const Voxels8 v = rng.voxels();
+            const Voxels8 v = rng.texels<8>();
             const int a = rng.weight(), b = rng.weight(), g = rng.weight();
             const VolumeSampleOut out = sampler.interpolate(v, wt(a), wt(b), wt(g));
             const auto gold = volume_interpolate_golden(v, a / 256.0, b / 256.0, g / 256.0);
@@ -119,7 +95,7 @@ TEST_CASE("8-voxel interpolation: weight 0 exact, monotonic in every weight") {
     const VolumeSampler sampler{HardwareConfig{}};
     Rng rng;
     for (int i = 0; i < 2000; ++i) {
-        const Voxels8 v = rng.voxels();
+        const Voxels8 v = rng.texels<8>();
         // All weights 0: voxel (i0, j0, k0) bit for bit, on the guard grid too.
         const VolumeSampleOut zero = sampler.interpolate(v, wt(0), wt(0), wt(0));
         CHECK(zero.color == v[0]);
@@ -133,7 +109,7 @@ TEST_CASE("8-voxel interpolation: weight 0 exact, monotonic in every weight") {
     // Sweep each weight through all 256 values with the other two fixed.
     int violations = 0;
     for (int i = 0; i < 600; ++i) {
-        const Voxels8 v = rng.voxels();
+        const Voxels8 v = rng.texels<8>();
         const std::array<int, 3> fixed{rng.weight(), rng.weight(), rng.weight()};
         for (int axis = 0; axis < 3; ++axis) {
             std::array<int, 4> prev_raw{}, prev{};
