@@ -252,6 +252,23 @@ TEST_CASE("bad input: a full disk (/dev/full) while writing the trace is exit 2"
     // A regression scene, larger than the writer's buffer.
     expect_error({"trace", source_path("scenes/regress/plane_contour.json"), "-o", "/dev/full"},
                  {"/dev/full"}, dir.path());
+    // Every output of the run is published only when all are complete: the VCD and the
+    // statistics (finished before the frame) and the EXR are not left behind either.
+    expect_error({"render", scene, "-o", dir.file("out.exr"), "--trace", "/dev/full", "--vcd",
+                  dir.file("out.vcd"), "--stats", dir.file("out.json")},
+                 {"/dev/full"}, dir.path());
+}
+
+TEST_CASE("outputs: the same run with a writable trace publishes all four") {
+    TempDir dir;
+    const std::string scene = dir.write("s.json", kScene);
+    const auto r =
+        run_cli({"render", scene, "-o", dir.file("out.exr"), "--trace", dir.file("out.trace"),
+                 "--vcd", dir.file("out.vcd"), "--stats", dir.file("out.json"), "--quiet"});
+    INFO("stderr: " << r.err);
+    REQUIRE(r.code == 0);
+    CHECK(listing(dir.path()) ==
+          std::set<std::string>{"s.json", "out.exr", "out.trace", "out.vcd", "out.json"});
 }
 
 TEST_CASE("bad input: the scene file itself missing, a folder, or empty") {

@@ -32,7 +32,8 @@ void replay(const std::vector<PixelResult>& px, FrameSink& sink, int width) {
         sink.pixel(p);
         if (p.x == width - 1) sink.end_row(p.y);
     }
-    sink.finish();
+    sink.seal();
+    sink.publish();
 }
 
 } // namespace

@@ -82,9 +82,10 @@ std::uint64_t bits_of(const F& v) {
     return static_cast<std::uint64_t>(v.bits());
 }
 
-// Streams a trace to PATH.tmp.<pid> and renames it onto PATH in commit(); destroying a
-// Writer that was not committed removes the temporary file, so PATH is never left
-// half-written. If PATH exists and is not a regular file (a pipe, /dev/stdout, ...) the
+// Streams a trace to PATH.tmp.<pid>; seal() completes it, publish() renames it onto PATH
+// (commit() does both). Destroying a Writer that was not published removes the temporary
+// file, so PATH is never left half-written, and a run with several outputs seals them all
+// before it publishes any. If PATH exists and is not a regular file (a pipe, /dev/stdout, ...) the
 // Writer writes to it directly. Memory is bounded: records go through a fixed buffer.
 //
 // I/O failures (cannot create, write or rename; disk full) throw InputError naming PATH.
@@ -104,8 +105,14 @@ public:
     void write(int x, int y, std::size_t stage, std::initializer_list<std::uint64_t> bits) {
         write(x, y, stage, std::span<const std::uint64_t>(bits.begin(), bits.size()));
     }
-    // Writes the trailer, flushes, closes and publishes the file. No write() after it.
-    void commit();
+    // Writes the trailer, flushes and closes the temporary. No write() after it.
+    void seal();
+    // Renames the sealed temporary onto PATH (nothing to do when writing to a device).
+    void publish();
+    void commit() {
+        seal();
+        publish();
+    }
 
     const Header& header() const;
     std::uint64_t records() const; // written so far

@@ -75,8 +75,8 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
 
     const bool run_timing = a.timing || !a.stats_json.empty() || !a.vcd.empty();
     std::optional<timing::FrameTiming> frame_timing;
+    std::optional<timing::VcdObserver> vcd;
     if (run_timing) {
-        std::optional<timing::VcdObserver> vcd;
         if (!a.vcd.empty()) {
             const CycleWindow w = window.value_or(CycleWindow{});
             vcd.emplace(a.vcd, w.first, w.last);
@@ -84,9 +84,18 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
         frame_timing = timing::run_frame_timing(pipeline, vcd ? &*vcd : nullptr);
     }
 
+    // Every output goes to a temporary first; run_frame publishes them all only when every
+    // one is complete, so a failure leaves none (the VCD and the statistics included).
     std::vector<FrameSink*> sinks;
     StatsSink stats(pipeline);
     sinks.push_back(&stats);
+    std::optional<PendingFile> stats_file;
+    std::optional<PendingFileSink> vcd_sink, stats_sink;
+    if (vcd) sinks.push_back(&vcd_sink.emplace(vcd->file()));
+    if (!a.stats_json.empty()) {
+        timing::write_timing_json(frame_timing->stats, stats_file.emplace(a.stats_json));
+        sinks.push_back(&stats_sink.emplace(*stats_file));
+    }
     std::optional<ExrSink> exr;
     std::optional<TraceSink> trace;
     if (!a.exr.empty()) sinks.push_back(&exr.emplace(pipeline, a.exr));
@@ -98,26 +107,29 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
     const bool ok = stats.stats.passed();
     out << (ok ? "accuracy: all targets met\n" : "accuracy: targets MISSED\n");
     if (a.timing) timing::print_timing_stats(frame_timing->stats, out);
-    if (!a.stats_json.empty()) {
-        timing::write_timing_json(frame_timing->stats, a.stats_json);
-        out << "wrote " << a.stats_json << "\n";
-    }
-    if (!a.vcd.empty()) out << "wrote " << a.vcd << "\n";
-    if (!a.exr.empty()) out << "wrote " << a.exr << "\n";
-    if (!a.trace.empty()) out << "wrote " << a.trace << "\n";
+    for (const std::string* f : {&a.stats_json, &a.vcd, &a.exr, &a.trace})
+        if (!f->empty()) out << "wrote " << *f << "\n";
     return (a.check && !ok) ? 1 : 0;
 }
 
-void add_timing_options(CLI::App* sub, RenderArgs& a) {
-    sub->add_flag("--timing", a.timing,
+// The options `render` and `trace` share; `output` is where -o goes (the EXR or the trace).
+std::shared_ptr<RenderArgs> add_render_options(CLI::App* sub, std::string RenderArgs::*output,
+                                               const std::string& output_help) {
+    auto a = std::make_shared<RenderArgs>();
+    sub->add_option("SCENE", a->scene, "Scene file (JSON)")->required();
+    sub->add_option("-o,--output", (*a).*output, output_help)->required();
+    sub->add_flag("--check", a->check, "Exit 1 if an accuracy target of SPEC §7 is missed");
+    sub->add_flag("-q,--quiet", a->quiet, "No progress and no error table");
+    sub->add_flag("--timing", a->timing,
                   "Also run the cycle-accurate timing model and print its statistics "
                   "(docs/timing.md); the trace then has a per-pixel `timing` stage");
-    sub->add_option("--stats", a.stats_json, "Write the timing statistics as JSON to this file");
-    sub->add_option("--vcd", a.vcd, "Write a VCD waveform of the timing model's handshakes");
-    sub->add_option("--vcd-window", a.vcd_window,
+    sub->add_option("--stats", a->stats_json, "Write the timing statistics as JSON to this file");
+    sub->add_option("--vcd", a->vcd, "Write a VCD waveform of the timing model's handshakes");
+    sub->add_option("--vcd-window", a->vcd_window,
                     "Cycles FIRST:LAST the VCD covers (default 0:999)");
-    sub->add_option("--set", a.sets,
+    sub->add_option("--set", a->sets,
                     "Override a hardware knob, KNOB=VALUE (e.g. memory.latency=0); repeatable");
+    return a;
 }
 
 } // namespace
@@ -128,13 +140,8 @@ void add_render_commands(CLI::App& app, std::vector<Command>& commands) {
             "render", "Render a scene through the bit-exact model and its golden model; write an "
                       "EXR with RGBA plus one channel per stage value and per-stage error, and "
                       "print the per-stage error table");
-        auto a = std::make_shared<RenderArgs>();
-        sub->add_option("SCENE", a->scene, "Scene file (JSON)")->required();
-        sub->add_option("-o,--output", a->exr, "EXR file to write")->required();
+        auto a = add_render_options(sub, &RenderArgs::exr, "EXR file to write");
         sub->add_option("--trace", a->trace, "Also write the stage trace to this file");
-        sub->add_flag("--check", a->check, "Exit 1 if an accuracy target of SPEC §7 is missed");
-        sub->add_flag("-q,--quiet", a->quiet, "No progress and no error table");
-        add_timing_options(sub, *a);
         commands.push_back(
             {sub, [a](std::ostream& out, std::ostream& err) { return render(*a, out, err); }});
     }
@@ -142,12 +149,7 @@ void add_render_commands(CLI::App& app, std::vector<Command>& commands) {
         auto* sub = app.add_subcommand(
             "trace", "Write the stage trace of a scene: one record per pixel per stage, every "
                      "fixed-point field in hex (docs/trace_format.md)");
-        auto a = std::make_shared<RenderArgs>();
-        sub->add_option("SCENE", a->scene, "Scene file (JSON)")->required();
-        sub->add_option("-o,--output", a->trace, "Trace file to write")->required();
-        sub->add_flag("--check", a->check, "Exit 1 if an accuracy target of SPEC §7 is missed");
-        sub->add_flag("-q,--quiet", a->quiet, "No progress and no error table");
-        add_timing_options(sub, *a);
+        auto a = add_render_options(sub, &RenderArgs::trace, "Trace file to write");
         commands.push_back(
             {sub, [a](std::ostream& out, std::ostream& err) { return render(*a, out, err); }});
     }

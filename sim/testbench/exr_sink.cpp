@@ -73,15 +73,12 @@ std::vector<ExrChannel> make_channels(const Pipeline& p) {
     c.push_back(sample_channel(
         "addr.beta", [](const SampleResult& s) { return float(s.addr.fine.beta.to_double()); }));
     // The LOD study (golden, unclamped λ of the three diameters).
-    c.push_back(sample_channel("study.exact_d", [](const SampleResult& s) {
-        return float(s.study.paper_exact_d);
-    }));
-    c.push_back(sample_channel("study.z", [](const SampleResult& s) {
-        return float(s.study.paper_z);
-    }));
-    c.push_back(sample_channel("study.ellipse", [](const SampleResult& s) {
-        return float(s.study.ellipse);
-    }));
+    c.push_back(sample_channel("study.exact_d",
+                               [](const SampleResult& s) { return float(s.study.paper_exact_d); }));
+    c.push_back(
+        sample_channel("study.z", [](const SampleResult& s) { return float(s.study.paper_z); }));
+    c.push_back(sample_channel("study.ellipse",
+                               [](const SampleResult& s) { return float(s.study.ellipse); }));
     if (p.has_contour()) {
         c.push_back({"contour.T", [](const PixelResult& px) {
                          return px.contour ? float(px.contour->out.t.to_double()) : 0.0f;
@@ -134,7 +131,7 @@ struct ExrSink::Impl {
     std::unique_ptr<OIIO::ImageOutput> out;
     std::vector<float> row;
     int width = 0, x = 0;
-    bool done = false;
+    bool closed = false, done = false; // sealed, published
 };
 
 std::vector<std::string> ExrSink::channel_names(const Pipeline& p) {
@@ -177,7 +174,7 @@ ExrSink::ExrSink(const Pipeline& p, const std::string& path) : impl_(std::make_u
 
 ExrSink::~ExrSink() {
     if (impl_ && !impl_->done) {
-        if (impl_->out) impl_->out->close();
+        if (impl_->out && !impl_->closed) impl_->out->close();
         std::remove(impl_->tmp.c_str());
     }
 }
@@ -194,9 +191,15 @@ void ExrSink::end_row(int y) {
         throw InputError(m.path, "cannot write EXR scanline: " + m.out->geterror());
 }
 
-void ExrSink::finish() {
+void ExrSink::seal() {
     Impl& m = *impl_;
+    m.closed = true;
     if (!m.out->close()) throw InputError(m.path, "cannot finish EXR: " + m.out->geterror());
+}
+
+void ExrSink::publish() {
+    Impl& m = *impl_;
+    if (m.done) return;
     std::error_code ec;
     std::filesystem::rename(m.tmp, m.path, ec);
     if (ec) throw InputError(m.path, "cannot move the finished EXR into place: " + ec.message());

@@ -33,9 +33,10 @@ void run_frame(const Pipeline& p, const std::vector<FrameSink*>& sinks, std::ost
         }
     }
     if (shown) *progress << "\rrendering: row " << h << "/" << h << " (100%)\n" << std::flush;
-    // Last sink first: the CLI adds the trace (which can still fail at its commit, e.g. on
-    // /dev/full) after the EXR, whose temporary is then removed instead of published.
-    for (auto s = sinks.rbegin(); s != sinks.rend(); ++s) (*s)->finish();
+    // Two phases: a sink that fails to seal (the trace's last write on /dev/full, say) throws
+    // before anything is published, and every temporary is removed by its owner.
+    for (FrameSink* s : sinks) s->seal();
+    for (FrameSink* s : sinks) s->publish();
 }
 
 void check_writable(const std::string& path, bool regular_only) {

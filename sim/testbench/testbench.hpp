@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "testbench/error_stats.hpp"
+#include "testbench/pending_file.hpp"
 #include "testbench/pipeline.hpp"
 #include "texsim/trace.hpp"
 
@@ -19,11 +20,27 @@ public:
     virtual ~FrameSink() = default;
     virtual void pixel(const PixelResult& px) = 0;
     virtual void end_row(int /*y*/) {}
-    virtual void finish() {} // the frame is complete: publish outputs
+    // The frame is complete: finish the output into its temporary (may fail, InputError).
+    virtual void seal() {}
+    // Every sink is sealed: move the output into place.
+    virtual void publish() {}
 };
 
-// Renders the frame through every sink; progress (a line on stderr-like `progress`,
-// updated in place) when the frame takes longer than a second.
+// An output finished before the frame (the timing model's VCD and statistics) that is
+// published together with the frame's outputs.
+class PendingFileSink : public FrameSink {
+public:
+    explicit PendingFileSink(PendingFile& f) : file_(f) {}
+    void pixel(const PixelResult&) override {}
+    void publish() override { file_.publish(); }
+
+private:
+    PendingFile& file_;
+};
+
+// Renders the frame through every sink, then seals every sink and, only when all are sealed,
+// publishes them (two phases: an output that fails leaves none behind); progress (a line on
+// stderr-like `progress`, updated in place) when the frame takes longer than a second.
 void run_frame(const Pipeline& p, const std::vector<FrameSink*>& sinks, std::ostream* progress);
 
 class StatsSink : public FrameSink {
@@ -34,15 +51,16 @@ public:
 };
 
 // Streams scanlines to an EXR through OpenImageIO: RGBA (half) and one float channel per
-// stage value and per stage error. Writes to a temporary file renamed on finish(); the
-// destructor removes it if the frame did not complete.
+// stage value and per stage error. Writes to a temporary file closed by seal() and renamed by
+// publish(); the destructor removes it if the frame was not published.
 class ExrSink : public FrameSink {
 public:
     ExrSink(const Pipeline& p, const std::string& path); // InputError if it cannot be written
     ~ExrSink() override;
     void pixel(const PixelResult& px) override;
     void end_row(int y) override;
-    void finish() override;
+    void seal() override;
+    void publish() override;
     static std::vector<std::string> channel_names(const Pipeline& p);
 
 private:
@@ -64,7 +82,8 @@ public:
     TraceSink(const Pipeline& p, const std::string& path,
               const std::vector<PixelCycles>* timing = nullptr);
     void pixel(const PixelResult& px) override;
-    void finish() override { writer_.commit(); }
+    void seal() override { writer_.seal(); }
+    void publish() override { writer_.publish(); }
     static trace::Header make_header(const Pipeline& p, bool with_timing = false);
 
 private:

@@ -105,22 +105,12 @@ nlohmann::json to_json(const TimingStats& s) {
     return j;
 }
 
-void write_timing_json(const TimingStats& s, const std::string& path) {
-    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary);
-        if (!out) throw InputError(path, "cannot create the statistics file");
-        out << to_json(s).dump(2) << "\n";
-        out.close();
-        if (!out) {
-            std::remove(tmp.c_str());
-            throw InputError(path, "cannot write the statistics file");
-        }
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        throw InputError(path, "cannot rename the statistics file into place");
-    }
+void write_timing_json(const TimingStats& s, PendingFile& file) {
+    std::ofstream out(file.tmp(), std::ios::binary);
+    if (!out) throw InputError(file.path(), "cannot create the statistics file");
+    out << to_json(s).dump(2) << "\n";
+    out.close();
+    if (!out) throw InputError(file.path(), "cannot write the statistics file");
 }
 
 } // namespace texsim::timing

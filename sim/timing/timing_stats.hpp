@@ -3,6 +3,8 @@
 // --timing` and written as JSON by `--stats FILE.json` (docs/timing.md lists the keys).
 #pragma once
 
+#include "testbench/pending_file.hpp"
+
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -62,7 +64,7 @@ struct TimingStats {
 
 void print_timing_stats(const TimingStats& s, std::ostream& out);
 nlohmann::json to_json(const TimingStats& s);
-// Writes the JSON to PATH through a temporary file renamed onto it; InputError on failure.
-void write_timing_json(const TimingStats& s, const std::string& path);
+// Writes the JSON into the file's temporary (the caller publishes it); InputError on failure.
+void write_timing_json(const TimingStats& s, PendingFile& file);
 
 } // namespace texsim::timing

@@ -7,20 +7,16 @@
 
 namespace texsim::timing {
 
-VcdWriter::VcdWriter(const std::string& path)
-    : path_(path), tmp_(path + ".tmp." + std::to_string(::getpid())) {
-    out_.open(tmp_, std::ios::binary);
-    if (!out_) throw InputError(path, "cannot create the VCD file");
+VcdWriter::VcdWriter(const std::string& path) : file_(path) {
+    out_.open(file_.tmp(), std::ios::binary);
+    if (!out_) throw InputError(file_.path(), "cannot create the VCD file");
     out_ << "$date texsim timing model $end\n"
          << "$version texsim " << TEXSIM_VERSION << " $end\n"
          << "$timescale 1 ns $end\n";
 }
 
 VcdWriter::~VcdWriter() {
-    if (!committed_) {
-        out_.close();
-        std::remove(tmp_.c_str());
-    }
+    out_.close(); // before file_ removes an unpublished temporary
 }
 
 std::string VcdWriter::identifier(int index) {
@@ -96,7 +92,7 @@ void VcdWriter::set(std::uint64_t time, int wire, std::uint64_t value) {
     write_value(wire, value);
 }
 
-void VcdWriter::commit() {
+void VcdWriter::seal() {
     if (in_dumpvars_) {
         for (std::size_t k = 0; k < wires_.size(); ++k)
             if (!wires_[k].dumped) write_value(int(k), 0);
@@ -105,10 +101,7 @@ void VcdWriter::commit() {
     }
     out_ << "#" << (any_time_ ? time_ + 1 : 0) << "\n";
     out_.close();
-    if (!out_) throw InputError(path_, "cannot write the VCD file");
-    if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
-        throw InputError(path_, "cannot rename the VCD file into place");
-    committed_ = true;
+    if (!out_) throw InputError(file_.path(), "cannot write the VCD file");
 }
 
 VcdObserver::VcdObserver(const std::string& path, std::uint64_t first, std::uint64_t last)
@@ -163,7 +156,7 @@ void VcdObserver::cycle(const CycleSignals& s) {
 }
 
 void VcdObserver::end(std::uint64_t) {
-    vcd_.commit();
+    vcd_.seal();
 }
 
 } // namespace texsim::timing

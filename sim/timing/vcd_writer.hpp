@@ -14,13 +14,15 @@
 #include <string>
 #include <vector>
 
+#include "testbench/pending_file.hpp"
 #include "timing/cycle_signals.hpp"
 
 namespace texsim::timing {
 
 class VcdWriter {
 public:
-    // Opens PATH.tmp.<pid>; commit() renames it onto PATH. InputError if it cannot be created.
+    // Opens PATH.tmp.<pid>; seal() completes it, publish() renames it onto PATH. InputError if
+    // it cannot be created, written or renamed; destroyed unpublished, it removes the temporary.
     explicit VcdWriter(const std::string& path);
     ~VcdWriter();
     VcdWriter(const VcdWriter&) = delete;
@@ -35,7 +37,9 @@ public:
     // Sets a value at `time` (non-decreasing); written only if it changed, all at the first
     // time (the $dumpvars block).
     void set(std::uint64_t time, int wire, std::uint64_t value);
-    void commit();
+    void seal();
+    void publish() { file_.publish(); }
+    PendingFile& file() { return file_; }
 
     static std::string identifier(int index); // printable ASCII 33–126, base 94
 
@@ -47,10 +51,10 @@ private:
         std::uint64_t value = 0;
         bool dumped = false;
     };
-    std::string path_, tmp_;
+    PendingFile file_;
     std::ofstream out_;
     std::vector<Wire> wires_;
-    bool in_dumpvars_ = false, committed_ = false, any_time_ = false;
+    bool in_dumpvars_ = false, any_time_ = false;
     std::uint64_t time_ = 0;
 };
 
@@ -59,7 +63,8 @@ public:
     VcdObserver(const std::string& path, std::uint64_t first, std::uint64_t last);
     void begin(const std::vector<std::string>& stage_names) override;
     void cycle(const CycleSignals& s) override;
-    void end(std::uint64_t cycles) override;
+    void end(std::uint64_t cycles) override;    // seals the VCD
+    PendingFile& file() { return vcd_.file(); } // published by the caller with the frame
 
 private:
     VcdWriter vcd_;

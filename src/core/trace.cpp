@@ -239,7 +239,7 @@ struct Writer::Impl {
     Header h;
     std::string path, tmp;
     int fd = -1;
-    bool direct = false, committed = false, failed = false;
+    bool direct = false, sealed = false, committed = false, failed = false;
     std::vector<char> buf;
     std::size_t used = 0;
     std::uint64_t count = 0;
@@ -343,7 +343,7 @@ Writer& Writer::operator=(Writer&&) noexcept = default;
 void Writer::write(int x, int y, std::size_t stage, std::span<const std::uint64_t> bits) {
     if (!impl_) throw std::logic_error("trace::Writer: use of a moved-from writer");
     Impl& m = *impl_;
-    if (m.committed) throw std::logic_error("trace::Writer: write() after commit()");
+    if (m.sealed) throw std::logic_error("trace::Writer: write() after seal()");
     if (m.failed) throw InputError(m.path, "an earlier write to the trace failed");
     if (stage >= m.out.size())
         throw std::logic_error("trace::Writer: stage index " + std::to_string(stage) +
@@ -385,10 +385,10 @@ void Writer::write(int x, int y, std::size_t stage, std::span<const std::uint64_
     ++m.count;
 }
 
-void Writer::commit() {
+void Writer::seal() {
     if (!impl_) throw std::logic_error("trace::Writer: use of a moved-from writer");
     Impl& m = *impl_;
-    if (m.committed) throw std::logic_error("trace::Writer: commit() called twice");
+    if (m.sealed) throw std::logic_error("trace::Writer: seal() called twice");
     if (m.failed) throw InputError(m.path, "an earlier write to the trace failed");
     m.append("end " + std::to_string(m.count) + "\n");
     m.flush();
@@ -398,6 +398,14 @@ void Writer::commit() {
         const int err = errno;
         m.io_fail(err, "closing " + (m.direct ? m.path : m.tmp) + " failed");
     }
+    m.sealed = true;
+}
+
+void Writer::publish() {
+    if (!impl_) throw std::logic_error("trace::Writer: use of a moved-from writer");
+    Impl& m = *impl_;
+    if (!m.sealed) throw std::logic_error("trace::Writer: publish() before seal()");
+    if (m.committed) return;
     if (!m.direct && ::rename(m.tmp.c_str(), m.path.c_str()) != 0) {
         const int err = errno;
         m.io_fail(err, "cannot rename " + m.tmp + " onto the trace");
