@@ -21,5 +21,6 @@ void add_info_command(CLI::App& app, std::vector<Command>& commands);
 void add_config_command(CLI::App& app, std::vector<Command>& commands);
 void add_diff_command(CLI::App& app, std::vector<Command>& commands);
 void add_render_commands(CLI::App& app, std::vector<Command>& commands);
+void add_sweep_command(CLI::App& app, std::vector<Command>& commands);
 
 } // namespace texsim::cli

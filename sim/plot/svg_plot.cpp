@@ -77,29 +77,36 @@ std::string to_svg(const LinePlot& p) {
     const double left = 70, right = 190, top = 40, bottom = 55;
     const double pw = p.width - left - right, ph = p.height - top - bottom;
     double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
+    // y in axis units: log10 on a log axis (ylo, yhi are in axis units).
+    const auto ty = [&](double y) { return p.log10_y ? std::log10(std::max(y, 1e-300)) : y; };
+    const auto extend = [&](double xv, double y) {
+        if (!std::isfinite(xv) || !std::isfinite(y)) return;
+        const double x = p.log2_x ? std::log2(std::max(xv, 1e-300)) : xv;
+        xlo = std::min(xlo, x);
+        xhi = std::max(xhi, x);
+        ylo = std::min(ylo, ty(y));
+        yhi = std::max(yhi, ty(y));
+    };
     for (const Series& s : p.series)
-        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-            const double x = p.log2_x ? std::log2(std::max(s.x[i], 1e-300)) : s.x[i];
-            xlo = std::min(xlo, x);
-            xhi = std::max(xhi, x);
-            ylo = std::min(ylo, s.y[i]);
-            yhi = std::max(yhi, s.y[i]);
-        }
+        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) extend(s.x[i], s.y[i]);
+    for (const Series& s : p.scatter)
+        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) extend(s.x[i], s.y[i]);
+    for (const Annotation& a : p.annotations) extend(a.x, a.y);
     for (const ReferenceLine& r : p.references) {
-        ylo = std::min(ylo, r.y);
-        yhi = std::max(yhi, r.y);
+        ylo = std::min(ylo, ty(r.y));
+        yhi = std::max(yhi, ty(r.y));
     }
     if (!(xlo <= xhi)) xlo = 0, xhi = 1;
     if (!(ylo <= yhi)) ylo = 0, yhi = 1;
-    if (xhi == xlo) xhi = xlo + 1;
+    if (xhi == xlo) xlo -= 0.5, xhi += 0.5; // one x: centred
     const double pad = (yhi - ylo) * 0.05 + (yhi == ylo ? 1 : 0);
-    ylo = p.y_min.value_or(ylo - pad);
-    yhi = p.y_max.value_or(yhi + pad);
+    ylo = p.y_min ? ty(*p.y_min) : ylo - pad;
+    yhi = p.y_max ? ty(*p.y_max) : yhi + pad;
     const auto sx = [&](double x) {
         const double v = p.log2_x ? std::log2(std::max(x, 1e-300)) : x;
         return left + (v - xlo) / (xhi - xlo) * pw;
     };
-    const auto sy = [&](double y) { return top + (yhi - y) / (yhi - ylo) * ph; };
+    const auto sy = [&](double y) { return top + (yhi - ty(y)) / (yhi - ylo) * ph; };
 
     std::ostringstream o;
     o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << p.width << "\" height=\""
@@ -121,7 +128,19 @@ std::string to_svg(const LinePlot& p) {
         o << "<text x=\"" << num(X) << "\" y=\"" << num(top + ph + 16)
           << "\" text-anchor=\"middle\">" << tick_label(x) << "</text>\n";
     }
-    for (double y : linear_ticks(ylo, yhi)) {
+    std::vector<double> yt;
+    if (p.log10_y) {
+        // Decades; 2 and 5 between them too when the axis spans less than two.
+        const bool fine = yhi - ylo < 2;
+        for (double e = std::floor(ylo); e <= std::ceil(yhi); e += 1)
+            for (double m : {1.0, 2.0, 5.0}) {
+                const double v = m * std::pow(10.0, e);
+                if ((m == 1.0 || fine) && ty(v) >= ylo - 1e-9 && ty(v) <= yhi + 1e-9)
+                    yt.push_back(v);
+            }
+    } else
+        yt = linear_ticks(ylo, yhi);
+    for (double y : yt) {
         const double Y = sy(y);
         o << "<line x1=\"" << num(left) << "\" y1=\"" << num(Y) << "\" x2=\"" << num(left + pw)
           << "\" y2=\"" << num(Y) << "\" stroke=\"#e0e0e0\"/>\n";
@@ -162,6 +181,32 @@ std::string to_svg(const LinePlot& p) {
         if (*dash) o << " stroke-dasharray=\"" << dash << "\"";
         o << "/>\n<text x=\"" << num(left + pw + 40) << "\" y=\"" << num(ly + 4) << "\">"
           << escape(s.label) << "</text>\n";
+    }
+    // Unconnected series: markers only, hollow so coincident points stay visible.
+    for (std::size_t k = 0; k < p.scatter.size(); ++k) {
+        const Series& s = p.scatter[k];
+        const std::size_t n = p.series.size() + k;
+        const char* color = kColors[n % std::size(kColors)];
+        for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+            if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+            o << "<circle cx=\"" << num(sx(s.x[i])) << "\" cy=\"" << num(sy(s.y[i]))
+              << "\" r=\"3.5\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\"/>\n";
+        }
+        const double ly = top + 10 + 18.0 * double(n);
+        o << "<circle cx=\"" << num(left + pw + 24) << "\" cy=\"" << num(ly)
+          << "\" r=\"3.5\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\"/>\n"
+          << "<text x=\"" << num(left + pw + 40) << "\" y=\"" << num(ly + 4) << "\">"
+          << escape(s.label) << "</text>\n";
+    }
+    for (const Annotation& a : p.annotations) {
+        if (!std::isfinite(a.x) || !std::isfinite(a.y)) continue;
+        const double X = sx(a.x), Y = sy(a.y);
+        if (a.ring)
+            o << "<circle cx=\"" << num(X) << "\" cy=\"" << num(Y)
+              << "\" r=\"8\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/>\n";
+        if (!a.label.empty())
+            o << "<text x=\"" << num(X + 10) << "\" y=\"" << num(Y - 6) << "\" font-size=\"10\">"
+              << escape(a.label) << "</text>\n";
     }
     o << "</svg>\n";
     return o.str();

@@ -1,0 +1,51 @@
+// `texsim sweep SCENE --vary KNOB=V1,V2,… -o DIR`: accuracy against cost over a cartesian
+// product of knob values (sim/sweep, docs/accuracy.md).
+#include <ostream>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "sweep/sweep.hpp"
+#include "texsim/config.hpp"
+
+namespace texsim::cli {
+
+void add_sweep_command(CLI::App& app, std::vector<Command>& commands) {
+    auto* sub = app.add_subcommand(
+        "sweep", "Render a scene at every point of a cartesian product of knob values; per point "
+                 "the per-stage max and mean error (LSB), the PSNR of the final image, cycles "
+                 "per pixel, pipeline latency and simulation time. Writes DIR/sweep.csv and "
+                 "DIR/sweep.svg (error against cost, Pareto front marked; docs/accuracy.md)");
+    auto o = std::make_shared<sweep::SweepOptions>();
+    sub->add_option("SCENE", o->scene, "Scene file (JSON)")->required();
+    sub->add_option("--vary", o->vary,
+                    "KNOB=V1,V2,...: a knob and the values it takes (integers, or the knob's "
+                    "choice names); repeatable, the points are the cartesian product")
+        ->required();
+    sub->add_option("-o,--output", o->out_dir, "Folder for sweep.csv and sweep.svg (created)")
+        ->required();
+    sub->add_option("--set", o->sets,
+                    "Fix a knob for every point, KNOB=VALUE (e.g. memory.latency=0); repeatable");
+    sub->add_option("--divide", o->divide, "Divide the scene's resolution by this")
+        ->capture_default_str();
+    sub->add_option("--jobs", o->jobs, "Points simulated at once (threads)")->capture_default_str();
+    sub->add_option("--error", o->error,
+                    "The plot's error axis and the front's: a CSV column STAGE_max or "
+                    "STAGE_mean, or inv_psnr (1/PSNR)")
+        ->capture_default_str();
+    sub->add_option("--cost", o->cost,
+                    "The plot's cost axis and the front's: cycles_per_pixel or latency")
+        ->capture_default_str();
+    // The knob list comes from TEXSIM_KNOBS (config.hpp), like `texsim config`.
+    std::ostringstream knobs;
+    knobs << "\nKnobs (KNOB for --vary and --set; `texsim config` prints the same table):\n";
+    print_knob_table(knobs);
+    sub->footer(knobs.str());
+    commands.push_back({sub, [o](std::ostream& out, std::ostream& err) {
+                            const auto points = sweep::run_sweep(*o, err);
+                            out << "wrote " << o->out_dir << "/sweep.csv and " << o->out_dir
+                                << "/sweep.svg (" << points.size() << " points)\n";
+                            return 0;
+                        }});
+}
+
+} // namespace texsim::cli

@@ -1,0 +1,266 @@
+#include "sweep/sweep.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <iomanip>
+#include <limits>
+#include <mutex>
+#include <ostream>
+#include <thread>
+#include <unistd.h>
+
+#include "sweep/sweep_math.hpp"
+#include "sweep/sweep_output.hpp"
+#include "testbench/error_stats.hpp"
+#include "texsim/error.hpp"
+#include "texsim/scene.hpp"
+#include "timing/frame_timing.hpp"
+#include "timing/timing_model.hpp"
+
+namespace texsim::sweep {
+
+namespace {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    for (;;) {
+        const std::size_t end = s.find(sep, start);
+        out.push_back(s.substr(start, end == std::string::npos ? std::string::npos : end - start));
+        if (end == std::string::npos) return out;
+        start = end + 1;
+    }
+}
+
+std::string column_name(const std::string& stat_name) {
+    std::string c = stat_name;
+    std::replace(c.begin(), c.end(), ' ', '_');
+    return c;
+}
+
+// The error axis's value of a point; NaN when the stage saw no pixel (never on the front).
+double error_value(const PointResult& p, const std::string& column) {
+    if (column == "inv_psnr") return std::isinf(p.psnr_db) ? 0.0 : 1.0 / p.psnr_db;
+    for (const StageError& e : p.errors) {
+        if (e.count == 0) continue;
+        if (column == e.column + "_max") return e.max;
+        if (column == e.column + "_mean") return e.mean;
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+}
+
+double cost_value(const PointResult& p, const std::string& cost) {
+    return cost == "latency" ? double(p.latency) : p.cycles_per_pixel;
+}
+
+// The folder can be created or written: it is a writable folder, or its nearest existing
+// ancestor is.
+void check_output_dir(const std::string& dir) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path p = fs::absolute(fs::path(dir), ec);
+    if (ec) throw InputError(dir, "bad output folder");
+    if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+        throw InputError(dir, "output path exists and is not a folder");
+    while (!fs::exists(p, ec) && p.has_parent_path() && p.parent_path() != p) p = p.parent_path();
+    if (!fs::is_directory(p, ec)) throw InputError(dir, "output folder cannot be created");
+    if (::access(p.c_str(), W_OK) != 0)
+        throw InputError(dir, "output folder is not writable (" + p.string() + ")");
+}
+
+PointResult run_point(const Scene& base, const HardwareConfig& cfg) {
+    const auto start = std::chrono::steady_clock::now();
+    Scene scene = base;
+    scene.hardware = cfg;
+    const Pipeline pipeline(scene);
+    ErrorStats stats(pipeline);
+    Psnr psnr;
+    // Only asked for unloaded_latency(): the sum of the stage latencies of one transaction.
+    const timing::TimingModel probe(cfg, pipeline.has_contour());
+    std::uint64_t latency = 0;
+    // The timing model walks the functional model once; each retired pixel (in raster order,
+    // which for timing.raster = scanline is the order of `texsim render`) feeds the stats.
+    const timing::FrameTiming frame =
+        timing::run_frame_timing(pipeline, nullptr, [&](const timing::Transaction& x) {
+            stats.add(x.result);
+            psnr.add(x.result.color, x.result.color_e2e);
+            latency = std::max(latency, probe.unloaded_latency(x));
+        });
+    PointResult r;
+    r.config = cfg;
+    for (const ErrorStat& s : stats.stats())
+        r.errors.push_back({column_name(s.name), s.count, s.max, s.mean()});
+    r.psnr_db = psnr.db();
+    r.pixels = frame.stats.pixels;
+    r.cycles = frame.stats.cycles;
+    r.cycles_per_pixel = r.pixels ? double(r.cycles) / double(r.pixels) : 0.0;
+    r.latency = latency;
+    r.latency_mean = frame.stats.latency.mean();
+    r.table_bits = table_bits(cfg);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+}
+
+std::string describe_point(const std::vector<VariedKnob>& axes, const PointResult& p) {
+    std::string s;
+    for (std::size_t k = 0; k < axes.size(); ++k)
+        s += (k ? " " : "") + axes[k].knob->name() + "=" + axes[k].knob->value_name(p.values[k]);
+    return s.empty() ? "(no knob varied)" : s;
+}
+
+} // namespace
+
+VariedKnob parse_vary(const std::string& text) {
+    const std::string where = "--vary " + text;
+    const std::size_t eq = text.find('=');
+    VariedKnob v;
+    v.knob = eq == std::string::npos ? nullptr : find_knob(text.substr(0, eq));
+    if (!v.knob)
+        throw InputError(where, "expected KNOB=V1,V2,… with a knob of `texsim config` "
+                                "(`texsim sweep --help` lists them)");
+    for (const std::string& value : split(text.substr(eq + 1), ',')) {
+        if (value.empty())
+            throw InputError(where, "knob " + v.knob->name() + ": empty value in the list");
+        const std::int64_t x = parse_knob_value(*v.knob, value, where);
+        if (std::find(v.values.begin(), v.values.end(), x) != v.values.end())
+            throw InputError(where,
+                             "knob " + v.knob->name() + ": value '" + value + "' is listed twice");
+        v.values.push_back(x);
+    }
+    return v;
+}
+
+std::uint64_t table_bits(const HardwareConfig& c) {
+    return (std::uint64_t(1) << c.persp_seed_index_bits) * std::uint64_t(c.persp_seed_bits) +
+           ((std::uint64_t(1) << c.lod_log2_table_bits) + 1) * std::uint64_t(c.lod_log2_frac_bits);
+}
+
+std::vector<std::string> error_columns(const ErrorStats& stats) {
+    std::vector<std::string> out;
+    for (const ErrorStat& s : stats.stats()) {
+        out.push_back(column_name(s.name) + "_max");
+        out.push_back(column_name(s.name) + "_mean");
+    }
+    out.push_back("inv_psnr");
+    return out;
+}
+
+std::vector<PointResult> run_sweep(const SweepOptions& o, std::ostream& progress) {
+    // Check every option before the first point runs.
+    std::vector<VariedKnob> axes;
+    for (const std::string& v : o.vary) {
+        VariedKnob k = parse_vary(v);
+        for (const VariedKnob& a : axes)
+            if (a.knob == k.knob)
+                throw InputError("--vary " + v, "knob " + k.knob->name() + " is varied twice");
+        axes.push_back(std::move(k));
+    }
+    if (axes.empty()) throw InputError("--vary", "at least one --vary KNOB=V1,V2,… is needed");
+    if (o.cost != "cycles_per_pixel" && o.cost != "latency")
+        throw InputError("--cost " + o.cost, "expected cycles_per_pixel or latency");
+    if (o.divide < 1) throw InputError("--divide", "must be at least 1");
+    if (o.jobs < 1) throw InputError("--jobs", "must be at least 1");
+    check_output_dir(o.out_dir);
+
+    Scene base = load_scene(o.scene);
+    base.camera.width = std::max(1, base.camera.width / o.divide);
+    base.camera.height = std::max(1, base.camera.height / o.divide);
+    for (const std::string& s : o.sets) {
+        const std::size_t eq = s.find('=');
+        const KnobInfo* k = eq == std::string::npos ? nullptr : find_knob(s.substr(0, eq));
+        if (!k)
+            throw InputError("--set " + s, "expected KNOB=VALUE with a knob of `texsim config`");
+        for (const VariedKnob& a : axes)
+            if (a.knob == k)
+                throw InputError("--set " + s, "knob " + k->name() + " is also varied (--vary)");
+        base.hardware.*(k->member) = parse_knob_value(*k, s.substr(eq + 1), "--set " + s);
+    }
+
+    {
+        const Pipeline p(base);
+        const std::vector<std::string> columns = error_columns(ErrorStats(p));
+        if (std::find(columns.begin(), columns.end(), o.error) == columns.end())
+            throw InputError("--error " + o.error, "expected an error column of sweep.csv "
+                                                   "(NAME_max, NAME_mean) or inv_psnr");
+    }
+
+    std::vector<std::size_t> sizes;
+    for (const VariedKnob& a : axes) sizes.push_back(a.values.size());
+    const auto combos = cartesian_product(sizes);
+    std::vector<HardwareConfig> configs;
+    std::vector<PointResult> points(combos.size());
+    for (std::size_t i = 0; i < combos.size(); ++i) {
+        HardwareConfig c = base.hardware;
+        for (std::size_t k = 0; k < axes.size(); ++k) {
+            points[i].values.push_back(axes[k].values[combos[i][k]]);
+            c.*(axes[k].knob->member) = points[i].values.back();
+        }
+        configs.push_back(c);
+    }
+
+    // Points run on `jobs` threads; each has its own Pipeline and timing model.
+    std::vector<std::exception_ptr> failures(points.size());
+    std::atomic<std::size_t> next{0};
+    std::mutex progress_mutex;
+    std::size_t done = 0;
+    const auto worker = [&] {
+        for (std::size_t i = next++; i < points.size(); i = next++) {
+            try {
+                std::vector<std::int64_t> values = points[i].values;
+                points[i] = run_point(base, configs[i]);
+                points[i].values = std::move(values);
+                points[i].is_default = configs[i] == base.hardware;
+                const std::lock_guard<std::mutex> lock(progress_mutex);
+                progress << "sweep: point " << ++done << "/" << points.size() << ": "
+                         << describe_point(axes, points[i]) << " (" << std::fixed
+                         << std::setprecision(3) << points[i].seconds << std::defaultfloat
+                         << " s)\n"
+                         << std::flush;
+            } catch (...) {
+                failures[i] = std::current_exception();
+                next = points.size(); // stop handing out points
+            }
+        }
+    };
+    const int threads = int(std::min<std::size_t>(std::size_t(o.jobs), points.size()));
+    if (threads <= 1) {
+        worker();
+    } else {
+        std::vector<std::thread> pool;
+        for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+        for (std::thread& t : pool) t.join();
+    }
+    for (const std::exception_ptr& f : failures)
+        if (f) std::rethrow_exception(f);
+
+    std::vector<ParetoPoint> pp;
+    for (const PointResult& p : points)
+        pp.push_back({error_value(p, o.error), cost_value(p, o.cost)});
+    for (std::size_t i : pareto_front(pp)) points[i].on_front = true;
+
+    SweepPlot plot;
+    plot.title = std::filesystem::path(o.scene).stem().string() + " (" +
+                 std::to_string(base.camera.width) + "×" + std::to_string(base.camera.height) +
+                 "): " + o.error + " against " + o.cost;
+    plot.error_label = o.error + (o.error == "inv_psnr" ? " (1/dB)" : " (LSB)");
+    plot.cost_label = o.cost == "latency" ? "pipeline latency (cycles)" : "cycles per pixel";
+    for (std::size_t k = 0; k < axes.size(); ++k)
+        plot.label_key += (k ? ", " : "") + axes[k].knob->name();
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        plot.points.push_back(pp[i]);
+        std::string values;
+        for (std::size_t k = 0; k < axes.size(); ++k)
+            values += (k ? ", " : "") + axes[k].knob->value_name(points[i].values[k]);
+        plot.labels.push_back(values);
+        plot.on_front.push_back(points[i].on_front);
+        plot.is_default.push_back(points[i].is_default);
+    }
+    write_outputs(o.out_dir, to_csv(axes, points), plot);
+    return points;
+}
+
+} // namespace texsim::sweep
