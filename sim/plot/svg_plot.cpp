@@ -1,6 +1,7 @@
 #include "plot/svg_plot.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -198,11 +199,23 @@ std::string to_svg(const LinePlot& p) {
           << "<text x=\"" << num(left + pw + 40) << "\" y=\"" << num(ly + 4) << "\">"
           << escape(s.label) << "</text>\n";
     }
+    // Labels that would overlap an earlier one move up a line.
+    std::vector<std::array<double, 2>> placed;
     for (const Annotation& a : p.annotations) {
         if (!std::isfinite(a.x) || !std::isfinite(a.y)) continue;
-        const double X = sx(a.x), Y = sy(a.y);
+        const double X = sx(a.x);
+        double Y = sy(a.y);
+        for (bool moved = true; moved;) {
+            moved = false;
+            for (const auto& q : placed)
+                if (std::fabs(q[0] - X) < 80 && std::fabs(q[1] - Y) < 11) {
+                    Y = q[1] - 11;
+                    moved = true;
+                }
+        }
+        if (!a.label.empty()) placed.push_back({X, Y});
         if (a.ring)
-            o << "<circle cx=\"" << num(X) << "\" cy=\"" << num(Y)
+            o << "<circle cx=\"" << num(X) << "\" cy=\"" << num(sy(a.y))
               << "\" r=\"8\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/>\n";
         if (!a.label.empty())
             o << "<text x=\"" << num(X + 10) << "\" y=\"" << num(Y - 6) << "\" font-size=\"10\">"

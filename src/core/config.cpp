@@ -146,14 +146,14 @@ HardwareConfig load_config_file(const std::string& path) {
 
 void print_knob_table(std::ostream& out) {
     out << std::left << std::setw(28) << "knob" << std::setw(10) << "default" << std::setw(14)
-        << "range" << std::setw(7) << "unit"
+        << "range" << std::setw(12) << "unit"
         << "description\n";
     for (const auto& k : knobs()) {
         const std::string range = k.choices.empty()
                                       ? std::to_string(k.min) + ".." + std::to_string(k.max)
                                       : std::string(k.choices);
         out << std::left << std::setw(28) << k.name() << std::setw(10) << k.value_name(k.def)
-            << std::setw(14) << range << std::setw(7) << k.unit << k.doc << "\n";
+            << std::setw(14) << range << std::setw(12) << k.unit << k.doc << "\n";
     }
 }
 
