@@ -19,6 +19,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     add_info_command(app, commands);
     add_config_command(app, commands);
     add_diff_command(app, commands);
+    add_bench_command(app, commands);
 
     try {
         app.parse(argc, argv);

@@ -1,9 +1,14 @@
-// `texsim info SCENE`: what the scene holds and the hardware configuration it runs with.
+// `texsim info SCENE`: what the scene holds, the hardware configuration it runs with, and the
+// pipeline composed for it: each unit built, its input and output formats (the stage headers'
+// `using` formats) and its latency and initiation interval in the timing model.
 #include <ostream>
+#include <sstream>
 
 #include "cli/commands.hpp"
+#include "testbench/pipeline.hpp"
 #include "texsim/config.hpp"
 #include "texsim/scene.hpp"
+#include "timing/stage_timing.hpp"
 
 namespace texsim::cli {
 
@@ -53,6 +58,62 @@ void print_scene(std::ostream& out, const Scene& s) {
     }
 }
 
+// "TexCoord s16.8 (24 bits)": a format by name, sign, integer and fraction bits.
+template <typename F>
+std::string format(const char* name) {
+    std::ostringstream o;
+    o << name << " " << (F::is_signed ? "s" : "u") << F::int_bits << "." << F::frac_bits << " ("
+      << F::width << " bits)";
+    return o.str();
+}
+
+std::string filter_list(const Pipeline& p) {
+    std::string s;
+    for (Filter f : p.filters()) s += (s.empty() ? "" : ", ") + std::string(to_string(f));
+    return s;
+}
+
+void print_pipeline(std::ostream& out, const Pipeline& p) {
+    const timing::StageTiming t = timing::stage_timing(p.scene().hardware);
+    out << "pipeline";
+    for (const std::string& n : p.stage_names()) out << (n == "perspective" ? " " : " -> ") << n;
+    out << "\n";
+    for (const std::string& n : p.stage_names()) {
+        out << "  " << n << ": ";
+        if (n == "perspective") {
+            out << "in rows N_u, N_v, N_w (int64, forward differences); out u, v "
+                << format<TexCoord>("TexCoord") << ", W " << format<WMantissa>("WMantissa")
+                << " x 2^exp, 1/W " << format<Reciprocal>("Reciprocal") << "; latency "
+                << t.perspective << ", II 1";
+        } else if (n == "lod") {
+            out << "in W " << format<WMantissa>("WMantissa") << "; log2 "
+                << format<Log2Value>("Log2Value") << "; out lambda " << format<Lambda>("Lambda")
+                << ", gamma " << format<LodWeight>("LodWeight") << ", levels; latency " << t.lod
+                << ", II 1";
+        } else if (n == "address") {
+            out << "in u, v " << format<TexCoord>("TexCoord") << ", levels; out texel indices, "
+                << "alpha/beta " << format<TexelWeight>("TexelWeight") << " per level; latency "
+                << t.address << ", II 1";
+        } else if (n == "fetch") {
+            out << "in texel addresses; out 4 or 8 texels Rgba8; tag check II max(1, "
+                << "ceil(lines/" << t.cache_ports << ")), memory latency " << t.memory_latency
+                << ", fragment FIFO " << t.fragment_fifo;
+        } else if (n == "filter") {
+            out << "modes " << filter_list(p) << " (bound per binding at setup); in texels, "
+                << format<BlendWeight>("BlendWeight") << " weights; lerps "
+                << format<Blend>("Blend") << "; out Rgba8; latency " << t.filter_latency(1)
+                << " (bilinear) / " << t.filter_latency(2) << " (trilinear), II "
+                << t.filter_interval(1) << " / " << t.filter_interval(2);
+        } else if (n == "contour") {
+            out << "in T " << format<Blend>("Blend") << ", log2 Ps " << format<Lambda>("Lambda")
+                << "; T' " << format<ContourT>("ContourT") << "; out Rgba8; latency " << t.contour
+                << ", II 1";
+        }
+        out << "\n";
+    }
+    out << "goldens stage-local and end-to-end for the stages above\n";
+}
+
 } // namespace
 
 void add_info_command(CLI::App& app, std::vector<Command>& commands) {
@@ -61,7 +122,9 @@ void add_info_command(CLI::App& app, std::vector<Command>& commands) {
     auto scene = std::make_shared<std::string>();
     sub->add_option("SCENE", *scene, "Scene file (JSON)")->required();
     commands.push_back({sub, [=](std::ostream& out, std::ostream&) {
-                            print_scene(out, load_scene(*scene));
+                            const Scene s = load_scene(*scene);
+                            print_scene(out, s);
+                            print_pipeline(out, Pipeline(s, PipelineOptions{false}));
                             return 0;
                         }});
 }

@@ -21,6 +21,8 @@ struct RenderArgs {
     bool timing = false;
     std::string stats_json, vcd, vcd_window;
     std::vector<std::string> sets; // "group.key=value"
+    std::string resolution;        // "WxH" overrides camera.resolution
+    int threads = 0;               // 0: default_threads()
 };
 
 struct CycleWindow {
@@ -58,6 +60,27 @@ void apply_sets(Scene& scene, const std::vector<std::string>& sets) {
     }
 }
 
+} // namespace
+
+void apply_resolution(Scene& scene, const std::string& v) {
+    if (v.empty()) return;
+    const std::size_t x = v.find('x');
+    const auto number = [&](const std::string& s) {
+        if (s.empty() || s.size() > 5 || s.find_first_not_of("0123456789") != std::string::npos)
+            return -1;
+        const int n = std::stoi(s);
+        return n >= 1 && n <= 16384 ? n : -1;
+    };
+    const int w = x == std::string::npos ? -1 : number(v.substr(0, x));
+    const int h = x == std::string::npos ? -1 : number(v.substr(x + 1));
+    if (w < 0 || h < 0)
+        throw InputError("--resolution", "bad value '" + v + "' (expected WxH, 1 … 16384 each)");
+    scene.camera.width = w;
+    scene.camera.height = h;
+}
+
+namespace {
+
 int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
     // Options and outputs are checked before any work starts.
     std::optional<CycleWindow> window;
@@ -71,6 +94,7 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
     if (!a.vcd.empty()) check_writable(a.vcd, true);
     Scene scene = load_scene(a.scene);
     apply_sets(scene, a.sets);
+    apply_resolution(scene, a.resolution);
     const Pipeline pipeline(scene);
 
     const bool run_timing = a.timing || !a.stats_json.empty() || !a.vcd.empty();
@@ -81,7 +105,9 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
             const CycleWindow w = window.value_or(CycleWindow{});
             vcd.emplace(a.vcd, w.first, w.last);
         }
-        frame_timing = timing::run_frame_timing(pipeline, vcd ? &*vcd : nullptr);
+        // The timing model needs no goldens: the functional model alone (same bits).
+        const Pipeline functional(scene, PipelineOptions{false});
+        frame_timing = timing::run_frame_timing(functional, vcd ? &*vcd : nullptr);
     }
 
     std::vector<FrameSink*> sinks;
@@ -93,7 +119,8 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
     if (!a.trace.empty())
         sinks.push_back(
             &trace.emplace(pipeline, a.trace, frame_timing ? &frame_timing->cycles : nullptr));
-    run_frame(pipeline, sinks, a.quiet ? nullptr : &err);
+    run_frame(pipeline, sinks, a.quiet ? nullptr : &err,
+              a.threads > 0 ? a.threads : default_threads());
     if (!a.quiet) stats.stats.print(out);
     const bool ok = stats.stats.passed();
     out << (ok ? "accuracy: all targets met\n" : "accuracy: targets MISSED\n");
@@ -118,6 +145,12 @@ void add_timing_options(CLI::App* sub, RenderArgs& a) {
                     "Cycles FIRST:LAST the VCD covers (default 0:999)");
     sub->add_option("--set", a.sets,
                     "Override a hardware knob, KNOB=VALUE (e.g. memory.latency=0); repeatable");
+    sub->add_option("--resolution", a.resolution,
+                    "Override the camera's resolution, WxH (e.g. 3840x2160)");
+    sub->add_option("--threads", a.threads,
+                    "Threads evaluating scanlines (default: the hardware's concurrency, 1 if "
+                    "unknown); output is bit-identical for any count")
+        ->check(CLI::Range(1, 256));
 }
 
 } // namespace

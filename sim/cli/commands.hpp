@@ -4,9 +4,14 @@
 #include <functional>
 #include <iosfwd>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+namespace texsim {
+struct Scene;
+}
 
 namespace texsim::cli {
 
@@ -21,5 +26,9 @@ void add_info_command(CLI::App& app, std::vector<Command>& commands);
 void add_config_command(CLI::App& app, std::vector<Command>& commands);
 void add_diff_command(CLI::App& app, std::vector<Command>& commands);
 void add_render_commands(CLI::App& app, std::vector<Command>& commands);
+void add_bench_command(CLI::App& app, std::vector<Command>& commands);
+
+// --resolution WxH: overrides the scene camera's resolution (InputError on a bad value).
+void apply_resolution(Scene& scene, const std::string& value);
 
 } // namespace texsim::cli

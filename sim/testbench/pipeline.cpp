@@ -1,5 +1,7 @@
 #include "testbench/pipeline.hpp"
 
+#include <algorithm>
+
 namespace texsim {
 
 namespace {
@@ -29,6 +31,49 @@ bool nearer(const PerspectiveOut& a, const PerspectiveOut& b) {
     return a.w_mant.raw() > b.w_mant.raw();
 }
 
+void filter_nearest(const TrilinearUnit& unit, const BoundTexture& t, SampleResult& r,
+                    bool goldens) {
+    const Quad fine = fetch_quad(*t.chain, r.addr.fine, t.binding.border);
+    r.tri = unit.nearest(fine);
+    if (goldens) r.color_local = to_double(fine[0]);
+}
+
+void filter_bilinear(const TrilinearUnit& unit, const BoundTexture& t, SampleResult& r,
+                     bool goldens) {
+    const Quad fine = fetch_quad(*t.chain, r.addr.fine, t.binding.border);
+    const LevelAddress& f = r.addr.fine;
+    r.tri = unit.bilinear(fine, f.alpha, f.beta);
+    if (goldens) r.color_local = bilinear_golden(fine, f.alpha.to_double(), f.beta.to_double());
+}
+
+// Trilinear: the second level only where the address says γ > 0 (a data decision, not a mode).
+void filter_trilinear(const TrilinearUnit& unit, const BoundTexture& t, SampleResult& r,
+                      bool goldens) {
+    if (!r.addr.two_levels) return filter_bilinear(unit, t, r, goldens);
+    const Quad fine = fetch_quad(*t.chain, r.addr.fine, t.binding.border);
+    const Quad coarse = fetch_quad(*t.chain, r.addr.coarse, t.binding.border);
+    const LevelAddress& f = r.addr.fine;
+    const LevelAddress& c = r.addr.coarse;
+    r.tri =
+        unit.trilinear(TrilinearIn{fine, coarse, f.alpha, f.beta, c.alpha, c.beta, r.lod.gamma});
+    if (goldens)
+        r.color_local =
+            trilinear_golden(fine, coarse, f.alpha.to_double(), f.beta.to_double(),
+                             c.alpha.to_double(), c.beta.to_double(), r.lod.gamma.to_double());
+}
+
+FilterFn filter_function(Filter f) {
+    switch (f) {
+    case Filter::Nearest:
+        return filter_nearest;
+    case Filter::Bilinear:
+        return filter_bilinear;
+    case Filter::Trilinear:
+        return filter_trilinear;
+    }
+    return filter_trilinear;
+}
+
 } // namespace
 
 Quad fetch_quad(const MipChain& chain, const LevelAddress& a, const Rgba8& border) {
@@ -51,12 +96,13 @@ BoundTexture Pipeline::bind(const Object& plane, const TextureBinding& b) {
     t.persp = make_perspective_setup(view_, plane, l0.width, l0.height, scene_.hardware);
     t.address = make_address_setup(*t.chain, b);
     t.lod = make_lod_setup(view_, plane, l0.width, l0.height, levels, b, scene_.hardware);
+    t.filter = filter_function(b.filter);
     return t;
 }
 
-Pipeline::Pipeline(const Scene& scene)
+Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
     : scene_(scene), view_(make_view(scene.camera)), persp_(scene.hardware), lod_(scene.hardware),
-      address_(scene.hardware), trilinear_(scene.hardware), contour_(scene.hardware),
+      address_(scene.hardware), trilinear_(scene.hardware), options_(options),
       footprint_levels_(Lambda::from_int(scene.hardware.lod_footprint == 1 ? 1 : 0)) {
     chains_.reserve(scene_.textures.size());
     for (const TextureDesc& d : scene_.textures) chains_.push_back(make_texture(d));
@@ -74,6 +120,7 @@ Pipeline::Pipeline(const Scene& scene)
         }
         planes_.push_back(std::move(p));
     }
+    if (has_contour_) contour_.emplace(scene_.hardware);
     // Row sets, after planes_ stops moving.
     for (PlaneSetup& p : planes_) {
         p.rows = row_sets_.size();
@@ -84,6 +131,32 @@ Pipeline::Pipeline(const Scene& scene)
             row_sets_.push_back(&(*t)->persp);
         }
     }
+}
+
+std::vector<std::string> Pipeline::stage_names() const {
+    std::vector<std::string> n = {"perspective"};
+    const bool textured = std::any_of(planes_.begin(), planes_.end(),
+                                      [](const PlaneSetup& p) { return p.texture || p.shape; });
+    if (textured) n.insert(n.end(), {"lod", "address", "fetch", "filter"});
+    if (has_contour_) n.push_back("contour");
+    return n;
+}
+
+std::vector<Filter> Pipeline::filters() const {
+    std::vector<Filter> used;
+    for (Filter f : {Filter::Nearest, Filter::Bilinear, Filter::Trilinear}) {
+        for (const PlaneSetup& p : planes_) {
+            bool uses = false;
+            for (const std::optional<BoundTexture>* t :
+                 {&p.texture, &p.shape, &p.inside, &p.outside})
+                uses = uses || (*t && (*t)->binding.filter == f);
+            if (uses) {
+                used.push_back(f);
+                break;
+            }
+        }
+    }
+    return used;
 }
 
 std::vector<PerspectiveNumerators> Pipeline::start_row(int x0, int y) const {
@@ -102,35 +175,23 @@ SampleResult Pipeline::sample(const BoundTexture& t, const std::vector<Perspecti
                               int x, int y, PerspectiveOut* persp_out, PerspectiveGolden* local,
                               PerspectiveGolden* e2e_out) const {
     SampleResult r;
+    const bool goldens = options_.goldens;
     const PerspectiveNumerators& n = rows[t.rows];
     const PerspectiveOut p = persp_.divide(t.persp, n);
-    const PerspectiveGolden e2e = perspective_golden_exact(t.persp, x, y);
     if (persp_out) *persp_out = p;
-    if (local) *local = perspective_golden_local(t.persp, n);
-    if (e2e_out) *e2e_out = e2e;
+    PerspectiveGolden e2e;
+    if (goldens) {
+        e2e = perspective_golden_exact(t.persp, x, y);
+        if (local) *local = perspective_golden_local(t.persp, n);
+        if (e2e_out) *e2e_out = e2e;
+    }
 
     const LodIn li{p.w_mant, p.w_exp, x, y};
     r.lod = lod_.compute(t.lod, li);
-    r.lambda_local = lod_golden_local(t.lod, li, scene_.hardware).lambda;
     r.addr = address_.compute(t.address, p.u, p.v, r.lod);
-
-    const Quad fine = fetch_quad(*t.chain, r.addr.fine, t.binding.border);
-    const LevelAddress& f = r.addr.fine;
-    if (t.binding.filter == Filter::Nearest) {
-        r.tri = trilinear_.nearest(fine);
-        r.color_local = to_double(fine[0]);
-    } else if (!r.addr.two_levels) {
-        r.tri = trilinear_.bilinear(fine, f.alpha, f.beta);
-        r.color_local = bilinear_golden(fine, f.alpha.to_double(), f.beta.to_double());
-    } else {
-        const Quad coarse = fetch_quad(*t.chain, r.addr.coarse, t.binding.border);
-        const LevelAddress& c = r.addr.coarse;
-        r.tri = trilinear_.trilinear(
-            TrilinearIn{fine, coarse, f.alpha, f.beta, c.alpha, c.beta, r.lod.gamma});
-        r.color_local =
-            trilinear_golden(fine, coarse, f.alpha.to_double(), f.beta.to_double(),
-                             c.alpha.to_double(), c.beta.to_double(), r.lod.gamma.to_double());
-    }
+    t.filter(trilinear_, t, r, goldens);
+    if (!goldens) return r;
+    r.lambda_local = lod_golden_local(t.lod, li, scene_.hardware).lambda;
 
     // End to end: exact plane → exact λ (by the formula the configuration selects) → double
     // address and blend.
@@ -166,8 +227,10 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
     if (px.object < 0) return px;
     const PlaneSetup& plane = planes_[std::size_t(px.object)];
     px.persp = best;
-    px.persp_local = perspective_golden_local(plane.persp, rows[plane.rows]);
-    px.persp_e2e = perspective_golden_exact(plane.persp, x, y);
+    if (options_.goldens) {
+        px.persp_local = perspective_golden_local(plane.persp, rows[plane.rows]);
+        px.persp_e2e = perspective_golden_exact(plane.persp, x, y);
+    }
     px.color = plane.color;
     px.color_e2e = to_double(plane.color);
 
@@ -203,15 +266,17 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
             // stays 1.5 pixels wide rather than 3.
             const Blend t = c.shape.tri.unrounded[3];
             const Lambda log2_ps = c.shape.lod.lambda - footprint_levels_;
-            c.out = contour_.compute(t, log2_ps, in, out);
-            const double td = t.to_double() / 256.0, ld = log2_ps.to_double();
-            c.t_local = contour_golden_shift_add(td, ld);
-            c.t_exact = contour_golden_exact(td, ld);
-            c.t_e2e = contour_golden_exact(c.shape.color_e2e[3] / 256.0,
-                                           c.shape.lambda_e2e - footprint_levels_.to_double());
+            c.out = contour_->compute(t, log2_ps, in, out);
             px.color = c.out.color;
-            for (int k = 0; k < 4; ++k)
-                px.color_e2e[k] = out_e2e[k] + c.t_e2e * (in_e2e[k] - out_e2e[k]);
+            if (options_.goldens) {
+                const double td = t.to_double() / 256.0, ld = log2_ps.to_double();
+                c.t_local = contour_golden_shift_add(td, ld);
+                c.t_exact = contour_golden_exact(td, ld);
+                c.t_e2e = contour_golden_exact(c.shape.color_e2e[3] / 256.0,
+                                               c.shape.lambda_e2e - footprint_levels_.to_double());
+                for (int k = 0; k < 4; ++k)
+                    px.color_e2e[k] = out_e2e[k] + c.t_e2e * (in_e2e[k] - out_e2e[k]);
+            }
         } else {
             px.color = in;
             px.color_e2e = in_e2e;

@@ -6,11 +6,18 @@
 // outputs, the stage-local golden (the same inputs in double) and the end-to-end golden (the
 // golden chain from the exact plane) are kept in a PixelResult for the testbench's sinks:
 // statistics, EXR channels, traces.
+//
+// Composition (SPEC §1): a Pipeline holds only the units its scene uses — no contour unit
+// without a contour binding (and effects.contour), a filter function per binding bound at
+// setup (nearest, bilinear or trilinear; never a per-pixel switch on the mode), and the goldens
+// only when PipelineOptions::goldens asks for them (the functional model alone for the timing
+// model and the benchmark). stage_names() lists what was built.
 #pragma once
 
 #include <array>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "texsim/address.hpp"
@@ -57,6 +64,13 @@ struct PixelResult {
     std::array<double, 4> color_e2e{}; // end-to-end golden final colour, 0 … 255
 };
 
+struct BoundTexture;
+
+// The filter of one binding (nearest, bilinear or trilinear), bound when the pipeline is
+// built: fills r.tri from r.addr (and r.color_local when `goldens`).
+using FilterFn = void (*)(const TrilinearUnit& unit, const BoundTexture& t, SampleResult& r,
+                          bool goldens);
+
 // A texture binding resolved when the pipeline is built. Each has its own perspective rows:
 // u, v are in level-0 texels of this texture.
 struct BoundTexture {
@@ -66,7 +80,8 @@ struct BoundTexture {
     PerspectiveSetup persp;
     AddressSetup address;
     LodSetup lod;
-    std::size_t rows = 0; // index of its accumulators in the pipeline's row set
+    FilterFn filter = nullptr; // from binding.filter
+    std::size_t rows = 0;      // index of its accumulators in the pipeline's row set
 };
 
 struct PlaneSetup {
@@ -77,9 +92,17 @@ struct PlaneSetup {
     Rgba8 color{};
 };
 
+// What the pipeline computes per pixel, fixed when it is built.
+struct PipelineOptions {
+    // The stage-local and end-to-end goldens beside the bit-exact stages (error statistics,
+    // err.* / e2e.* / study.* channels). Off: the bit-exact functional model alone; the golden
+    // fields of PixelResult stay 0 and every bit-exact field is unchanged (traces identical).
+    bool goldens = true;
+};
+
 class Pipeline {
 public:
-    explicit Pipeline(const Scene& scene);
+    explicit Pipeline(const Scene& scene, PipelineOptions options = {});
     Pipeline(const Pipeline&) = delete; // holds pointers into itself
     Pipeline& operator=(const Pipeline&) = delete;
 
@@ -88,6 +111,12 @@ public:
     const std::vector<PlaneSetup>& planes() const { return planes_; }
     const std::vector<MipChain>& textures() const { return chains_; }
     bool has_contour() const { return has_contour_; }
+    const PipelineOptions& options() const { return options_; }
+    // The units built for this scene, in pipeline order: "perspective", and when some object
+    // is textured "lod", "address", "fetch", "filter", then "contour" when has_contour().
+    std::vector<std::string> stage_names() const;
+    // The filter modes the bindings use (each once, in the order nearest, bilinear, trilinear).
+    std::vector<Filter> filters() const;
 
     // Evaluates pixel (x, y); `rows` are the accumulators of every perspective row set at
     // this pixel, advanced by the caller with forward differences along the scanline.
@@ -111,8 +140,9 @@ private:
     LodUnit lod_;
     AddressUnit address_;
     TrilinearUnit trilinear_;
-    ContourUnit contour_;
+    std::optional<ContourUnit> contour_; // only when has_contour_
     bool has_contour_ = false;
+    PipelineOptions options_;
     Lambda footprint_levels_; // log2 of lod.footprint's factor: 1 for paper, 0 for vulkan
 };
 

@@ -23,8 +23,14 @@ public:
 };
 
 // Renders the frame through every sink; progress (a line on stderr-like `progress`,
-// updated in place) when the frame takes longer than a second.
-void run_frame(const Pipeline& p, const std::vector<FrameSink*>& sinks, std::ostream* progress);
+// updated in place) when the frame takes longer than a second. With threads > 1, that many
+// workers evaluate whole scanlines (each from its own start_row) while the calling thread feeds
+// the sinks row by row in scanline order, so every sink sees exactly the 1-thread sequence:
+// EXR, trace and statistics are byte-identical for any thread count. Memory: 2·threads rows.
+void run_frame(const Pipeline& p, const std::vector<FrameSink*>& sinks, std::ostream* progress,
+               int threads = 1);
+// The default of --threads: std::thread::hardware_concurrency(), 1 when it is unknown.
+int default_threads();
 
 class StatsSink : public FrameSink {
 public:

@@ -1,0 +1,203 @@
+#include "bench/bench.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <ostream>
+#include <thread>
+
+#include <OpenImageIO/oiioversion.h>
+
+#include "bench/oiio_lookups.hpp"
+#include "cli/commands.hpp"
+#include "testbench/testbench.hpp"
+#include "texsim/error.hpp"
+#include "texsim/scene.hpp"
+#include "timing/frame_timing.hpp"
+
+namespace texsim::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The work of one frame for a measurement: returns the simulated cycles (timing model) or 0.
+struct Work {
+    std::string name;
+    std::function<std::uint64_t()> frame;
+    double lookups = 0; // per frame
+    int threads = 1;
+    std::vector<double> rates{}, cycle_rates{}; // per round
+};
+
+// Texture lookups of one frame (a lookup: one binding sampled at one pixel).
+std::size_t count_lookups(const Pipeline& p) {
+    std::size_t n = 0;
+    const int w = p.scene().camera.width, h = p.scene().camera.height;
+    for (int y = 0; y < h; ++y) {
+        std::vector<PerspectiveNumerators> rows = p.start_row(0, y);
+        for (int x = 0; x < w; ++x) {
+            const PixelResult px = p.evaluate(x, y, rows);
+            p.step_row(rows);
+            n += px.texture ? 1 : 0;
+            if (px.contour)
+                n += 1 + (px.contour->inside_textured ? 1 : 0) +
+                     (px.contour->outside_textured ? 1 : 0);
+        }
+    }
+    return n;
+}
+
+// Rows y ≡ first (mod step) of the frame through p.evaluate; a checksum of the colours keeps
+// the work from being optimised away.
+std::uint64_t evaluate_rows(const Pipeline& p, int first, int step) {
+    std::uint64_t sum = 0;
+    const int w = p.scene().camera.width, h = p.scene().camera.height;
+    for (int y = first; y < h; y += step) {
+        std::vector<PerspectiveNumerators> rows = p.start_row(0, y);
+        for (int x = 0; x < w; ++x) {
+            const PixelResult px = p.evaluate(x, y, rows);
+            p.step_row(rows);
+            sum += px.color[0] + px.color[3];
+        }
+    }
+    return sum;
+}
+
+std::atomic<std::uint64_t> g_sink{0}; // checksums land here
+
+std::uint64_t evaluate_frame(const Pipeline& p, int threads) {
+    if (threads <= 1) {
+        g_sink += evaluate_rows(p, 0, 1);
+        return 0;
+    }
+    std::vector<std::thread> pool;
+    for (int i = 0; i < threads; ++i)
+        pool.emplace_back([&p, i, threads] { g_sink += evaluate_rows(p, i, threads); });
+    for (std::thread& t : pool) t.join();
+    return 0;
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string mega(double r) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f M", r / 1e6);
+    return b;
+}
+
+std::string times(double r) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2fx", r);
+    return b;
+}
+
+std::string pad(std::string s, std::size_t n) {
+    if (s.size() < n) s.append(n - s.size(), ' ');
+    return s;
+}
+
+std::string lpad(std::string s, std::size_t n) {
+    if (s.size() < n) s.insert(0, n - s.size(), ' ');
+    return s;
+}
+
+} // namespace
+
+int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) {
+    Scene scene = load_scene(o.scene);
+    cli::apply_resolution(scene, o.resolution);
+    const int threads = o.threads > 0 ? o.threads : default_threads();
+    const Pipeline functional(scene, PipelineOptions{false});
+    const Pipeline golden(scene);
+    progress << "bench: preparing the OpenImageIO textures and lookups\n";
+    const OiioLookups oiio(functional);
+    const double lookups = double(count_lookups(functional));
+    if (lookups == 0) throw InputError(o.scene, "the frame makes no texture lookups");
+
+    std::vector<Work> work;
+    work.push_back({"functional (bit-exact, no goldens)",
+                    [&] { return evaluate_frame(functional, 1); }, lookups});
+    work.push_back(
+        {"functional + golden comparison", [&] { return evaluate_frame(golden, 1); }, lookups});
+    work.push_back({"timing model (cycle-accurate)",
+                    [&] { return timing::run_frame_timing(functional).stats.cycles; }, lookups});
+    work.push_back({"OpenImageIO TextureSystem trilinear",
+                    [&] {
+                        g_sink += std::uint64_t(oiio.run_once());
+                        return std::uint64_t(0);
+                    },
+                    double(oiio.size())});
+    if (threads > 1)
+        work.push_back({"functional on " + std::to_string(threads) + " threads",
+                        [&] { return evaluate_frame(functional, threads); }, lookups, threads});
+    // The cost of each effect the scene uses: the same scene with it switched off.
+    std::vector<std::unique_ptr<Pipeline>> without;
+    const auto add_without = [&](const std::string& effect, bool Effects::*flag) {
+        if (!(scene.effects.*flag)) return;
+        Scene off = scene;
+        off.effects.*flag = false;
+        without.push_back(std::make_unique<Pipeline>(off, PipelineOptions{false}));
+        const Pipeline& p = *without.back();
+        work.push_back({"functional, " + effect + " off", [&p] { return evaluate_frame(p, 1); },
+                        double(count_lookups(p))});
+    };
+    add_without("mipmap", &Effects::mipmap);
+    const bool contour_used = std::any_of(scene.objects.begin(), scene.objects.end(),
+                                          [](const Object& ob) { return bool(ob.contour); });
+    if (contour_used) add_without("contour", &Effects::contour);
+
+    // Rounds: each measurement in turn, repeated whole frames for its share of the round, so
+    // the ratios come from neighbouring runs on a shared machine; medians over the rounds.
+    const double share = o.seconds / double(o.rounds) / double(work.size());
+    for (int r = 0; r < o.rounds; ++r) {
+        progress << "bench: round " << (r + 1) << "/" << o.rounds << "\n";
+        for (Work& wk : work) {
+            const auto start = Clock::now();
+            double frames = 0, cycles = 0, elapsed = 0;
+            do {
+                cycles += double(wk.frame());
+                frames += 1;
+                elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+            } while (elapsed < share);
+            wk.rates.push_back(frames * wk.lookups / elapsed);
+            wk.cycle_rates.push_back(cycles / elapsed);
+        }
+    }
+
+    const double oiio_rate = median(work[3].rates);
+    const double one_thread = median(work[0].rates);
+    out << "texsim bench " << o.scene << ": " << scene.camera.width << "x" << scene.camera.height
+        << ", " << std::size_t(lookups) << " texture lookups per frame, " << o.rounds
+        << " rounds of " << work.size() << " measurements, medians\n\n";
+    out << pad("measurement", 40) << lpad("lookups/s", 12) << lpad("per thread", 12)
+        << lpad("vs OIIO/thread", 16) << "  notes\n";
+    for (const Work& wk : work) {
+        const double rate = median(wk.rates);
+        const double per_thread = rate / double(wk.threads);
+        std::string note;
+        if (!wk.cycle_rates.empty() && median(wk.cycle_rates) > 0)
+            note = mega(median(wk.cycle_rates)) + " simulated cycles/s";
+        if (wk.threads > 1) note = "scaling " + times(rate / one_thread) + " over 1 thread";
+        if (&wk == &work[3]) note = "reference";
+        if (wk.name.find(" off") != std::string::npos)
+            note = "frame time " + times(one_thread / lookups / (rate / wk.lookups)) +
+                   " of the full scene's";
+        out << pad(wk.name, 40) << lpad(mega(rate), 12) << lpad(mega(per_thread), 12)
+            << lpad(times(per_thread / oiio_rate), 16) << "  " << note << "\n";
+    }
+    out << "\nOpenImageIO " << OIIO_VERSION_STRING << " TextureSystem: " << mega(oiio_rate)
+        << " lookups/s on 1 thread; functional model " << times(one_thread / oiio_rate)
+        << " of it per thread (SPEC §7 target 20x)\n";
+    return 0;
+}
+
+} // namespace texsim::bench

@@ -1,0 +1,43 @@
+// OpenImageIO's TextureSystem on the lookups a scene's pipeline makes, for `texsim bench`: every
+// texture lookup of the frame as (s, t) and screen derivatives from the exact plane, against a
+// tiled, MIP-mapped TIFF holding texsim's own mip chain (the texels texsim filters; written the
+// way tests/test_oiio_crosscheck.cpp does), looked up through a TextureHandle and a per-thread
+// info with the binding's wrap and filter (trilinear: InterpBilinear + MipModeTrilinear).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "testbench/pipeline.hpp"
+
+namespace texsim::bench {
+
+// One lookup: texture chain index, (s, t) and the derivatives along x and y.
+struct OiioLookup {
+    std::uint32_t texture = 0;
+    std::uint32_t binding = 0; // index into OiioLookups' options
+    float s = 0, t = 0, dsdx = 0, dtdx = 0, dsdy = 0, dtdy = 0;
+};
+
+class OiioLookups {
+public:
+    // Writes the textures under a fresh temporary folder (removed by the destructor) and
+    // collects every lookup of p's frame in scanline order.
+    explicit OiioLookups(const Pipeline& p);
+    ~OiioLookups();
+    OiioLookups(const OiioLookups&) = delete;
+    OiioLookups& operator=(const OiioLookups&) = delete;
+
+    std::size_t size() const { return lookups_.size(); }
+    // Runs every lookup once on the calling thread; returns a checksum of the results.
+    double run_once() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+    std::vector<OiioLookup> lookups_;
+};
+
+} // namespace texsim::bench
