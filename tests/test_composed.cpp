@@ -1,0 +1,137 @@
+// The pipeline is composed from the scene (SPEC §1, issue 7): a scene without contour bindings
+// builds no contour unit (seen through the Pipeline API and `texsim info`), one with them
+// does, the filter of each binding is the one the scene names, and the functional model
+// without goldens produces exactly the bit-exact fields of the full model.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "test_util.hpp"
+#include "testbench/testbench.hpp"
+#include "texsim/scene.hpp"
+
+using texsim::testing::run_cli;
+using texsim::testing::source_path;
+using texsim::testing::TempDir;
+
+namespace {
+
+bool has(const std::vector<std::string>& v, const std::string& s) {
+    return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+// The "pipeline …" line of `texsim info` and the stage lines under it.
+std::string info_pipeline(const std::string& scene) {
+    const auto r = run_cli({"info", source_path(scene)});
+    REQUIRE(r.code == 0);
+    const std::size_t at = r.out.find("\npipeline ");
+    REQUIRE(at != std::string::npos);
+    return r.out.substr(at + 1);
+}
+
+std::string read_all(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+} // namespace
+
+TEST_CASE("a scene without contour textures builds no contour stage; one with them does") {
+    const texsim::Scene plain =
+        texsim::load_scene(source_path("scenes/regress/plane_checker.json"));
+    REQUIRE(std::none_of(plain.objects.begin(), plain.objects.end(),
+                         [](const texsim::Object& o) { return bool(o.contour); }));
+    const texsim::Pipeline p(plain);
+    CHECK_FALSE(p.has_contour());
+    CHECK_FALSE(has(p.stage_names(), "contour"));
+    CHECK(p.stage_names() ==
+          std::vector<std::string>{"perspective", "lod", "address", "fetch", "filter"});
+    const std::string info = info_pipeline("scenes/regress/plane_checker.json");
+    CHECK(info.find("contour") == std::string::npos);
+    CHECK(info.find("  filter: modes trilinear") != std::string::npos);
+
+    const texsim::Scene with = texsim::load_scene(source_path("scenes/regress/plane_contour.json"));
+    REQUIRE(std::any_of(with.objects.begin(), with.objects.end(),
+                        [](const texsim::Object& o) { return bool(o.contour); }));
+    const texsim::Pipeline q(with);
+    CHECK(q.has_contour());
+    CHECK(q.stage_names().back() == "contour");
+    const std::string info_c = info_pipeline("scenes/regress/plane_contour.json");
+    CHECK(info_c.find("-> filter -> contour\n") != std::string::npos);
+    CHECK(info_c.find("\n  contour: ") != std::string::npos);
+
+    // The contour effect switched off: the bindings are still sampled, the unit is not built.
+    texsim::Scene off = with;
+    off.effects.contour = false;
+    const texsim::Pipeline r(off);
+    CHECK_FALSE(r.has_contour());
+    CHECK_FALSE(has(r.stage_names(), "contour"));
+}
+
+TEST_CASE("each binding's filter is bound at setup to the mode the scene names") {
+    texsim::Scene s = texsim::load_scene(source_path("scenes/regress/plane_checker.json"));
+    for (texsim::Filter f :
+         {texsim::Filter::Nearest, texsim::Filter::Bilinear, texsim::Filter::Trilinear}) {
+        s.objects[0].texture->filter = f;
+        const texsim::Pipeline p(s);
+        CHECK(p.filters() == std::vector<texsim::Filter>{f});
+        // Distinct modes bind distinct functions.
+        const texsim::FilterFn fn = p.planes()[0].texture->filter;
+        const bool bound = fn != nullptr;
+        REQUIRE(bound);
+        texsim::Scene other = s;
+        other.objects[0].texture->filter =
+            f == texsim::Filter::Nearest ? texsim::Filter::Bilinear : texsim::Filter::Nearest;
+        const texsim::Pipeline q(other);
+        const bool distinct = q.planes()[0].texture->filter != fn;
+        CHECK(distinct);
+    }
+}
+
+TEST_CASE("the functional model without goldens gives the same bit-exact trace") {
+    const TempDir dir;
+    for (const char* rel : {"scenes/regress/plane_checker.json", "scenes/regress/plane_mips.json",
+                            "scenes/regress/plane_contour.json"}) {
+        const texsim::Scene scene = texsim::load_scene(source_path(rel));
+        const texsim::Pipeline full(scene);
+        const texsim::Pipeline functional(scene, texsim::PipelineOptions{false});
+        CHECK(full.options().goldens);
+        CHECK_FALSE(functional.options().goldens);
+        {
+            texsim::TraceSink a(full, dir.file("full.trace"));
+            texsim::run_frame(full, {&a}, nullptr);
+            texsim::TraceSink b(functional, dir.file("functional.trace"));
+            texsim::run_frame(functional, {&b}, nullptr);
+        }
+        const std::string a = read_all(dir.file("full.trace"));
+        INFO(rel);
+        CHECK(a.size() > 1000);
+        CHECK(a == read_all(dir.file("functional.trace")));
+        // And the goldens really are skipped: the first textured pixel's end-to-end λ and
+        // LOD-study values are computed only by the full model.
+        std::vector<texsim::PerspectiveNumerators> rows =
+            full.start_row(0, scene.camera.height - 1);
+        const int y = scene.camera.height - 1;
+        for (int x = 0; x < scene.camera.width; ++x) {
+            const texsim::PixelResult f = full.evaluate(x, y, rows);
+            const texsim::PixelResult g = functional.evaluate(x, y, rows);
+            full.step_row(rows);
+            const texsim::SampleResult* fs = f.texture   ? &*f.texture
+                                             : f.contour ? &f.contour->shape
+                                                         : nullptr;
+            const texsim::SampleResult* gs = g.texture   ? &*g.texture
+                                             : g.contour ? &g.contour->shape
+                                                         : nullptr;
+            if (!fs) continue;
+            REQUIRE(gs != nullptr);
+            CHECK(fs->study.paper_z != 0.0);
+            CHECK(gs->study.paper_z == 0.0);
+            CHECK(g.color == f.color);
+            break;
+        }
+    }
+}
