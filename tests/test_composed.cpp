@@ -135,3 +135,45 @@ TEST_CASE("the functional model without goldens gives the same bit-exact trace")
         }
     }
 }
+
+TEST_CASE("the functional fast path gives evaluate()'s colour on every pixel") {
+    std::vector<texsim::Scene> scenes;
+    for (const char* rel : {"scenes/regress/plane_checker.json", "scenes/regress/plane_mips.json",
+                            "scenes/regress/plane_contour.json"}) {
+        scenes.push_back(texsim::load_scene(source_path(rel)));
+        texsim::Scene off = scenes.back();
+        off.effects.mipmap = false;
+        off.effects.contour = false;
+        scenes.push_back(off);
+    }
+    // Every filter on the checker; and a second, untextured plane, so visibility divides.
+    for (texsim::Filter f : {texsim::Filter::Nearest, texsim::Filter::Bilinear}) {
+        texsim::Scene s = scenes[0];
+        s.objects[0].texture->filter = f;
+        scenes.push_back(s);
+    }
+    {
+        texsim::Scene s = scenes[0];
+        texsim::Object below = s.objects[0];
+        below.origin.y -= 0.5; // below: both planes valid on many pixels, the textured one nearer
+        below.texture.reset();
+        s.objects.push_back(below);
+        scenes.push_back(s);
+    }
+    for (const texsim::Scene& scene : scenes) {
+        const texsim::Pipeline p(scene, texsim::PipelineOptions{false});
+        std::size_t differ = 0, textured = 0;
+        for (int y = 0; y < scene.camera.height; ++y) {
+            std::vector<texsim::PerspectiveNumerators> rows = p.start_row(0, y);
+            for (int x = 0; x < scene.camera.width; ++x) {
+                const texsim::PixelResult px = p.evaluate(x, y, rows);
+                differ += p.shade(x, y, rows) == px.color ? 0 : 1;
+                textured += px.texture || px.contour ? 1 : 0;
+                p.step_row(rows);
+            }
+        }
+        INFO(scene.file << " objects " << scene.objects.size());
+        CHECK(textured > 1000);
+        CHECK(differ == 0);
+    }
+}

@@ -51,17 +51,22 @@ std::size_t count_lookups(const Pipeline& p) {
     return n;
 }
 
-// Rows y ≡ first (mod step) of the frame through p.evaluate; a checksum of the colours keeps
-// the work from being optimised away.
-std::uint64_t evaluate_rows(const Pipeline& p, int first, int step) {
+// How a measurement runs the functional model: the colour only (Pipeline::shade) or every
+// stage's outputs (Pipeline::evaluate, what the sinks get).
+enum class Path { Shade, Evaluate };
+
+// Rows y ≡ first (mod step) of the frame; a checksum of the colours keeps the work from being
+// optimised away.
+std::uint64_t evaluate_rows(const Pipeline& p, Path path, int first, int step) {
     std::uint64_t sum = 0;
     const int w = p.scene().camera.width, h = p.scene().camera.height;
     for (int y = first; y < h; y += step) {
         std::vector<PerspectiveNumerators> rows = p.start_row(0, y);
         for (int x = 0; x < w; ++x) {
-            const PixelResult px = p.evaluate(x, y, rows);
+            const Rgba8 c =
+                path == Path::Shade ? p.shade(x, y, rows) : p.evaluate(x, y, rows).color;
             p.step_row(rows);
-            sum += px.color[0] + px.color[3];
+            sum += c[0] + c[3];
         }
     }
     return sum;
@@ -69,14 +74,14 @@ std::uint64_t evaluate_rows(const Pipeline& p, int first, int step) {
 
 std::atomic<std::uint64_t> g_sink{0}; // checksums land here
 
-std::uint64_t evaluate_frame(const Pipeline& p, int threads) {
+std::uint64_t evaluate_frame(const Pipeline& p, Path path, int threads) {
     if (threads <= 1) {
-        g_sink += evaluate_rows(p, 0, 1);
+        g_sink += evaluate_rows(p, path, 0, 1);
         return 0;
     }
     std::vector<std::thread> pool;
     for (int i = 0; i < threads; ++i)
-        pool.emplace_back([&p, i, threads] { g_sink += evaluate_rows(p, i, threads); });
+        pool.emplace_back([&p, path, i, threads] { g_sink += evaluate_rows(p, path, i, threads); });
     for (std::thread& t : pool) t.join();
     return 0;
 }
@@ -124,10 +129,13 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
     if (lookups == 0) throw InputError(o.scene, "the frame makes no texture lookups");
 
     std::vector<Work> work;
-    work.push_back({"functional (bit-exact, no goldens)",
-                    [&] { return evaluate_frame(functional, 1); }, lookups});
-    work.push_back(
-        {"functional + golden comparison", [&] { return evaluate_frame(golden, 1); }, lookups});
+    constexpr std::size_t kOiio = 4; // the reference row
+    work.push_back({"functional, colour only (shade)",
+                    [&] { return evaluate_frame(functional, Path::Shade, 1); }, lookups});
+    work.push_back({"functional, all stage outputs",
+                    [&] { return evaluate_frame(functional, Path::Evaluate, 1); }, lookups});
+    work.push_back({"functional + golden comparison",
+                    [&] { return evaluate_frame(golden, Path::Evaluate, 1); }, lookups});
     work.push_back({"timing model (cycle-accurate)",
                     [&] { return timing::run_frame_timing(functional).stats.cycles; }, lookups});
     work.push_back({"OpenImageIO TextureSystem trilinear",
@@ -137,8 +145,9 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
                     },
                     double(oiio.size())});
     if (threads > 1)
-        work.push_back({"functional on " + std::to_string(threads) + " threads",
-                        [&] { return evaluate_frame(functional, threads); }, lookups, threads});
+        work.push_back({"functional, colour only, " + std::to_string(threads) + " threads",
+                        [&] { return evaluate_frame(functional, Path::Shade, threads); }, lookups,
+                        threads});
     // The cost of each effect the scene uses: the same scene with it switched off.
     std::vector<std::unique_ptr<Pipeline>> without;
     const auto add_without = [&](const std::string& effect, bool Effects::*flag) {
@@ -147,7 +156,8 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
         off.effects.*flag = false;
         without.push_back(std::make_unique<Pipeline>(off, PipelineOptions{false}));
         const Pipeline& p = *without.back();
-        work.push_back({"functional, " + effect + " off", [&p] { return evaluate_frame(p, 1); },
+        work.push_back({"functional, colour only, " + effect + " off",
+                        [&p] { return evaluate_frame(p, Path::Shade, 1); },
                         double(count_lookups(p))});
     };
     add_without("mipmap", &Effects::mipmap);
@@ -173,7 +183,7 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
         }
     }
 
-    const double oiio_rate = median(work[3].rates);
+    const double oiio_rate = median(work[kOiio].rates);
     const double one_thread = median(work[0].rates);
     out << "texsim bench " << o.scene << ": " << scene.camera.width << "x" << scene.camera.height
         << ", " << std::size_t(lookups) << " texture lookups per frame, " << o.rounds
@@ -187,7 +197,7 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
         if (!wk.cycle_rates.empty() && median(wk.cycle_rates) > 0)
             note = mega(median(wk.cycle_rates)) + " simulated cycles/s";
         if (wk.threads > 1) note = "scaling " + times(rate / one_thread) + " over 1 thread";
-        if (&wk == &work[3]) note = "reference";
+        if (&wk == &work[kOiio]) note = "reference";
         if (wk.name.find(" off") != std::string::npos)
             note = "frame time " + times(one_thread / lookups / (rate / wk.lookups)) +
                    " of the full scene's";

@@ -31,35 +31,33 @@ bool nearer(const PerspectiveOut& a, const PerspectiveOut& b) {
     return a.w_mant.raw() > b.w_mant.raw();
 }
 
-void filter_nearest(const TrilinearUnit& unit, const BoundTexture& t, SampleResult& r,
-                    bool goldens) {
-    const Quad fine = fetch_quad(*t.chain, r.addr.fine, t.binding.border);
-    r.tri = unit.nearest(fine);
-    if (goldens) r.color_local = to_double(fine[0]);
+TrilinearOut filter_nearest(const TrilinearUnit& unit, const BoundTexture& t, const AddressOut& a,
+                            LodWeight, std::array<double, 4>* local) {
+    const Quad fine = fetch_quad(*t.chain, a.fine, t.binding.border);
+    if (local) *local = to_double(fine[0]);
+    return unit.nearest(fine);
 }
 
-void filter_bilinear(const TrilinearUnit& unit, const BoundTexture& t, SampleResult& r,
-                     bool goldens) {
-    const Quad fine = fetch_quad(*t.chain, r.addr.fine, t.binding.border);
-    const LevelAddress& f = r.addr.fine;
-    r.tri = unit.bilinear(fine, f.alpha, f.beta);
-    if (goldens) r.color_local = bilinear_golden(fine, f.alpha.to_double(), f.beta.to_double());
+TrilinearOut filter_bilinear(const TrilinearUnit& unit, const BoundTexture& t, const AddressOut& a,
+                             LodWeight, std::array<double, 4>* local) {
+    const Quad fine = fetch_quad(*t.chain, a.fine, t.binding.border);
+    const LevelAddress& f = a.fine;
+    if (local) *local = bilinear_golden(fine, f.alpha.to_double(), f.beta.to_double());
+    return unit.bilinear(fine, f.alpha, f.beta);
 }
 
 // Trilinear: the second level only where the address says γ > 0 (a data decision, not a mode).
-void filter_trilinear(const TrilinearUnit& unit, const BoundTexture& t, SampleResult& r,
-                      bool goldens) {
-    if (!r.addr.two_levels) return filter_bilinear(unit, t, r, goldens);
-    const Quad fine = fetch_quad(*t.chain, r.addr.fine, t.binding.border);
-    const Quad coarse = fetch_quad(*t.chain, r.addr.coarse, t.binding.border);
-    const LevelAddress& f = r.addr.fine;
-    const LevelAddress& c = r.addr.coarse;
-    r.tri =
-        unit.trilinear(TrilinearIn{fine, coarse, f.alpha, f.beta, c.alpha, c.beta, r.lod.gamma});
-    if (goldens)
-        r.color_local =
-            trilinear_golden(fine, coarse, f.alpha.to_double(), f.beta.to_double(),
-                             c.alpha.to_double(), c.beta.to_double(), r.lod.gamma.to_double());
+TrilinearOut filter_trilinear(const TrilinearUnit& unit, const BoundTexture& t, const AddressOut& a,
+                              LodWeight gamma, std::array<double, 4>* local) {
+    if (!a.two_levels) return filter_bilinear(unit, t, a, gamma, local);
+    const Quad fine = fetch_quad(*t.chain, a.fine, t.binding.border);
+    const Quad coarse = fetch_quad(*t.chain, a.coarse, t.binding.border);
+    const LevelAddress& f = a.fine;
+    const LevelAddress& c = a.coarse;
+    if (local)
+        *local = trilinear_golden(fine, coarse, f.alpha.to_double(), f.beta.to_double(),
+                                  c.alpha.to_double(), c.beta.to_double(), gamma.to_double());
+    return unit.trilinear(TrilinearIn{fine, coarse, f.alpha, f.beta, c.alpha, c.beta, gamma});
 }
 
 FilterFn filter_function(Filter f) {
@@ -189,7 +187,7 @@ SampleResult Pipeline::sample(const BoundTexture& t, const std::vector<Perspecti
     const LodIn li{p.w_mant, p.w_exp, x, y};
     r.lod = lod_.compute(t.lod, li);
     r.addr = address_.compute(t.address, p.u, p.v, r.lod);
-    t.filter(trilinear_, t, r, goldens);
+    r.tri = t.filter(trilinear_, t, r.addr, r.lod.gamma, goldens ? &r.color_local : nullptr);
     if (!goldens) return r;
     r.lambda_local = lod_golden_local(t.lod, li, scene_.hardware).lambda;
 
@@ -206,6 +204,56 @@ SampleResult Pipeline::sample(const BoundTexture& t, const std::vector<Perspecti
         for (int k = 0; k < 4; ++k) r.color_e2e[k] += g.gamma * (c[k] - r.color_e2e[k]);
     }
     return r;
+}
+
+Pipeline::Lookup Pipeline::lookup(const BoundTexture& t,
+                                  const std::vector<PerspectiveNumerators>& rows, int x,
+                                  int y) const {
+    const PerspectiveOut p = persp_.divide(t.persp, rows[t.rows]);
+    Lookup l;
+    l.lod = lod_.compute(t.lod, LodIn{p.w_mant, p.w_exp, x, y});
+    l.tri =
+        t.filter(trilinear_, t, address_.compute(t.address, p.u, p.v, l.lod), l.lod.gamma, nullptr);
+    return l;
+}
+
+int Pipeline::visible_object(const std::vector<PerspectiveNumerators>& rows) const {
+    // One plane: divide() flags kBehindEye exactly when N_w ≤ 0, so no division is needed.
+    if (planes_.size() == 1) return rows[planes_[0].rows].n[2] > 0 ? 0 : -1;
+    int object = -1;
+    PerspectiveOut best;
+    for (std::size_t i = 0; i < planes_.size(); ++i) {
+        const PerspectiveOut p = persp_.divide(planes_[i].persp, rows[planes_[i].rows]);
+        if (!p.valid()) continue;
+        if (object < 0 || nearer(p, best)) {
+            object = int(i);
+            best = p;
+        }
+    }
+    return object;
+}
+
+Rgba8 Pipeline::shade(int x, int y, const std::vector<PerspectiveNumerators>& rows) const {
+    const int object = visible_object(rows);
+    if (object < 0) return scene_.background;
+    const PlaneSetup& plane = planes_[std::size_t(object)];
+    Rgba8 color = plane.color;
+    if (plane.texture) color = lookup(*plane.texture, rows, x, y).tri.color;
+    if (plane.shape) {
+        const ContourBinding& cb = *scene_.objects[std::size_t(object)].contour;
+        Rgba8 in = cb.inside.color, out = cb.outside.color;
+        if (plane.inside) in = lookup(*plane.inside, rows, x, y).tri.color;
+        if (plane.outside) out = lookup(*plane.outside, rows, x, y).tri.color;
+        if (scene_.effects.contour) {
+            // As in evaluate(): T with guard bits, λ less the filter-diameter factor.
+            const Lookup s = lookup(*plane.shape, rows, x, y);
+            color = contour_->compute(s.tri.unrounded[3], s.lod.lambda - footprint_levels_, in, out)
+                        .color;
+        } else {
+            color = in;
+        }
+    }
+    return color;
 }
 
 PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumerators>& rows) const {

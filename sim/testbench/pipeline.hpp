@@ -67,9 +67,11 @@ struct PixelResult {
 struct BoundTexture;
 
 // The filter of one binding (nearest, bilinear or trilinear), bound when the pipeline is
-// built: fills r.tri from r.addr (and r.color_local when `goldens`).
-using FilterFn = void (*)(const TrilinearUnit& unit, const BoundTexture& t, SampleResult& r,
-                          bool goldens);
+// built: fetches the texels `a` names and blends them (γ: the coarse level's weight); with
+// `local`, also the stage-local golden blend of the same texels and weights.
+using FilterFn = TrilinearOut (*)(const TrilinearUnit& unit, const BoundTexture& t,
+                                  const AddressOut& a, LodWeight gamma,
+                                  std::array<double, 4>* local);
 
 // A texture binding resolved when the pipeline is built. Each has its own perspective rows:
 // u, v are in level-0 texels of this texture.
@@ -123,9 +125,21 @@ public:
     PixelResult evaluate(int x, int y, const std::vector<PerspectiveNumerators>& rows) const;
     // Starts a scanline: the accumulators at (x0, y).
     std::vector<PerspectiveNumerators> start_row(int x0, int y) const;
+    // The functional fast path: the bit-exact final colour of pixel (x, y) alone, through the
+    // same units as evaluate() but without a PixelResult, goldens, or the values only the sinks
+    // read (and without dividing for visibility when the scene has one plane). Always equal to
+    // evaluate(x, y, rows).color (tests/test_composed.cpp).
+    Rgba8 shade(int x, int y, const std::vector<PerspectiveNumerators>& rows) const;
     void step_row(std::vector<PerspectiveNumerators>& rows) const;
 
 private:
+    struct Lookup {
+        LodOut lod;
+        TrilinearOut tri;
+    };
+    Lookup lookup(const BoundTexture& t, const std::vector<PerspectiveNumerators>& rows, int x,
+                  int y) const;
+    int visible_object(const std::vector<PerspectiveNumerators>& rows) const; // −1: none
     BoundTexture bind(const Object& plane, const TextureBinding& b);
     SampleResult sample(const BoundTexture& t, const std::vector<PerspectiveNumerators>& rows,
                         int x, int y, PerspectiveOut* persp_out = nullptr,

@@ -1,5 +1,6 @@
 #include "timing/timing_model.hpp"
 
+#include <algorithm>
 #include <optional>
 
 namespace texsim::timing {
@@ -81,7 +82,14 @@ TimingStats TimingModel::run(const Source& source, const Sink& sink) {
         }
         if (source_done && !pending && pool.empty()) break;
         for (auto& f : fifos_) f->begin_cycle();
-        sig = CycleSignals{t, std::vector<StageSignals>(sig.stages.size())};
+        {
+            // A fresh record each cycle, reusing the stage array (no allocation per cycle).
+            std::vector<StageSignals> stages = std::move(sig.stages);
+            std::fill(stages.begin(), stages.end(), StageSignals{});
+            sig = CycleSignals{};
+            sig.cycle = t;
+            sig.stages = std::move(stages);
+        }
         // Downstream first; with registered FIFO flags the order does not change the result.
         const std::size_t n_back = back_.size();
         for (std::size_t k = n_back; k-- > 0;)
