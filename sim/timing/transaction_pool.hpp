@@ -3,9 +3,10 @@
 // window [front_seq, front_seq + size).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
-#include <deque>
 #include <stdexcept>
+#include <vector>
 
 #include "timing/transaction.hpp"
 
@@ -13,27 +14,46 @@ namespace texsim::timing {
 
 class TransactionPool {
 public:
-    Transaction& add(Transaction t) {
-        t.seq = front_seq_ + items_.size();
-        items_.push_back(std::move(t));
-        return items_.back();
+    // A ring of slots reused from transaction to transaction (a deque of these large
+    // transactions would allocate one block per pixel). References stay valid until the next
+    // add(), which may grow the ring.
+    Transaction& add(Transaction&& t) {
+        if (size_ == ring_.size()) grow();
+        Transaction& slot = ring_[(head_ + size_) & (ring_.size() - 1)];
+        slot = std::move(t);
+        slot.seq = front_seq_ + size_;
+        ++size_;
+        return slot;
     }
-    Transaction& at(std::uint64_t seq) { return items_[std::size_t(seq - front_seq_)]; }
-    const Transaction& at(std::uint64_t seq) const { return items_[std::size_t(seq - front_seq_)]; }
+    Transaction& at(std::uint64_t seq) { return ring_[index(seq)]; }
+    const Transaction& at(std::uint64_t seq) const { return ring_[index(seq)]; }
     // The oldest transaction leaves; it must be `seq` (in-order retirement).
     Transaction take_front(std::uint64_t seq) {
-        if (items_.empty() || seq != front_seq_)
+        if (size_ == 0 || seq != front_seq_)
             throw std::logic_error("timing: out-of-order retirement");
-        Transaction t = std::move(items_.front());
-        items_.pop_front();
+        Transaction t = std::move(ring_[head_]);
+        head_ = (head_ + 1) & (ring_.size() - 1);
+        --size_;
         ++front_seq_;
         return t;
     }
-    bool empty() const { return items_.empty(); }
-    std::size_t size() const { return items_.size(); }
+    bool empty() const { return size_ == 0; }
+    std::size_t size() const { return size_; }
 
 private:
-    std::deque<Transaction> items_;
+    std::size_t index(std::uint64_t seq) const {
+        return (head_ + std::size_t(seq - front_seq_)) & (ring_.size() - 1);
+    }
+    void grow() {
+        std::vector<Transaction> bigger(std::max<std::size_t>(64, 2 * ring_.size()));
+        for (std::size_t k = 0; k < size_; ++k)
+            bigger[k] = std::move(ring_[(head_ + k) & (ring_.size() - 1)]);
+        ring_ = std::move(bigger);
+        head_ = 0;
+    }
+
+    std::vector<Transaction> ring_; // size a power of two
+    std::size_t head_ = 0, size_ = 0;
     std::uint64_t front_seq_ = 0;
 };
 
