@@ -54,7 +54,7 @@ TimingStats TimingModel::run(const Source& source, const Sink& sink) {
     TimingStats stats;
     StageStats raster;
     raster.name = "raster";
-    std::optional<Transaction> pending;
+    bool pending = false; // the pool's next slot holds a pixel the raster has not issued
     bool source_done = false;
     std::uint64_t last_retire = 0;
     CycleSignals sig;
@@ -62,7 +62,7 @@ TimingStats TimingModel::run(const Source& source, const Sink& sink) {
     if (observer_) observer_->begin(stage_names());
 
     const PipeStage::Retire retire = [&](std::uint64_t seq, std::uint64_t t) {
-        Transaction x = pool.take_front(seq);
+        Transaction& x = pool.front(seq);
         x.retire = t;
         last_retire = t;
         stats.latency.add(t - x.issue);
@@ -70,13 +70,15 @@ TimingStats TimingModel::run(const Source& source, const Sink& sink) {
         ++stats.pixels;
         sig.retire = true;
         sink(std::move(x));
+        pool.pop_front();
     };
 
     for (std::uint64_t t = 0;; ++t) {
         if (!pending && !source_done) {
-            Transaction x;
+            // The source fills the pool's next slot in place (these transactions are large).
+            Transaction& x = pool.fresh_next();
             if (source(x))
-                pending = std::move(x);
+                pending = true;
             else
                 source_done = true;
         }
@@ -98,17 +100,17 @@ TimingStats TimingModel::run(const Source& source, const Sink& sink) {
         for (std::size_t k = 3; k-- > 0;) pipes_[k]->step(t, pool, retire, sig.stages[1 + k], sig);
         // Raster: one pixel per cycle into the unit.
         StageSignals& rs = sig.stages[0];
-        rs.valid = pending.has_value();
+        rs.valid = pending;
         rs.ready = fifos_[0]->can_push();
         if (pending) {
-            rs.x = pending->result.x;
-            rs.y = pending->result.y;
+            rs.x = pool.next().result.x;
+            rs.y = pool.next().result.y;
         }
         if (pending && rs.ready) {
-            pending->issue = t;
-            const Transaction& x = pool.add(std::move(*pending));
+            pool.next().issue = t;
+            const Transaction& x = pool.commit_next();
             fifos_[0]->push({x.seq, t + 1});
-            pending.reset();
+            pending = false;
             ++raster.busy;
             ++raster.transactions;
             ++raster.issue_cycles;

@@ -14,28 +14,42 @@ namespace texsim::timing {
 
 class TransactionPool {
 public:
-    // A ring of slots reused from transaction to transaction (a deque of these large
-    // transactions would allocate one block per pixel). References stay valid until the next
-    // add(), which may grow the ring.
-    Transaction& add(Transaction&& t) {
-        if (size_ == ring_.size()) grow();
-        Transaction& slot = ring_[(head_ + size_) & (ring_.size() - 1)];
-        slot = std::move(t);
-        slot.seq = front_seq_ + size_;
+    TransactionPool() : ring_(64) {}
+
+    // The slot after the window, reset to a default Transaction (its work.lines keeps its
+    // capacity): a source fills it in place, commit_next() then adds it. Valid until
+    // commit_next(). The ring always has a free slot.
+    Transaction& fresh_next() {
+        Transaction& x = next();
+        x.result = PixelResult{};
+        x.work.lines.clear();
+        x.work.filter_passes = 0;
+        x.work.level = 0;
+        x.seq = x.issue = x.retire = 0;
+        x.all_hits = true;
+        return x;
+    }
+    Transaction& next() { return ring_[(head_ + size_) & (ring_.size() - 1)]; }
+    // The next slot joins the window as the newest transaction. References stay valid until
+    // the next commit_next(), which may grow the ring.
+    Transaction& commit_next() {
+        next().seq = front_seq_ + size_;
         ++size_;
-        return slot;
+        if (size_ == ring_.size()) grow();
+        return at(front_seq_ + size_ - 1);
     }
     Transaction& at(std::uint64_t seq) { return ring_[index(seq)]; }
     const Transaction& at(std::uint64_t seq) const { return ring_[index(seq)]; }
-    // The oldest transaction leaves; it must be `seq` (in-order retirement).
-    Transaction take_front(std::uint64_t seq) {
+    // The oldest transaction, which must be `seq` (in-order retirement); pop_front() drops it.
+    Transaction& front(std::uint64_t seq) {
         if (size_ == 0 || seq != front_seq_)
             throw std::logic_error("timing: out-of-order retirement");
-        Transaction t = std::move(ring_[head_]);
+        return ring_[head_];
+    }
+    void pop_front() {
         head_ = (head_ + 1) & (ring_.size() - 1);
         --size_;
         ++front_seq_;
-        return t;
     }
     bool empty() const { return size_ == 0; }
     std::size_t size() const { return size_; }
@@ -45,14 +59,14 @@ private:
         return (head_ + std::size_t(seq - front_seq_)) & (ring_.size() - 1);
     }
     void grow() {
-        std::vector<Transaction> bigger(std::max<std::size_t>(64, 2 * ring_.size()));
+        std::vector<Transaction> bigger(2 * ring_.size());
         for (std::size_t k = 0; k < size_; ++k)
             bigger[k] = std::move(ring_[(head_ + k) & (ring_.size() - 1)]);
         ring_ = std::move(bigger);
         head_ = 0;
     }
 
-    std::vector<Transaction> ring_; // size a power of two
+    std::vector<Transaction> ring_; // size a power of two, > size_
     std::size_t head_ = 0, size_ = 0;
     std::uint64_t front_seq_ = 0;
 };
