@@ -68,9 +68,13 @@ std::string format(const char* name) {
 }
 
 std::string filter_list(const Pipeline& p) {
-    std::string s;
-    for (Filter f : p.filters()) s += (s.empty() ? "" : ", ") + std::string(to_string(f));
-    return s;
+    std::ostringstream s;
+    const char* sep = "";
+    for (Filter f : p.filters()) {
+        s << sep << to_string(f);
+        sep = ", ";
+    }
+    return s.str();
 }
 
 void print_pipeline(std::ostream& out, const Pipeline& p) {
