@@ -8,6 +8,7 @@
 #include <memory>
 #include <ostream>
 #include <thread>
+#include <time.h>
 
 #include <OpenImageIO/oiioversion.h>
 
@@ -30,10 +31,11 @@ struct Work {
     std::function<std::uint64_t()> frame;
     double lookups = 0; // per frame
     int threads = 1;
-    std::vector<double> rates{}, cycle_rates{}; // per round
+    std::vector<double> rates{}, wall_rates{}, cycle_rates{}; // per round
 };
 
-// Texture lookups of one frame (a lookup: one binding sampled at one pixel).
+// Texture lookups of one frame as Pipeline::shade makes them (a lookup: one binding sampled at
+// one pixel).
 std::size_t count_lookups(const Pipeline& p) {
     std::size_t n = 0;
     const int w = p.scene().camera.width, h = p.scene().camera.height;
@@ -43,8 +45,9 @@ std::size_t count_lookups(const Pipeline& p) {
             const PixelResult px = p.evaluate(x, y, rows);
             p.step_row(rows);
             n += px.texture ? 1 : 0;
+            // The shape is looked up only when the contour effect is on (Pipeline::shade).
             if (px.contour)
-                n += 1 + (px.contour->inside_textured ? 1 : 0) +
+                n += (p.scene().effects.contour ? 1 : 0) + (px.contour->inside_textured ? 1 : 0) +
                      (px.contour->outside_textured ? 1 : 0);
         }
     }
@@ -84,6 +87,12 @@ std::uint64_t evaluate_frame(const Pipeline& p, Path path, int threads) {
         pool.emplace_back([&p, path, i, threads] { g_sink += evaluate_rows(p, path, i, threads); });
     for (std::thread& t : pool) t.join();
     return 0;
+}
+
+double cpu_seconds(clockid_t clock) {
+    timespec ts{};
+    clock_gettime(clock, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
 double median(std::vector<double> v) {
@@ -167,45 +176,57 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
 
     // Rounds: each measurement in turn, repeated whole frames for its share of the round, so
     // the ratios come from neighbouring runs on a shared machine; medians over the rounds.
+    // Rates are per second of CPU time (the thread's, or the process's for the multi-thread
+    // row) — on a machine shared with other work, wall time mostly measures the others — and
+    // per second of wall time, which the thread scaling is computed from.
     const double share = o.seconds / double(o.rounds) / double(work.size());
     for (int r = 0; r < o.rounds; ++r) {
         progress << "bench: round " << (r + 1) << "/" << o.rounds << "\n";
         for (Work& wk : work) {
+            const clockid_t clock =
+                wk.threads > 1 ? CLOCK_PROCESS_CPUTIME_ID : CLOCK_THREAD_CPUTIME_ID;
             const auto start = Clock::now();
+            const double cpu_start = cpu_seconds(clock);
             double frames = 0, cycles = 0, elapsed = 0;
             do {
                 cycles += double(wk.frame());
                 frames += 1;
                 elapsed = std::chrono::duration<double>(Clock::now() - start).count();
             } while (elapsed < share);
-            wk.rates.push_back(frames * wk.lookups / elapsed);
-            wk.cycle_rates.push_back(cycles / elapsed);
+            const double cpu = cpu_seconds(clock) - cpu_start;
+            wk.rates.push_back(frames * wk.lookups / cpu * double(wk.threads));
+            wk.wall_rates.push_back(frames * wk.lookups / elapsed);
+            wk.cycle_rates.push_back(cycles / cpu);
         }
     }
 
     const double oiio_rate = median(work[kOiio].rates);
     const double one_thread = median(work[0].rates);
+    const double one_thread_wall = median(work[0].wall_rates);
     out << "texsim bench " << o.scene << ": " << scene.camera.width << "x" << scene.camera.height
         << ", " << std::size_t(lookups) << " texture lookups per frame, " << o.rounds
         << " rounds of " << work.size() << " measurements, medians\n\n";
-    out << pad("measurement", 40) << lpad("lookups/s", 12) << lpad("per thread", 12)
-        << lpad("vs OIIO/thread", 16) << "  notes\n";
+    out << pad("measurement", 40) << lpad("lookups/s", 12) << lpad("wall", 12)
+        << lpad("vs OIIO", 10) << "  notes\n";
     for (const Work& wk : work) {
-        const double rate = median(wk.rates);
-        const double per_thread = rate / double(wk.threads);
+        const double per_thread = median(wk.rates) / double(wk.threads);
         std::string note;
-        if (!wk.cycle_rates.empty() && median(wk.cycle_rates) > 0)
-            note = mega(median(wk.cycle_rates)) + " simulated cycles/s";
-        if (wk.threads > 1) note = "scaling " + times(rate / one_thread) + " over 1 thread";
+        if (median(wk.cycle_rates) > 0) note = mega(median(wk.cycle_rates)) + " simulated cycles/s";
+        if (wk.threads > 1)
+            note = "wall-time scaling " + times(median(wk.wall_rates) / one_thread_wall) +
+                   " over 1 thread";
         if (&wk == &work[kOiio]) note = "reference";
         if (wk.name.find(" off") != std::string::npos)
-            note = "frame time " + times(one_thread / lookups / (rate / wk.lookups)) +
+            note = "frame time " + times(one_thread / lookups / (median(wk.rates) / wk.lookups)) +
                    " of the full scene's";
-        out << pad(wk.name, 40) << lpad(mega(rate), 12) << lpad(mega(per_thread), 12)
-            << lpad(times(per_thread / oiio_rate), 16) << "  " << note << "\n";
+        out << pad(wk.name, 40) << lpad(mega(per_thread), 12)
+            << lpad(mega(median(wk.wall_rates)), 12) << lpad(times(per_thread / oiio_rate), 10)
+            << "  " << note << "\n";
     }
-    out << "\nOpenImageIO " << OIIO_VERSION_STRING << " TextureSystem: " << mega(oiio_rate)
-        << " lookups/s on 1 thread; functional model " << times(one_thread / oiio_rate)
+    out << "\nlookups/s: per thread, per second of CPU time; wall: all threads, per second of wall "
+           "time\n";
+    out << "OpenImageIO " << OIIO_VERSION_STRING << " TextureSystem: " << mega(oiio_rate)
+        << " lookups/s per thread; functional model (shade) " << times(one_thread / oiio_rate)
         << " of it per thread (SPEC §7 target 20x)\n";
     return 0;
 }
