@@ -13,6 +13,8 @@
 #include <glm/vec3.hpp>
 
 #include "texsim/config.hpp"
+#include "texsim/scene_volume.hpp" // 3D textures, materials, chains, lights
+#include "texsim/volume.hpp"
 
 namespace texsim {
 
@@ -102,6 +104,9 @@ struct Object {
     glm::dvec3 radii{1, 1, 1};
     Placement placement;
     HeightField heights;
+    // Free forms: the object-to-texture transform (SPEC §4.6) whose (U, V) address the 2D
+    // texture binding (U, V ∈ [0, 1) span the texture once; W is not used by a 2D texture).
+    VolumeMapping mapping = VolumeMapping::Linear;
     // Plane: P(s, t) = origin + s·u_axis + t·v_axis, with (s, t) ∈ [0, 1]² spanning the texture
     // once (t = 0 is the texture's top row, as OpenImageIO and Vulkan).
     glm::dvec3 origin{0, 0, 0};
@@ -110,6 +115,7 @@ struct Object {
     Rgba8 color{128, 128, 128, 255}; // answered when the object has no texture
     std::optional<TextureBinding> texture;
     std::optional<ContourBinding> contour;
+    ObjectShading shading; // free forms: material, modulate (chains), ray-marched volume
 };
 
 // Scene-wide switches of the effects the pipeline can simulate (SPEC §1: an unused effect
@@ -127,6 +133,7 @@ struct Scene {
     Effects effects;
     Rgba8 background{0, 0, 0, 0};
     HardwareConfig hardware;
+    VolumeSceneDesc volume; // 3D textures, transfer functions, lights (scene_volume.hpp)
 };
 
 Scene load_scene(const std::string& path);
@@ -134,5 +141,6 @@ Scene load_scene(const std::string& path);
 const char* to_string(Wrap w);
 const char* to_string(Filter f);
 const char* to_string(TextureKind k);
+const char* to_string(ObjectKind k);
 
 } // namespace texsim

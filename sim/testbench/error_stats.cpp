@@ -22,6 +22,12 @@ enum StatIndex {
     kTriE2E,
     kContourDivision,
     kFinalE2E,
+    kVolULocal,
+    kVolVLocal,
+    kVolWLocal,
+    kVolUE2E,
+    kVolVE2E,
+    kSurfLodStudy,
     kStatCount
 };
 
@@ -56,6 +62,7 @@ ErrorStats::ErrorStats(const Pipeline& p) {
     lod_frac_lsb_ = std::size_t(1) << Lambda::frac_bits;
     contour_lsb_ = std::ldexp(1.0, int(c.contour_frac_bits));
     stats_.resize(kStatCount);
+    for (const Object& o : p.scene().objects) mappings_.push_back(o.mapping);
     auto set = [&](int i, std::string name, std::string unit, std::optional<double> max,
                    std::optional<double> mean) {
         stats_[i].name = std::move(name);
@@ -76,21 +83,63 @@ ErrorStats::ErrorStats(const Pipeline& p) {
     set(kContourDivision, "contour.T vs division", "2^-contour.frac_bits", std::nullopt,
         std::nullopt);
     set(kFinalE2E, "final colour e2e", "8-bit LSB", std::nullopt, std::nullopt);
+    // Free forms (docs/stage_volume.md): the mapping's stage-local target is 1 LSB of its
+    // format at the default CORDIC iterations; the e2e values add the hit's quantisation.
+    const double angle_lsb = std::ldexp(1.0, int(c.volume_angle_frac_bits));
+    const double coord_lsb = std::ldexp(1.0, int(c.volume_coord_frac_bits));
+    vol_lsb_ = {angle_lsb, angle_lsb, coord_lsb};
+    set(kVolULocal, "vol.u local", "LSB of U", 1.0, std::nullopt);
+    set(kVolVLocal, "vol.v local", "LSB of V", 1.0, std::nullopt);
+    set(kVolWLocal, "vol.w local", "LSB of W", 1.0, std::nullopt);
+    set(kVolUE2E, "vol.u e2e", "LSB of U", std::nullopt, std::nullopt);
+    set(kVolVE2E, "vol.v e2e", "LSB of V", std::nullopt, std::nullopt);
+    set(kSurfLodStudy, "surf.lod paper-ellipse", "1 level", std::nullopt, std::nullopt);
+}
+
+void ErrorStats::add_freeform(const PixelResult& px) {
+    const FreeformResult& f = *px.freeform;
+    const bool angular = mappings_[std::size_t(px.object)] != VolumeMapping::Linear;
+    // U of an angular mapping is a turn: differences are taken modulo 1 (the seam).
+    auto du = [&](double a, double b) {
+        double d = a - b;
+        if (angular) d -= std::round(d);
+        return std::fabs(d);
+    };
+    stats_[kVolULocal].add(du(f.map.u.to_double(), f.map_local.u) * vol_lsb_[0], px);
+    stats_[kVolUE2E].add(du(f.map.u.to_double(), f.map_e2e.u) * vol_lsb_[0], px);
+    const double v_lsb = angular ? vol_lsb_[1] : vol_lsb_[2];
+    const double w_lsb = vol_lsb_[2];
+    stats_[kVolVLocal].add(std::fabs(f.map.v.to_double() - f.map_local.v) * v_lsb, px);
+    stats_[kVolVE2E].add(std::fabs(f.map.v.to_double() - f.map_e2e.v) * v_lsb, px);
+    stats_[kVolWLocal].add(std::fabs(f.map.w.to_double() - f.map_local.w) * w_lsb, px);
+    if (px.texture) {
+        // The paper's diameter against the ray-differential ellipse, both limited to the
+        // texture's levels (what the sample can show).
+        const double last = double(f.last_level);
+        const double paper = std::clamp(f.lambda_paper, 0.0, last);
+        const double ellipse = std::clamp(f.lambda_ellipse, 0.0, last);
+        if (!std::isnan(paper) && !std::isnan(ellipse))
+            stats_[kSurfLodStudy].add(std::fabs(paper - ellipse), px);
+    }
 }
 
 void ErrorStats::add(const PixelResult& px) {
     if (px.object < 0) return;
+    if (px.freeform) add_freeform(px);
     const PerspectiveOut& p = px.persp;
     const double lsb_uv = 256.0;
     // Stage-local perspective: valid, unsaturated pixels (saturation is flagged, by design).
-    if (!(p.flags & kSaturatedU))
-        stats_[kPerspU].add(std::fabs(p.u.to_double() - px.persp_local.u) * lsb_uv, px);
-    if (!(p.flags & kSaturatedV))
-        stats_[kPerspV].add(std::fabs(p.v.to_double() - px.persp_local.v) * lsb_uv, px);
-    if (!(p.flags & kSaturatedU))
-        stats_[kPerspUE2E].add(std::fabs(p.u.to_double() - px.persp_e2e.u) * lsb_uv, px);
-    if (!(p.flags & kSaturatedV))
-        stats_[kPerspVE2E].add(std::fabs(p.v.to_double() - px.persp_e2e.v) * lsb_uv, px);
+    // (A free form has no perspective stage.)
+    if (!px.freeform) {
+        if (!(p.flags & kSaturatedU))
+            stats_[kPerspU].add(std::fabs(p.u.to_double() - px.persp_local.u) * lsb_uv, px);
+        if (!(p.flags & kSaturatedV))
+            stats_[kPerspV].add(std::fabs(p.v.to_double() - px.persp_local.v) * lsb_uv, px);
+        if (!(p.flags & kSaturatedU))
+            stats_[kPerspUE2E].add(std::fabs(p.u.to_double() - px.persp_e2e.u) * lsb_uv, px);
+        if (!(p.flags & kSaturatedV))
+            stats_[kPerspVE2E].add(std::fabs(p.v.to_double() - px.persp_e2e.v) * lsb_uv, px);
+    }
 
     auto add_sample = [&](const SampleResult& s) {
         const double l = double(lod_frac_lsb_);
@@ -142,10 +191,22 @@ std::string describe(const PixelResult& px) {
     s << "pixel (" << px.x << ", " << px.y << ") object " << px.object;
     if (px.object < 0) return s.str();
     const PerspectiveOut& p = px.persp;
-    s << std::setprecision(10) << ": u " << p.u.to_double() << " (golden " << px.persp_local.u
-      << ", exact " << px.persp_e2e.u << "), v " << p.v.to_double() << " (golden "
-      << px.persp_local.v << ", exact " << px.persp_e2e.v << "), W " << p.w_mant.to_double()
-      << "*2^" << p.w_exp << ", flags " << int(p.flags);
+    if (px.freeform) {
+        const FreeformResult& f = *px.freeform;
+        const MappingIn& c = f.hit.coord;
+        s << std::setprecision(10) << ": hit " << c.x.to_double() << ", " << c.y.to_double() << ", "
+          << c.z.to_double() << " (exact " << f.object_point.x << ", " << f.object_point.y << ", "
+          << f.object_point.z << "), D^2 " << f.hit.dist2.to_double() << ", d "
+          << f.hit.plane_dist.to_double() << "; U " << f.map.u.to_double() << " (golden "
+          << f.map_local.u << ", exact " << f.map_e2e.u << "), V " << f.map.v.to_double()
+          << " (golden " << f.map_local.v << ", exact " << f.map_e2e.v << "), flags "
+          << int(f.map.flags) << ", lod flags " << int(f.lod.flags);
+    } else {
+        s << std::setprecision(10) << ": u " << p.u.to_double() << " (golden " << px.persp_local.u
+          << ", exact " << px.persp_e2e.u << "), v " << p.v.to_double() << " (golden "
+          << px.persp_local.v << ", exact " << px.persp_e2e.v << "), W " << p.w_mant.to_double()
+          << "*2^" << p.w_exp << ", flags " << int(p.flags);
+    }
     const SampleResult* t = px.texture ? &*px.texture : px.contour ? &px.contour->shape : nullptr;
     if (t) {
         s << "; lambda " << t->lod.lambda.to_double() << " (golden " << t->lambda_local << ", e2e "

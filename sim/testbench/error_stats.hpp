@@ -40,7 +40,11 @@ public:
     void print(std::ostream& out) const;
 
 private:
+    void add_freeform(const PixelResult& px);
+
     std::vector<ErrorStat> stats_;
+    std::vector<VolumeMapping> mappings_; // per scene object
+    std::array<double, 3> vol_lsb_{};     // 1/LSB of U, V (angles) and of linear/radial values
     std::size_t lod_frac_lsb_ = 256;
     double contour_lsb_ = 4096;
 };

@@ -8,6 +8,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include "testbench/freeform.hpp"
 #include "testbench/testbench.hpp"
 #include "texsim/error.hpp"
 
@@ -73,15 +74,34 @@ std::vector<ExrChannel> make_channels(const Pipeline& p) {
     c.push_back(sample_channel(
         "addr.beta", [](const SampleResult& s) { return float(s.addr.fine.beta.to_double()); }));
     // The LOD study (golden, unclamped λ of the three diameters).
-    c.push_back(sample_channel("study.exact_d", [](const SampleResult& s) {
-        return float(s.study.paper_exact_d);
-    }));
-    c.push_back(sample_channel("study.z", [](const SampleResult& s) {
-        return float(s.study.paper_z);
-    }));
-    c.push_back(sample_channel("study.ellipse", [](const SampleResult& s) {
-        return float(s.study.ellipse);
-    }));
+    c.push_back(sample_channel("study.exact_d",
+                               [](const SampleResult& s) { return float(s.study.paper_exact_d); }));
+    c.push_back(
+        sample_channel("study.z", [](const SampleResult& s) { return float(s.study.paper_z); }));
+    c.push_back(sample_channel("study.ellipse",
+                               [](const SampleResult& s) { return float(s.study.ellipse); }));
+    if (p.freeform()) {
+        // The free-form path: the quantised hit, the mapping and the curved-surface LOD flags.
+        auto ff = [](std::string name, std::function<float(const FreeformResult&)> f) {
+            return ExrChannel{std::move(name), [f](const PixelResult& px) {
+                                  return px.freeform ? f(*px.freeform) : 0.0f;
+                              }};
+        };
+        c.push_back(
+            ff("hit.x", [](const FreeformResult& f) { return float(f.hit.coord.x.to_double()); }));
+        c.push_back(
+            ff("hit.y", [](const FreeformResult& f) { return float(f.hit.coord.y.to_double()); }));
+        c.push_back(
+            ff("hit.z", [](const FreeformResult& f) { return float(f.hit.coord.z.to_double()); }));
+        c.push_back(
+            ff("vol.u", [](const FreeformResult& f) { return float(f.map.u.to_double()); }));
+        c.push_back(
+            ff("vol.v", [](const FreeformResult& f) { return float(f.map.v.to_double()); }));
+        c.push_back(
+            ff("vol.w", [](const FreeformResult& f) { return float(f.map.w.to_double()); }));
+        c.push_back(ff("vol.flags", [](const FreeformResult& f) { return float(f.map.flags); }));
+        c.push_back(ff("surf.flags", [](const FreeformResult& f) { return float(f.lod.flags); }));
+    }
     if (p.has_contour()) {
         c.push_back({"contour.T", [](const PixelResult& px) {
                          return px.contour ? float(px.contour->out.t.to_double()) : 0.0f;

@@ -1,5 +1,7 @@
 #include "testbench/pipeline.hpp"
 
+#include "testbench/freeform.hpp"
+
 namespace texsim {
 
 namespace {
@@ -63,6 +65,11 @@ Pipeline::Pipeline(const Scene& scene)
     planes_.reserve(scene_.objects.size());
     for (const Object& o : scene_.objects) {
         PlaneSetup p;
+        p.free_form = is_free_form(o.kind);
+        if (p.free_form) {
+            planes_.push_back(std::move(p));
+            continue;
+        }
         p.color = o.color;
         p.persp = make_perspective_setup(view_, o, 1, 1, scene_.hardware);
         if (o.texture) p.texture = bind(o, *o.texture);
@@ -76,6 +83,7 @@ Pipeline::Pipeline(const Scene& scene)
     }
     // Row sets, after planes_ stops moving.
     for (PlaneSetup& p : planes_) {
+        if (p.free_form) continue;
         p.rows = row_sets_.size();
         row_sets_.push_back(&p.persp);
         for (std::optional<BoundTexture>* t : {&p.texture, &p.shape, &p.inside, &p.outside}) {
@@ -84,7 +92,15 @@ Pipeline::Pipeline(const Scene& scene)
             row_sets_.push_back(&(*t)->persp);
         }
     }
+    for (const Object& o : scene_.objects) {
+        if (is_free_form(o.kind)) {
+            freeform_ = std::make_unique<FreeformPath>(scene_, view_, chains_);
+            break;
+        }
+    }
 }
+
+Pipeline::~Pipeline() = default;
 
 std::vector<PerspectiveNumerators> Pipeline::start_row(int x0, int y) const {
     std::vector<PerspectiveNumerators> n;
@@ -156,6 +172,7 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
 
     PerspectiveOut best;
     for (std::size_t i = 0; i < planes_.size(); ++i) {
+        if (planes_[i].free_form) continue;
         const PerspectiveOut p = persp_.divide(planes_[i].persp, rows[planes_[i].rows]);
         if (!p.valid()) continue;
         if (px.object < 0 || nearer(p, best)) {
@@ -163,6 +180,8 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
             best = p;
         }
     }
+    // A free form nearer than the visible plane (or with no plane) takes the pixel.
+    if (freeform_ && freeform_->evaluate(x, y, px)) return px;
     if (px.object < 0) return px;
     const PlaneSetup& plane = planes_[std::size_t(px.object)];
     px.persp = best;

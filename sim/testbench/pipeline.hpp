@@ -13,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "testbench/freeform_result.hpp"
 #include "texsim/address.hpp"
 #include "texsim/config.hpp"
 #include "texsim/contour.hpp"
@@ -53,6 +54,7 @@ struct PixelResult {
     PerspectiveGolden persp_local, persp_e2e;
     std::optional<SampleResult> texture;
     std::optional<ContourResult> contour;
+    std::optional<FreeformResult> freeform; // a free form is visible (persp is then unused)
     Rgba8 color{};
     std::array<double, 4> color_e2e{}; // end-to-end golden final colour, 0 … 255
 };
@@ -70,6 +72,7 @@ struct BoundTexture {
 };
 
 struct PlaneSetup {
+    bool free_form = false; // a free form's slot (freeform.hpp traces it): no plane rows
     PerspectiveSetup persp; // in units of the plane's (s, t): decides visibility
     std::size_t rows = 0;
     std::optional<BoundTexture> texture;
@@ -77,9 +80,12 @@ struct PlaneSetup {
     Rgba8 color{};
 };
 
+class FreeformPath;
+
 class Pipeline {
 public:
     explicit Pipeline(const Scene& scene);
+    ~Pipeline();
     Pipeline(const Pipeline&) = delete; // holds pointers into itself
     Pipeline& operator=(const Pipeline&) = delete;
 
@@ -88,6 +94,8 @@ public:
     const std::vector<PlaneSetup>& planes() const { return planes_; }
     const std::vector<MipChain>& textures() const { return chains_; }
     bool has_contour() const { return has_contour_; }
+    // The free-form path, composed when the scene has free forms (else null).
+    const FreeformPath* freeform() const { return freeform_.get(); }
 
     // Evaluates pixel (x, y); `rows` are the accumulators of every perspective row set at
     // this pixel, advanced by the caller with forward differences along the scanline.
@@ -113,6 +121,7 @@ private:
     TrilinearUnit trilinear_;
     ContourUnit contour_;
     bool has_contour_ = false;
+    std::unique_ptr<FreeformPath> freeform_;
     Lambda footprint_levels_; // log2 of lod.footprint's factor: 1 for paper, 0 for vulkan
 };
 

@@ -1,5 +1,6 @@
 // The stage trace of a frame: which stages and fields a pipeline records (docs/trace_format.md
 // lists them), and the records of each pixel.
+#include "testbench/freeform.hpp"
 #include "testbench/testbench.hpp"
 
 namespace texsim {
@@ -34,6 +35,9 @@ enum Slot {
     kOutsideTri,
     kContour,
     kTiming,
+    kHit,
+    kVolMap,
+    kSurfLod,
     kSlotCount
 };
 
@@ -106,6 +110,8 @@ trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
         any_inside = any_inside || s.inside.has_value();
         any_outside = any_outside || s.outside.has_value();
     }
+    const FreeformPath* ff = p.freeform();
+    if (ff) any_texture = any_texture || ff->any_texture();
     h.stages.push_back(StageSpec{
         "pixel",
         {field<S8>("object"), field<U8>("r"), field<U8>("g"), field<U8>("b"), field<U8>("a")}});
@@ -116,6 +122,22 @@ trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
         StageSpec{"persp",
                   {field<TexCoord>("u"), field<TexCoord>("v"), field<WMantissa>("w_mant"),
                    field<S16>("w_exp"), field<Reciprocal>("recip"), field<U3>("flags")}});
+    // The free-form path (freeform.hpp): the ray unit's quantised hit, the volume mapping and
+    // the curved-surface LOD terms; its λ, address and blend are the tex.* records.
+    if (ff) {
+        h.stages.push_back(
+            StageSpec{"hit",
+                      {field<ObjectCoord>("x"), field<ObjectCoord>("y"), field<ObjectCoord>("z"),
+                       field<WMantissa>("d2_mant"), field<S16>("d2_exp"),
+                       field<WMantissa>("d_mant"), field<S16>("d_exp")}});
+        h.stages.push_back(StageSpec{"vol.map",
+                                     {field<MappedCoord>("u"), field<MappedCoord>("v"),
+                                      field<MappedCoord>("w"), field<U3>("flags")}});
+        if (ff->any_texture())
+            h.stages.push_back(StageSpec{"surf.lod",
+                                         {field<Log2Value>("footprint"), field<Log2Value>("su"),
+                                          field<Log2Value>("sv"), field<U3>("flags")}});
+    }
     if (any_texture) {
         h.stages.push_back(StageSpec{"tex.lod", lod_fields()});
         h.stages.push_back(StageSpec{"tex.addr", addr_fields()});
@@ -140,7 +162,8 @@ TraceSink::TraceSink(const Pipeline& p, const std::string& path,
     : header_(make_header(p, timing != nullptr)), writer_(path, header_), timing_(timing) {
     static const char* names[kSlotCount] = {"pixel",      "persp",       "tex.lod",    "tex.addr",
                                             "tex.tri",    "shape.lod",   "shape.addr", "shape.tri",
-                                            "inside.tri", "outside.tri", "contour",    "timing"};
+                                            "inside.tri", "outside.tri", "contour",    "timing",
+                                            "hit",        "vol.map",     "surf.lod"};
     for (int s = 0; s < kSlotCount; ++s) stage_ids_[s] = header_.find_stage(names[s]);
 }
 
@@ -158,11 +181,32 @@ void TraceSink::pixel(const PixelResult& px) {
         emit(kTiming);
     }
     if (px.object < 0) return;
-    const PerspectiveOut& p = px.persp;
-    bits_ = {trace::bits_of(p.u),      trace::bits_of(p.v),
-             trace::bits_of(p.w_mant), trace::bits_of(S16::from_raw(p.w_exp)),
-             trace::bits_of(p.recip),  p.flags};
-    emit(kPersp);
+    if (px.freeform) {
+        const FreeformResult& f = *px.freeform;
+        const SurfaceLodIn& h = f.hit;
+        bits_ = {trace::bits_of(h.coord.x),
+                 trace::bits_of(h.coord.y),
+                 trace::bits_of(h.coord.z),
+                 trace::bits_of(h.dist2.mant),
+                 trace::bits_of(S16::from_raw(h.dist2.exp)),
+                 trace::bits_of(h.plane_dist.mant),
+                 trace::bits_of(S16::from_raw(h.plane_dist.exp))};
+        emit(kHit);
+        bits_ = {trace::bits_of(f.map.u), trace::bits_of(f.map.v), trace::bits_of(f.map.w),
+                 f.map.flags};
+        emit(kVolMap);
+        if (px.texture) {
+            bits_ = {trace::bits_of(f.lod.log2_footprint), trace::bits_of(f.lod.log2_su),
+                     trace::bits_of(f.lod.log2_sv), f.lod.flags};
+            emit(kSurfLod);
+        }
+    } else {
+        const PerspectiveOut& p = px.persp;
+        bits_ = {trace::bits_of(p.u),      trace::bits_of(p.v),
+                 trace::bits_of(p.w_mant), trace::bits_of(S16::from_raw(p.w_exp)),
+                 trace::bits_of(p.recip),  p.flags};
+        emit(kPersp);
+    }
     if (px.texture) {
         push_lod(bits_, px.texture->lod);
         emit(kTexLod);

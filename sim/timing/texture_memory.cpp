@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "testbench/freeform.hpp"
+
 #include "texsim/address.hpp"
 
 namespace texsim::timing {
@@ -76,8 +78,8 @@ void TextureMemory::add_level(std::size_t texture, const LevelAddress& a, int pa
     }
 }
 
-void TextureMemory::add_lookup(const BoundTexture& t, const SampleResult& s, PixelWork& w) const {
-    const std::size_t texture = std::size_t(t.chain - pipeline_.textures().data());
+void TextureMemory::add_lookup(const MipChain* chain, const SampleResult& s, PixelWork& w) const {
+    const std::size_t texture = std::size_t(chain - pipeline_.textures().data());
     add_level(texture, s.addr.fine, s.addr.fine.level, w);
     w.filter_passes += 1;
     if (s.addr.two_levels) {
@@ -89,18 +91,27 @@ void TextureMemory::add_lookup(const BoundTexture& t, const SampleResult& s, Pix
 PixelWork TextureMemory::describe(const PixelResult& px) const {
     PixelWork w;
     if (px.object < 0) return w;
+    if (px.freeform) {
+        // A free form's lookup (testbench/freeform.hpp): the texels of its binding's chain.
+        const FreeformSetup* f = pipeline_.freeform()->setup(px.object);
+        if (px.texture && f && f->texture) {
+            add_lookup(f->texture->chain, *px.texture, w);
+            w.level = px.texture->addr.fine.level;
+        }
+        return w;
+    }
     const PlaneSetup& plane = pipeline_.planes()[std::size_t(px.object)];
     if (px.texture && plane.texture) {
-        add_lookup(*plane.texture, *px.texture, w);
+        add_lookup(plane.texture->chain, *px.texture, w);
         w.level = px.texture->addr.fine.level;
     }
     if (px.contour && plane.shape) {
-        add_lookup(*plane.shape, px.contour->shape, w);
+        add_lookup(plane.shape->chain, px.contour->shape, w);
         if (!px.texture) w.level = px.contour->shape.addr.fine.level;
         if (px.contour->inside_textured && plane.inside)
-            add_lookup(*plane.inside, px.contour->inside, w);
+            add_lookup(plane.inside->chain, px.contour->inside, w);
         if (px.contour->outside_textured && plane.outside)
-            add_lookup(*plane.outside, px.contour->outside, w);
+            add_lookup(plane.outside->chain, px.contour->outside, w);
     }
     return w;
 }

@@ -38,7 +38,7 @@ private:
         std::vector<std::array<int, 2>> size;  // (w, h) per level
         std::vector<std::uint64_t> level_base; // per level, in this layout
     };
-    void add_lookup(const BoundTexture& t, const SampleResult& s, PixelWork& w) const;
+    void add_lookup(const MipChain* chain, const SampleResult& s, PixelWork& w) const;
     void add_level(std::size_t texture, const LevelAddress& a, int pair_fine, PixelWork& w) const;
 
     const Pipeline& pipeline_;

@@ -7,6 +7,7 @@
 #include <OpenImageIO/imageio.h>
 #include <glm/geometric.hpp>
 
+#include "core/scene_volume_parse.hpp"
 #include "core/strict_json.hpp"
 #include "texsim/error.hpp"
 
@@ -149,16 +150,148 @@ ContourLayer parse_layer(const JsonNode& node, const std::map<std::string, std::
     return l;
 }
 
-Object parse_object(const JsonNode& node, const std::map<std::string, std::size_t>& ids) {
-    JsonObject o(node);
-    Object ob;
-    ob.kind = ObjectKind(o.at("type").choice({"plane"}));
+// The plane's keys (SPEC §4.1): P(s, t) = origin + s·u_axis + t·v_axis.
+void parse_plane_keys(JsonObject& o, Object& ob) {
     ob.origin = vec3(o.at("origin"));
     ob.u_axis = vec3(o.at("u_axis"));
     ob.v_axis = vec3(o.at("v_axis"));
+    const double area = glm::length(glm::cross(ob.u_axis, ob.v_axis));
+    if (!(area > 1e-12 * glm::length(ob.u_axis) * glm::length(ob.v_axis)) || area == 0)
+        o.node().fail("u_axis and v_axis must be non-zero and not parallel");
+}
+
+Placement parse_placement(const JsonNode& node) {
+    JsonObject o(node);
+    Placement p;
+    if (auto n = o.get("translate")) p.translate = vec3(*n);
+    if (auto n = o.get("rotate_deg")) {
+        const auto a = n->vec3(-360, 360);
+        p.rotate_deg = {a[0], a[1], a[2]};
+    }
+    if (auto n = o.get("scale")) {
+        const auto a = n->vec3(1e-6, kCoordLimit);
+        p.scale = {a[0], a[1], a[2]};
+    }
+    o.finish();
+    return p;
+}
+
+// Height samples |z| ≤ 1 (object units), z = height_scale · value.
+constexpr int kMaxHeightSamples = 4096;
+
+HeightField heights_from_image(const JsonNode& node, const std::string& path, double scale) {
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) {
+        std::string why = OIIO::geterror();
+        if (why.empty()) why = "cannot open";
+        throw InputError(node.file() + ": " + node.path(),
+                         "cannot read height image '" + path + "': " + why);
+    }
+    const OIIO::ImageSpec spec = in->spec();
+    if (spec.width < 2 || spec.height < 2 || spec.width > kMaxHeightSamples ||
+        spec.height > kMaxHeightSamples || spec.depth != 1) {
+        throw InputError(node.file() + ": " + node.path(),
+                         "height image '" + path + "' is " + std::to_string(spec.width) + "x" +
+                             std::to_string(spec.height) +
+                             "; 2 to 4096 samples a side are supported");
+    }
+    // The first channel, as OpenImageIO converts it to float: 0 … 1 for integer formats.
+    std::vector<float> px(std::size_t(spec.width) * std::size_t(spec.height));
+    if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, px.data())) {
+        throw InputError(node.file() + ": " + node.path(),
+                         "cannot read height image '" + path + "': " + in->geterror());
+    }
+    in->close();
+    HeightField h;
+    h.width = spec.width;
+    h.height = spec.height;
+    h.z.reserve(px.size());
+    for (std::size_t i = 0; i < px.size(); ++i) {
+        const double z = scale * double(px[i]);
+        if (!std::isfinite(z) || std::fabs(z) > 1) {
+            throw InputError(node.file() + ": " + node.path(),
+                             "height image '" + path + "' sample " + std::to_string(i) +
+                                 " times height_scale is " + std::to_string(z) +
+                                 "; heights must lie in [-1, 1]");
+        }
+        h.z.push_back(z);
+    }
+    return h;
+}
+
+HeightField heights_inline(const JsonNode& node, double scale) {
+    HeightField h;
+    const auto rows = node.array(2, kMaxHeightSamples);
+    h.height = int(rows.size());
+    for (const JsonNode& r : rows) {
+        const auto e = r.array(2, kMaxHeightSamples);
+        if (h.width == 0) h.width = int(e.size());
+        if (int(e.size()) != h.width)
+            r.fail("every row of heights must have " + std::to_string(h.width) + " samples");
+        for (const JsonNode& v : e) {
+            const double z = scale * v.number(-kCoordLimit, kCoordLimit);
+            if (std::fabs(z) > 1) v.fail("heights times height_scale must lie in [-1, 1]");
+            h.z.push_back(z);
+        }
+    }
+    return h;
+}
+
+// The free forms' keys (SPEC §4.6): shape, placement, height samples, mapping.
+void parse_free_form_keys(JsonObject& o, Object& ob) {
+    if (auto n = o.get("radii")) {
+        const auto a = n->vec3(1e-6, 1);
+        ob.radii = {a[0], a[1], a[2]};
+        if (o.has("radius")) o.at("radius").fail("give either radii or radius, not both");
+        if (o.has("half_height"))
+            o.at("half_height").fail("give either radii or half_height, not both");
+    }
+    if (auto n = o.get("radius")) ob.radii.x = ob.radii.y = ob.radii.z = n->number(1e-6, 1);
+    if (auto n = o.get("half_height")) ob.radii.z = n->number(1e-6, 1);
+    if (auto n = o.get("placement")) ob.placement = parse_placement(*n);
+    switch (ob.kind) {
+    case ObjectKind::Sphere:
+    case ObjectKind::Ellipsoid:
+        ob.mapping = VolumeMapping::Spherical;
+        break;
+    case ObjectKind::Cylinder:
+    case ObjectKind::Cone:
+    case ObjectKind::Paraboloid:
+        ob.mapping = VolumeMapping::Cylindrical;
+        break;
+    default:
+        ob.mapping = VolumeMapping::Linear;
+    }
+    if (auto n = o.get("mapping"))
+        ob.mapping = VolumeMapping(
+            n->choice({"linear", "cylindrical", "spherical", "spherical_colatitude"}));
+    if (ob.kind == ObjectKind::HeightNet) {
+        double scale = 1;
+        if (auto n = o.get("height_scale")) scale = n->number(-kCoordLimit, kCoordLimit);
+        const JsonNode h = o.at("heights");
+        if (h.raw().is_string())
+            ob.heights = heights_from_image(h, resolve(h.file(), h.string()), scale);
+        else if (h.raw().is_array())
+            ob.heights = heights_inline(h, scale);
+        else
+            h.fail("expected an image file name or an array of rows of samples");
+    }
+}
+
+Object parse_object(const JsonNode& node, const std::map<std::string, std::size_t>& ids,
+                    const VolumeSceneDesc& volume) {
+    JsonObject o(node);
+    Object ob;
+    ob.kind = ObjectKind(o.at("type").choice(
+        {"plane", "sphere", "ellipsoid", "cylinder", "cone", "paraboloid", "box", "heightnet"}));
+    if (is_free_form(ob.kind))
+        parse_free_form_keys(o, ob);
+    else
+        parse_plane_keys(o, ob);
     if (auto n = o.get("color")) ob.color = color(*n);
     if (auto n = o.get("texture")) ob.texture = parse_binding(*n, ids);
     if (auto n = o.get("contour")) {
+        if (is_free_form(ob.kind)) n->fail("contour textures are supported on planes only");
         JsonObject c(*n);
         ContourBinding cb;
         cb.shape = parse_binding(c.at("shape"), ids);
@@ -167,10 +300,9 @@ Object parse_object(const JsonNode& node, const std::map<std::string, std::size_
         c.finish();
         ob.contour = cb;
     }
+    ob.shading = parse_object_shading(o, is_free_form(ob.kind), ob.kind == ObjectKind::Box,
+                                      volume, ids); // volume features (scene_volume.cpp)
     o.finish();
-    const double area = glm::length(glm::cross(ob.u_axis, ob.v_axis));
-    if (!(area > 1e-12 * glm::length(ob.u_axis) * glm::length(ob.v_axis)) || area == 0)
-        node.fail("u_axis and v_axis must be non-zero and not parallel");
     return ob;
 }
 
@@ -187,13 +319,19 @@ Scene load_scene(const std::string& path) {
     if (auto n = top.get("textures")) {
         JsonObject tex(*n);
         for (const std::string& name : tex.keys()) {
+            if (is_volume_texture(tex.at(name))) { // 3D textures (scene_volume.cpp)
+                parse_volume_texture(name, tex.at(name), s.volume);
+                continue;
+            }
             ids[name] = s.textures.size();
             s.textures.push_back(parse_texture(name, tex.at(name)));
         }
         tex.finish();
     }
+    parse_volume_scene_keys(top, s.volume); // transfer_functions, lights
     const JsonNode objs = top.at("objects");
-    for (const JsonNode& o : objs.array(0, 4096)) s.objects.push_back(parse_object(o, ids));
+    for (const JsonNode& o : objs.array(0, 4096))
+        s.objects.push_back(parse_object(o, ids, s.volume));
 
     if (auto n = top.get("effects")) {
         JsonObject e(*n);
@@ -256,6 +394,30 @@ const char* to_string(TextureKind k) {
     return "?";
 }
 
-bool is_free_form(ObjectKind k) { return k != ObjectKind::Plane; }
+const char* to_string(ObjectKind k) {
+    switch (k) {
+    case ObjectKind::Plane:
+        return "plane";
+    case ObjectKind::Sphere:
+        return "sphere";
+    case ObjectKind::Ellipsoid:
+        return "ellipsoid";
+    case ObjectKind::Cylinder:
+        return "cylinder";
+    case ObjectKind::Cone:
+        return "cone";
+    case ObjectKind::Paraboloid:
+        return "paraboloid";
+    case ObjectKind::Box:
+        return "box";
+    case ObjectKind::HeightNet:
+        return "heightnet";
+    }
+    return "?";
+}
+
+bool is_free_form(ObjectKind k) {
+    return k != ObjectKind::Plane;
+}
 
 } // namespace texsim

@@ -1,0 +1,195 @@
+#include "testbench/freeform.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+
+namespace texsim {
+
+namespace {
+
+std::array<double, 4> to_double(const Rgba8& c) {
+    return {double(c[0]), double(c[1]), double(c[2]), double(c[3])};
+}
+
+// The golden lookup of one level from double texel coordinates (as the planar path's).
+std::array<double, 4> golden_level(const FreeformBinding& t, double u, double v, int level) {
+    const AddressGolden a = address_golden(t.address, u, v, level);
+    const MipLevel& l = t.chain->levels[level];
+    Quad q;
+    for (int k = 0; k < 4; ++k) {
+        const std::int32_t i = wrap_index(t.binding.wrap_s, a.i[k & 1], l.width);
+        const std::int32_t j = wrap_index(t.binding.wrap_t, a.j[k >> 1], l.height);
+        q[k] = (i < 0 || j < 0) ? t.binding.border : l.at(i, j);
+    }
+    if (t.binding.filter == Filter::Nearest) return to_double(q[0]);
+    return bilinear_golden(q, a.alpha, a.beta);
+}
+
+} // namespace
+
+TexCoord mapped_to_texel(MappedCoord c, int size) {
+    constexpr int kDrop = MappedCoord::frac_bits - TexCoord::frac_bits; // 16
+    const i128 p = i128(c.raw()) * size;
+    return TexCoord::from_raw((p + (i128(1) << (kDrop - 1))) >> kDrop); // half up, saturated
+}
+
+FreeformPath::FreeformPath(const Scene& scene, const View& view,
+                           const std::vector<MipChain>& chains)
+    : scene_(scene), view_(view), geometry_(scene), mapping_(scene.hardware), lod_(scene.hardware),
+      address_(scene.hardware), trilinear_(scene.hardware) {
+    slot_.assign(scene.objects.size(), -1);
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const Object& o = scene.objects[i];
+        if (!is_free_form(o.kind)) continue;
+        FreeformSetup f;
+        f.object = int(i);
+        f.transform = object_transform(o.placement);
+        f.color = o.color;
+        if (o.texture) {
+            FreeformBinding b;
+            b.chain = &chains[o.texture->texture];
+            b.binding = *o.texture;
+            const int levels = scene.effects.mipmap ? b.chain->levels_count() : 1;
+            const MipLevel& l0 = b.chain->levels[0];
+            b.address = make_address_setup(*b.chain, b.binding);
+            b.lod = make_surface_lod_setup(view, o, l0.width, l0.height, levels, b.binding,
+                                           scene.hardware);
+            f.texture = std::move(b);
+        }
+        slot_[i] = int(objects_.size());
+        objects_.push_back(std::move(f));
+    }
+}
+
+const FreeformSetup* FreeformPath::setup(int object) const {
+    if (object < 0 || std::size_t(object) >= slot_.size() || slot_[std::size_t(object)] < 0)
+        return nullptr;
+    return &objects_[std::size_t(slot_[std::size_t(object)])];
+}
+
+bool FreeformPath::any_texture() const {
+    for (const FreeformSetup& f : objects_)
+        if (f.texture) return true;
+    return false;
+}
+
+Ray FreeformPath::primary_ray(int x, int y) const {
+    Ray r;
+    r.origin = view_.eye;
+    r.dir = view_.ray(x, y);
+    return r;
+}
+
+bool FreeformPath::evaluate(int x, int y, PixelResult& px) const {
+    const Ray ray = primary_ray(x, y);
+    const Hit h = geometry_.intersect(ray);
+    if (h.object < 0) return false;
+    if (px.object >= 0) {
+        // The visible plane's depth: its exact ray parameter, in double.
+        const Object& pl = scene_.objects[std::size_t(px.object)];
+        const glm::dvec3 n = glm::cross(pl.u_axis, pl.v_axis);
+        const double den = glm::dot(n, ray.dir);
+        const double tp = den != 0 ? glm::dot(n, pl.origin - ray.origin) / den : -1.0;
+        if (tp > 0 && tp <= h.t) return false;
+    }
+    shade(h, x, y, px);
+    return true;
+}
+
+void FreeformPath::shade(const Hit& h, int x, int y, PixelResult& px) const {
+    const FreeformSetup& f = objects_[std::size_t(slot_[std::size_t(h.object)])];
+    const Object& ob = scene_.objects[std::size_t(h.object)];
+    px.object = h.object;
+    px.color = f.color;
+    px.color_e2e = to_double(f.color);
+
+    // The ray unit's outputs.
+    FreeformResult r;
+    r.t = h.t;
+    r.object_point = h.object_point;
+    const glm::dvec3 dir = view_.ray(x, y);
+    const glm::dvec3& p = h.object_point;
+    const int cf = mapping_.coord_frac_bits();
+    r.hit.coord = {quantise_object_coord(p.x, cf), quantise_object_coord(p.y, cf),
+                   quantise_object_coord(p.z, cf)};
+    const double dist = h.t * glm::length(dir);
+    const double plane_dist = std::fabs(glm::dot(h.normal_world, h.world - view_.eye));
+    r.hit.dist2 = quantise_distance(dist * dist);
+    r.hit.plane_dist = quantise_distance(plane_dist);
+
+    const MappingIn& q = r.hit.coord;
+    r.map = mapping_.map(ob.mapping, q);
+    r.map_local = mapping_golden(ob.mapping, q.x.to_double(), q.y.to_double(), q.z.to_double());
+    r.map_e2e = mapping_golden(ob.mapping, p.x, p.y, p.z);
+
+    if (f.texture) {
+        const FreeformBinding& b = *f.texture;
+        const MipLevel& l0 = b.chain->levels[0];
+        SampleResult s;
+        r.lod = lod_.compute(b.lod, r.hit);
+        s.lod = r.lod.lod;
+        s.lambda_local =
+            surface_lod_formula(b.lod, q.x.to_double(), q.y.to_double(), q.z.to_double(),
+                                r.hit.dist2.to_double(), r.hit.plane_dist.to_double(), false)
+                .select.lambda;
+        const TexCoord u = mapped_to_texel(r.map.u, l0.width);
+        const TexCoord v = mapped_to_texel(r.map.v, l0.height);
+        s.addr = address_.compute(b.address, u, v, s.lod);
+
+        const Quad fine = fetch_quad(*b.chain, s.addr.fine, b.binding.border);
+        const LevelAddress& fa = s.addr.fine;
+        if (b.binding.filter == Filter::Nearest) {
+            s.tri = trilinear_.nearest(fine);
+            s.color_local = to_double(fine[0]);
+        } else if (!s.addr.two_levels) {
+            s.tri = trilinear_.bilinear(fine, fa.alpha, fa.beta);
+            s.color_local = bilinear_golden(fine, fa.alpha.to_double(), fa.beta.to_double());
+        } else {
+            const Quad coarse = fetch_quad(*b.chain, s.addr.coarse, b.binding.border);
+            const LevelAddress& ca = s.addr.coarse;
+            s.tri = trilinear_.trilinear(
+                TrilinearIn{fine, coarse, fa.alpha, fa.beta, ca.alpha, ca.beta, s.lod.gamma});
+            s.color_local = trilinear_golden(fine, coarse, fa.alpha.to_double(),
+                                             fa.beta.to_double(), ca.alpha.to_double(),
+                                             ca.beta.to_double(), s.lod.gamma.to_double());
+        }
+
+        // End to end: the exact hit → exact mapping → the LOD formula on exact values →
+        // double address and blend.
+        const SurfaceLodGolden g =
+            surface_lod_formula(b.lod, p.x, p.y, p.z, dist * dist, plane_dist, true);
+        s.lambda_e2e = g.select.lambda;
+        r.lambda_paper = g.log2_footprint + std::max(g.log2_su, g.log2_sv);
+        // Ray differentials on the tangent plane: ∂P/∂x = t·(r_x − (n·r_x)/(n·r)·r), with
+        // r_x = right and r_y = −up (the pixel grid's steps), then into object space.
+        const glm::dvec3& n = h.normal_world;
+        const double nr = glm::dot(n, dir);
+        if (nr != 0) {
+            const glm::dvec3 rx = view_.right, ry = -view_.up;
+            const glm::dvec3 dx = h.t * (rx - (glm::dot(n, rx) / nr) * dir);
+            const glm::dvec3 dy = h.t * (ry - (glm::dot(n, ry) / nr) * dir);
+            const glm::dmat3 to_object(f.transform.to_object);
+            r.lambda_ellipse = surface_lod_ellipse(ob.mapping, p, to_object * dx, to_object * dy,
+                                                   l0.width, l0.height, scene_.hardware);
+        } else {
+            r.lambda_ellipse = std::numeric_limits<double>::infinity();
+        }
+        r.last_level = b.lod.select.levels - 1;
+        s.study = {r.lambda_paper, r.lambda_paper, r.lambda_ellipse};
+        const double ue = r.map_e2e.u * l0.width, ve = r.map_e2e.v * l0.height;
+        s.color_e2e = golden_level(b, ue, ve, g.select.fine);
+        if (g.select.coarse != g.select.fine && g.select.gamma > 0) {
+            const auto c = golden_level(b, ue, ve, g.select.coarse);
+            for (int k = 0; k < 4; ++k) s.color_e2e[k] += g.select.gamma * (c[k] - s.color_e2e[k]);
+        }
+        px.color = s.tri.color;
+        px.color_e2e = s.color_e2e;
+        px.texture = s;
+    }
+    px.freeform = r;
+}
+
+} // namespace texsim

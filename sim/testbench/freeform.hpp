@@ -1,0 +1,67 @@
+// The pipeline's free-form path (SPEC §4.6), composed once when a scene has free forms:
+//   primary ray (the planar path's pixel centre, view.hpp) → Embree hit (sim/geometry,
+//   testbench) → quantise_object_coord → VolumeMappingUnit::map → SurfaceLodUnit → address →
+//   texel fetch → trilinear.
+// The hit competes with the visible plane by depth: the plane's exact ray parameter in double.
+// Each stage keeps its stage-local golden (same quantised inputs) and the end-to-end golden
+// (the exact hit through the golden chain) in the PixelResult.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "geometry/geometry.hpp"
+#include "testbench/pipeline.hpp"
+#include "texsim/surface_lod.hpp"
+#include "texsim/volume.hpp"
+
+namespace texsim {
+
+// A free form's texture binding, resolved when the pipeline is built.
+struct FreeformBinding {
+    const MipChain* chain = nullptr;
+    TextureBinding binding;
+    AddressSetup address;
+    SurfaceLodSetup lod;
+};
+
+struct FreeformSetup {
+    int object = -1; // index into Scene::objects
+    ObjectTransform transform;
+    std::optional<FreeformBinding> texture;
+    Rgba8 color{};
+};
+
+// (U, V) → level-0 texel coordinates u = U·w, v = V·h: the integer product of the s4.24
+// mapped coordinate and the texture size, rounded half up to u's 8 fraction bits.
+TexCoord mapped_to_texel(MappedCoord c, int size);
+
+class FreeformPath {
+public:
+    FreeformPath(const Scene& scene, const View& view, const std::vector<MipChain>& chains);
+
+    // If a free form is nearer than the plane px.object (−1: none) at pixel (x, y), fills px
+    // with it and returns true; else leaves px alone.
+    bool evaluate(int x, int y, PixelResult& px) const;
+    // The pixel's primary ray and its nearest free-form hit.
+    Ray primary_ray(int x, int y) const;
+    Hit trace(int x, int y) const { return geometry_.intersect(primary_ray(x, y)); }
+    // The setup of scene object `object` (a free form), or null.
+    const FreeformSetup* setup(int object) const;
+    bool any_texture() const;
+
+private:
+    void shade(const Hit& h, int x, int y, PixelResult& px) const;
+
+    const Scene& scene_;
+    const View& view_;
+    Geometry geometry_;
+    std::vector<FreeformSetup> objects_;
+    std::vector<int> slot_; // scene object → index into objects_, −1 for planes
+    VolumeMappingUnit mapping_;
+    SurfaceLodUnit lod_;
+    AddressUnit address_;
+    TrilinearUnit trilinear_;
+};
+
+} // namespace texsim
