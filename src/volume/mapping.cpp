@@ -126,7 +126,14 @@ ObjectCoord quantise_object_coord(double x, int coord_frac_bits) {
     // Saturate onto the C-bit grid's own range first: rounding 2 − 2^−24 half up to C bits
     // would carry past the top and saturate off the grid.
     const double top = 2 - std::ldexp(1.0, -coord_frac_bits);
-    return ObjectCoord::from_double(std::clamp(x, -2.0, top)).keep_frac(coord_frac_bits);
+    if (!std::isfinite(x)) throw std::domain_error("non-finite object coordinate");
+    // One rounding, half up, straight onto the C-bit grid (|x|·2^C < 2^25: the sum is exact).
+    // Rounding to 24 bits first and then to C would round twice: a value just below a C-grid
+    // half can reach the half on the 24-bit grid and then round up.
+    const double scaled = std::ldexp(std::clamp(x, -2.0, top), coord_frac_bits);
+    const std::int64_t q = std::int64_t(std::floor(scaled + 0.5));
+    return ObjectCoord::from_raw(q *
+                                 (std::int64_t(1) << (ObjectCoord::frac_bits - coord_frac_bits)));
 }
 
 MappedCoord wrapped_turn_difference(MappedCoord a, MappedCoord b) {

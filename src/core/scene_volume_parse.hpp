@@ -1,0 +1,27 @@
+// The strict loader's part for the volume features (include/texsim/scene_volume.hpp,
+// docs/scenes.md): called by load_scene (src/core/scene.cpp) at three points.
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <string>
+
+#include "core/strict_json.hpp"
+#include "texsim/scene_volume.hpp"
+
+namespace texsim {
+
+// textures.NAME whose `type` is a 3D texture kind (phantom, volume_checker, volume_noise).
+bool is_volume_texture(const JsonNode& texture);
+// Appends textures.NAME (a 3D texture) to s.textures.
+void parse_volume_texture(const std::string& name, const JsonNode& texture, VolumeSceneDesc& s);
+// The top-level keys `transfer_functions` and `lights` (call after the textures).
+void parse_volume_scene_keys(JsonObject& top, VolumeSceneDesc& s);
+// An object's `material`, `modulate` and `volume` keys. `free_form`: the object has an object
+// space (these need one); `box`: it is a Box (a ray-marched volume needs its closed faces);
+// `textures2d`: the 2D texture names (for a clear message when one is referenced here).
+ObjectShading parse_object_shading(JsonObject& object, bool free_form, bool box,
+                                   const VolumeSceneDesc& s,
+                                   const std::map<std::string, std::size_t>& textures2d);
+
+} // namespace texsim

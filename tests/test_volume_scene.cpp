@@ -1,0 +1,222 @@
+// The scene keys of the volume features (docs/scenes.md, "Volumes, characteristics and
+// chains"): what a good scene loads into, and each bad value as an InputError naming the
+// file, the JSON path and the value (exit 2 from the command line).
+#include <doctest/doctest.h>
+
+#include <string>
+
+#include "test_util.hpp"
+#include "texsim/error.hpp"
+#include "texsim/scene.hpp"
+
+using namespace texsim;
+using texsim::testing::run_cli;
+using texsim::testing::TempDir;
+
+namespace {
+
+const char* kScene = R"({
+  "camera": {"position": [0, 0, -4], "look_at": [0, 0, 0], "resolution": [16, 12]},
+  "textures": {
+    "head": {"type": "phantom", "size": [32, 32, 16], "densities": "kak_slaney"},
+    "cells": {"type": "volume_checker", "size": [16, 16, 16], "squares": 4,
+              "colors": [[200, 40, 40], [240, 230, 200, 128]]},
+    "noise": {"type": "volume_noise", "size": [8, 8, 1], "seed": 7},
+    "flat": {"type": "checker", "size": [8, 8]}
+  },
+  "transfer_functions": {
+    "bone": {"points": [{"scalar": 0, "color": [0, 0, 0, 0]},
+                        {"scalar": 255, "color": [255, 255, 255, 255]}]}
+  },
+  "lights": [{"direction": [0, 0, -2], "color": [1, 0.5, 0.25]}],
+  "objects": [
+    {"type": "box", "radii": [1, 1, 1], "color": [10, 20, 30],
+     "material": {"ambient": 0.2, "diffuse": 0.6, "specular": 0.5, "shininess": 32},
+     "modulate": [
+       {"target": "color", "op": "replace",
+        "texture": {"ref": "cells", "wrap": "repeat",
+                    "modulate": [{"target": "offset_u", "amount": -0.25, "channel": "g",
+                                  "texture": {"ref": "noise", "mapping": "cylindrical"}}]}},
+       {"target": "specular", "channel": "t", "texture": {"ref": "noise"}}
+     ]},
+    {"type": "box", "radii": [0.5, 0.5, 0.5],
+     "volume": {"texture": "head", "transfer_function": "bone", "samples_per_voxel": 3}},
+    {"type": "sphere", "radius": 1}
+  ]
+})";
+
+std::string edited(const std::string& from, const std::string& to) {
+    std::string s = kScene;
+    const auto p = s.find(from);
+    REQUIRE_MESSAGE(p != std::string::npos, from);
+    s.replace(p, from.size(), to);
+    return s;
+}
+
+// load_scene on the text throws InputError naming the file and every needle.
+void expect_error(const std::string& scene, std::initializer_list<std::string> needles) {
+    TempDir dir;
+    const std::string path = dir.write("scene.json", scene);
+    std::string what;
+    try {
+        load_scene(path);
+    } catch (const InputError& e) {
+        what = e.what();
+    }
+    INFO("error: " << what);
+    REQUIRE(!what.empty());
+    CHECK(what.find(path) != std::string::npos);
+    for (const auto& n : needles) CHECK(what.find(n) != std::string::npos);
+}
+
+} // namespace
+
+TEST_CASE("volume scene keys load into the scene model") {
+    TempDir dir;
+    const Scene s = load_scene(dir.write("scene.json", kScene));
+    REQUIRE(s.volume.textures.size() == 3);
+    REQUIRE(s.textures.size() == 1); // the 2D checker only
+    // Textures come in key order (the JSON object's keys sorted): cells, head, noise.
+    const VolumeTextureDesc& head = s.volume.textures[1];
+    CHECK(head.name == "head");
+    CHECK(head.kind == VolumeTextureKind::Phantom);
+    CHECK(head.size == std::array<int, 3>{32, 32, 16});
+    CHECK(head.densities == PhantomSet::KakSlaney);
+    const VolumeTextureDesc& cells = s.volume.textures[0];
+    CHECK(cells.kind == VolumeTextureKind::VolumeChecker);
+    CHECK(cells.colors[1] == Rgba8{240, 230, 200, 128});
+    CHECK(cells.colors[0] == Rgba8{200, 40, 40, 255}); // alpha defaults to opaque
+    CHECK(s.volume.textures[2].seed == 7);
+
+    REQUIRE(s.volume.transfer_functions.size() == 1);
+    CHECK(s.volume.transfer_functions[0].points.size() == 2);
+    REQUIRE(s.volume.lights.size() == 1);
+    CHECK(s.volume.lights[0].direction.z == doctest::Approx(-1.0)); // normalised
+    CHECK(s.volume.lights[0].color[1] == 0.5);
+
+    REQUIRE(s.objects.size() == 3);
+    const ObjectShading& a = s.objects[0].shading;
+    REQUIRE(a.material);
+    // Factors as u0.8 with 255 = 1: round(255·f).
+    CHECK(a.material->ambient == 51);
+    CHECK(a.material->diffuse == 153);
+    CHECK(a.material->specular == 128);
+    CHECK(a.material->shininess == 32);
+    REQUIRE(a.modulate.size() == 2);
+    CHECK(a.modulate[0].target == ModTarget::Color);
+    CHECK(a.modulate[0].op == ModOp::Replace);
+    CHECK(a.modulate[0].texture.texture == 0);
+    CHECK(a.modulate[0].texture.repeat == std::array<bool, 3>{true, true, true});
+    REQUIRE(a.modulate[0].texture.modulate.size() == 1);
+    const Modulation& inner = a.modulate[0].texture.modulate[0];
+    CHECK(inner.target == ModTarget::OffsetU);
+    CHECK(inner.channel == SampleChannel::G);
+    CHECK(inner.amount_raw == -32768); // −0.25·2^17
+    CHECK(inner.texture.mapping == VolumeMapping::Cylindrical);
+    CHECK(a.modulate[1].target == ModTarget::Specular);
+    CHECK(a.modulate[1].op == ModOp::Multiply);
+    CHECK(a.modulate[1].channel == SampleChannel::T);
+    const ObjectShading& b = s.objects[1].shading;
+    REQUIRE(b.volume);
+    CHECK(b.volume->texture == 1);
+    CHECK(b.volume->transfer_function == 0);
+    CHECK(b.volume->samples_per_voxel == 3);
+    CHECK(!s.objects[2].shading.used()); // no features: the object answers its defaults
+}
+
+TEST_CASE("transparency reads the T channel unless told otherwise") {
+    TempDir dir;
+    const Scene s =
+        load_scene(dir.write("scene.json", edited(R"({"target": "specular", "channel": "t",)",
+                                                  R"({"target": "transparency",)")));
+    CHECK(s.objects[0].shading.modulate[1].channel == SampleChannel::T);
+}
+
+TEST_CASE("bad volume keys name the file, the JSON path and the value") {
+    expect_error(edited(R"("size": [32, 32, 16])", R"("size": [32, 0, 16])"),
+                 {"textures.head.size[1]", "out of range", "(got 0)"});
+    expect_error(edited(R"("size": [32, 32, 16])", R"("size": [512, 512, 512])"),
+                 {"textures.head.size", "2^24 voxels"});
+    expect_error(edited(R"("densities": "kak_slaney")", R"("densities": "kak")"),
+                 {"textures.head.densities", "yu_ye_wang", "\"kak\""});
+    expect_error(edited(R"("seed": 7)", R"("squares": 2)"),
+                 {"textures.noise.squares", "volume_checker only"});
+    expect_error(edited(R"("squares": 4)", R"("squares": 17)"),
+                 {"textures.cells.squares", "more squares than voxels", "17"});
+    expect_error(edited(R"({"scalar": 255,)", R"({"scalar": 0,)"),
+                 {"transfer_functions.bone.points[1].scalar", "increase", "(got 0)"});
+    expect_error(edited(R"("color": [255, 255, 255, 255]})", R"("color": [255, 255, 256]})"),
+                 {"transfer_functions.bone.points[1].color[2]", "(got 256)"});
+    expect_error(edited(R"("direction": [0, 0, -2])", R"("direction": [0, 0, 0])"),
+                 {"lights[0].direction", "non-zero", "[0,0,0]"});
+    expect_error(edited(R"("color": [1, 0.5, 0.25])", R"("color": [1, 0.5, 1.5])"),
+                 {"lights[0].color[2]", "out of range", "1.5"});
+    expect_error(edited(R"("shininess": 32)", R"("shininess": 0)"),
+                 {"objects[0].material.shininess", "out of range", "(got 0)"});
+    expect_error(edited(R"("ambient": 0.2)", R"("ambient": -0.1)"),
+                 {"objects[0].material.ambient", "out of range", "-0.1"});
+    expect_error(edited(R"("ambient": 0.2)", R"("ambiant": 0.2)"),
+                 {"objects[0].material.ambiant", "unknown key"});
+    expect_error(edited(R"("target": "specular")", R"("target": "shine")"),
+                 {"objects[0].modulate[1].target", "offset_w", "\"shine\""});
+    expect_error(edited(R"("target": "specular")", R"("target": "offset_v")"),
+                 {"objects[0].modulate[1].target", "modulate list of"});
+    expect_error(edited(R"("target": "offset_u")", R"("target": "diffuse")"),
+                 {"objects[0].modulate[0].texture.modulate[0].target", "offset_u"});
+    expect_error(edited(R"({"ref": "noise"})", R"({"ref": "nois"})"),
+                 {"objects[0].modulate[1].texture.ref", "no 3D texture", "\"nois\""});
+    expect_error(edited(R"({"ref": "noise"})", R"({"ref": "flat"})"),
+                 {"objects[0].modulate[1].texture.ref", "a 2D texture", "\"flat\""});
+    expect_error(edited(R"("amount": -0.25)", R"("amount": -2)"),
+                 {"objects[0].modulate[0].texture.modulate[0].amount", "out of range", "-2"});
+    expect_error(edited(R"("op": "replace")", R"("op": "replace", "amount": 0.5)"),
+                 {"objects[0].modulate[0].amount", "offset targets only"});
+    expect_error(edited(R"("op": "replace")", R"("op": "add")"),
+                 {"objects[0].modulate[0].op", "multiply", "\"add\""});
+    expect_error(edited(R"("op": "replace")", R"("op": "replace", "channel": "r")"),
+                 {"objects[0].modulate[0].channel", "scalar target"});
+    expect_error(
+        edited(R"("mapping": "cylindrical")", R"("mapping": "polar")"),
+        {"objects[0].modulate[0].texture.modulate[0].texture.mapping", "spherical", "\"polar\""});
+    expect_error(edited(R"("wrap": "repeat",)", R"("wrap": ["repeat", "mirror", "repeat"],)"),
+                 {"objects[0].modulate[0].texture.wrap[1]", "clamp_to_edge", "\"mirror\""});
+    expect_error(edited(R"("texture": {"ref": "noise"}})",
+                        R"("texture": {"ref": "noise", "modulate": []}})"),
+                 {"objects[0].modulate[1].texture.modulate", "1 to 8 elements"});
+    expect_error(edited(R"("transfer_function": "bone")", R"("transfer_function": "skin")"),
+                 {"objects[1].volume.transfer_function", "no transfer function", "\"skin\""});
+    expect_error(edited(R"("samples_per_voxel": 3)", R"("samples_per_voxel": 17)"),
+                 {"objects[1].volume.samples_per_voxel", "out of range", "(got 17)"});
+    expect_error(edited(R"({"type": "box", "radii": [0.5, 0.5, 0.5],)",
+                        R"({"type": "sphere", "radii": [0.5, 0.5, 0.5],)"),
+                 {"objects[1].volume", "needs a box"});
+    expect_error(edited(R"("volume": {"texture": "head",)",
+                        R"("material": {}, "volume": {"texture": "head",)"),
+                 {"objects[1].volume", "no 'material' or 'modulate'"});
+    expect_error(edited(R"({"type": "sphere", "radius": 1})",
+                        R"({"type": "plane", "origin": [0, 0, 0], "u_axis": [1, 0, 0],
+                            "v_axis": [0, 1, 0], "material": {}})"),
+                 {"objects[2].material", "needs a free-form object"});
+}
+
+TEST_CASE("a deep chain is refused with its path") {
+    const std::string deep = R"({"target": "offset_u", "texture": {"ref": "noise", "modulate": [
+        {"target": "offset_u", "texture": {"ref": "noise", "modulate": [
+        {"target": "offset_u", "texture": {"ref": "noise", "modulate": [
+        {"target": "offset_u", "texture": {"ref": "noise"}}]}}]}}]}})";
+    expect_error(edited(R"({"target": "offset_u", "amount": -0.25, "channel": "g",
+                                  "texture": {"ref": "noise", "mapping": "cylindrical"}})",
+                        deep),
+                 {"modulate[0].texture.modulate", "at most 4 textures deep"});
+}
+
+TEST_CASE("a bad volume key from the command line: exit 2, the path on stderr") {
+    TempDir dir;
+    const std::string path =
+        dir.write("scene.json", edited(R"("shininess": 32)", R"("shininess": 2000)"));
+    const auto r = run_cli({"info", path});
+    CHECK(r.code == 2);
+    CHECK(r.out.empty());
+    CHECK(r.err.find("objects[0].material.shininess") != std::string::npos);
+    CHECK(r.err.find("2000") != std::string::npos);
+}
