@@ -29,6 +29,8 @@ struct Hit {
     // Unit geometric normals, outward (the side the implicit function grows towards); the
     // shading normal is the smooth one (height nets: interpolated from the samples' normals).
     glm::dvec3 normal_world{0, 0, 1}, normal_object{0, 0, 1}, shading_normal_world{0, 0, 1};
+    int face = -1; // Box: the face hit, 2·axis + (1 on the + side): 0 −x, 1 +x, … 5 +z; else −1
+    int cell = -1; // HeightNet: the grid cell hit, j·(width − 1) + i (samples i … i+1, j … j+1)
 };
 
 // The placement as matrices (object → world and back; the normal matrix is the inverse
@@ -61,6 +63,7 @@ private:
 struct AnalyticHit {
     double t = 0;
     glm::dvec3 normal{0, 0, 1};
+    int face = -1, cell = -1; // as in Hit
 };
 std::optional<AnalyticHit> intersect_object_space(const Object& o, const Ray& ray_object);
 
