@@ -31,7 +31,8 @@ void print_scene(std::ostream& out, const Scene& s) {
     out << "objects " << s.objects.size() << "\n";
     for (std::size_t i = 0; i < s.objects.size(); ++i) {
         const Object& o = s.objects[i];
-        out << "  [" << i << "] plane";
+        out << "  [" << i << "] " << to_string(o.kind);
+        if (is_free_form(o.kind)) out << " (" << to_string(o.mapping) << " mapping)";
         if (o.texture) {
             out << ", texture ";
             print_binding(out, s, *o.texture);
