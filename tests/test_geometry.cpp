@@ -735,3 +735,27 @@ TEST_CASE("height net and box 1e-12 apart: the double decides, in either list or
         }
     }
 }
+
+TEST_CASE("object_transform: the placement's matrices, and the way back") {
+    std::mt19937_64 rng(21);
+    const Placement p = placement({0.5, -1.0, 2.0}, {30, -50, 70}, {1.3, 0.7, 1.1});
+    const ObjectTransform m = object_transform(p);
+    const TestPlacement tp(p);
+    double err = 0;
+    for (int n = 0; n < 1000; ++n) {
+        const dvec3 q = 2.0 * random_unit(rng), g = random_unit(rng);
+        const dvec3 w = dvec3(m.to_world * glm::dvec4(q, 1));
+        err = std::max(err, glm::length(w - tp.world(q)));
+        err = std::max(err, glm::length(dvec3(m.to_object * glm::dvec4(w, 1)) - q));
+        err = std::max(err, glm::length(glm::normalize(m.normal_to_world * g) - tp.normal(g)));
+    }
+    MESSAGE("object_transform: max error " << err);
+    CHECK(err < 1e-14);
+    // Quarter turns are exact (the rotation's sines and cosines are 0 and ±1 exactly).
+    const ObjectTransform q = object_transform(placement({0, 0, 0}, {90, 180, -90}, {1, 1, 1}));
+    for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) {
+            const double v = q.to_world[c][r];
+            CHECK((v == 0 || v == 1 || v == -1));
+        }
+}
