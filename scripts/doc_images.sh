@@ -8,7 +8,7 @@ texsim="$build/sim/texsim"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p docs/img
-for s in plane_checker plane_mips plane_contour; do
+for s in plane_checker plane_mips plane_contour two_ellipsoids cylinder heightnet; do
   "$texsim" render "scenes/$s.json" -o "$tmp/$s.exr" --quiet > /dev/null
   oiiotool "$tmp/$s.exr" --ch R,G,B -d uint8 -o "docs/img/$s.png"
 done
@@ -23,4 +23,13 @@ for d in exact_d ellipse; do
   echo "study.$d - study.z over plane_checker:"
   oiiotool "$tmp/plane_checker.exr" --ch "study.$d" "$tmp/plane_checker.exr" --ch study.z --sub \
     --printstats | grep -E 'Min|Max|Avg'
+done
+# Free forms: λ over the frame (viridis over −1 … 15 levels, as above), and the curved-surface
+# LOD study: |the paper's 2δD²/d · max(s_U, s_V) − the ray-differential ellipse| in levels,
+# viridis over 0 … 2 (docs/stage_volume.md, "LOD on curved surfaces").
+for s in two_ellipsoids cylinder heightnet; do
+  oiiotool "$tmp/$s.exr" --ch lod.lambda --addc 1 --mulc 0.0625 --clamp:min=0:max=1 \
+    --colormap viridis -d uint8 -o "docs/img/${s}_lambda.png"
+  oiiotool "$tmp/$s.exr" --ch study.exact_d "$tmp/$s.exr" --ch study.ellipse --absdiff \
+    --mulc 0.5 --clamp:min=0:max=1 --colormap viridis -d uint8 -o "docs/img/${s}_paper_minus_ellipse.png"
 done

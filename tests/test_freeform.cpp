@@ -142,7 +142,8 @@ TEST_CASE("the surface LOD datapath is within 1 LSB of its stage-local golden") 
             const double to_boundary = std::fabs(g.select.lambda - std::round(g.select.lambda));
             if (to_boundary * 256 > err) CHECK(out.lod.fine == g.select.fine);
         }
-        INFO(texsim::to_string(m) << ": worst " << worst << " LSB");
+        MESSAGE(std::string(texsim::to_string(m)) << ": worst " << worst << " LSB of lambda, "
+                                                  << poles << " inputs under the pole rule");
         CHECK(worst <= 1.0);
         if (m != texsim::VolumeMapping::Linear) CHECK(poles > 0);
     }
