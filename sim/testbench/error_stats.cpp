@@ -6,6 +6,9 @@
 #include <ostream>
 #include <sstream>
 
+#include "testbench/freeform.hpp"
+#include "testbench/volume_trace.hpp"
+
 namespace texsim {
 
 namespace {
@@ -94,6 +97,9 @@ ErrorStats::ErrorStats(const Pipeline& p) {
     set(kVolUE2E, "vol.u e2e", "LSB of U", std::nullopt, std::nullopt);
     set(kVolVE2E, "vol.v e2e", "LSB of V", std::nullopt, std::nullopt);
     set(kSurfLodStudy, "surf.lod paper-ellipse", "1 level", std::nullopt, std::nullopt);
+    volume_first_ = stats_.size(); // the volume path's, when the scene uses it
+    if (p.freeform() && p.freeform()->volume())
+        for (const ErrorStat& s : volume_error_stats()) stats_.push_back(s);
 }
 
 void ErrorStats::add_freeform(const PixelResult& px) {
@@ -158,6 +164,7 @@ void ErrorStats::add(const PixelResult& px) {
         stats_[kContourLocal].add(std::fabs(t - c.t_local) * contour_lsb_, px);
         stats_[kContourDivision].add(std::fabs(t - c.t_exact) * contour_lsb_, px);
     }
+    if (px.volume) add_volume_errors(stats_, volume_first_, *px.volume, px);
     stats_[kFinalE2E].add(color_error(px.color, px.color_e2e), px);
 }
 

@@ -47,6 +47,7 @@ private:
     std::array<double, 3> vol_lsb_{};     // 1/LSB of U, V (angles) and of linear/radial values
     std::size_t lod_frac_lsb_ = 256;
     double contour_lsb_ = 4096;
+    std::size_t volume_first_ = 0; // the volume path's stats (volume_trace.hpp), if it has any
 };
 
 // One-line description of a pixel's stage inputs and outputs, for the worst-pixel report.

@@ -10,6 +10,7 @@
 
 #include "testbench/freeform.hpp"
 #include "testbench/testbench.hpp"
+#include "testbench/volume_trace.hpp"
 #include "texsim/error.hpp"
 
 namespace texsim {
@@ -101,6 +102,11 @@ std::vector<ExrChannel> make_channels(const Pipeline& p) {
             ff("vol.w", [](const FreeformResult& f) { return float(f.map.w.to_double()); }));
         c.push_back(ff("vol.flags", [](const FreeformResult& f) { return float(f.map.flags); }));
         c.push_back(ff("surf.flags", [](const FreeformResult& f) { return float(f.lod.flags); }));
+        if (p.freeform()->volume()) // tex3d.*, march.*, err.tex3d, err.march (volume_trace.hpp)
+            for (VolumeExrChannel& v : volume_exr_channels(*p.freeform()->volume()))
+                c.push_back({v.name, [f = v.value](const PixelResult& px) {
+                                 return px.volume ? f(*px.volume) : 0.0f;
+                             }});
     }
     if (p.has_contour()) {
         c.push_back({"contour.T", [](const PixelResult& px) {

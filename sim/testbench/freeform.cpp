@@ -62,6 +62,8 @@ FreeformPath::FreeformPath(const Scene& scene, const View& view,
         slot_[i] = int(objects_.size());
         objects_.push_back(std::move(f));
     }
+    volume_ = std::make_unique<VolumePath>(scene); // volume features (volume_path.hpp)
+    if (volume_->empty()) volume_.reset();
 }
 
 const FreeformSetup* FreeformPath::setup(int object) const {
@@ -190,6 +192,12 @@ void FreeformPath::shade(const Hit& h, int x, int y, PixelResult& px) const {
         px.texture = s;
     }
     px.freeform = r;
+    if (volume_ && volume_->handles(h.object)) { // chains, Phong, ray march (volume_path.hpp)
+        px.volume = volume_->evaluate(primary_ray(x, y), h, geometry_,
+                                      VolumePath::Base{px.color, px.color_e2e});
+        px.color = px.volume->color;
+        px.color_e2e = px.volume->color_e2e;
+    }
 }
 
 } // namespace texsim

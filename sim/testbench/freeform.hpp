@@ -7,6 +7,7 @@
 // (the exact hit through the golden chain) in the PixelResult.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -49,6 +50,8 @@ public:
     // The setup of scene object `object` (a free form), or null.
     const FreeformSetup* setup(int object) const;
     bool any_texture() const;
+    // The volume features (materials, chains, ray-marched boxes), or null when none is used.
+    const VolumePath* volume() const { return volume_.get(); }
 
 private:
     void shade(const Hit& h, int x, int y, PixelResult& px) const;
@@ -62,6 +65,7 @@ private:
     SurfaceLodUnit lod_;
     AddressUnit address_;
     TrilinearUnit trilinear_;
+    std::unique_ptr<VolumePath> volume_;
 };
 
 } // namespace texsim

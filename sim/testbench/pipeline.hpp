@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "testbench/freeform_result.hpp"
+#include "testbench/volume_path.hpp"
 #include "texsim/address.hpp"
 #include "texsim/config.hpp"
 #include "texsim/contour.hpp"
@@ -55,6 +56,7 @@ struct PixelResult {
     std::optional<SampleResult> texture;
     std::optional<ContourResult> contour;
     std::optional<FreeformResult> freeform; // a free form is visible (persp is then unused)
+    std::optional<VolumePixel> volume;      // its volume features (volume_path.hpp), if it has any
     Rgba8 color{};
     std::array<double, 4> color_e2e{}; // end-to-end golden final colour, 0 … 255
 };

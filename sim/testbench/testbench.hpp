@@ -5,11 +5,13 @@
 
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "testbench/error_stats.hpp"
 #include "testbench/pipeline.hpp"
+#include "testbench/volume_trace.hpp"
 #include "texsim/trace.hpp"
 
 namespace texsim {
@@ -73,6 +75,7 @@ private:
     const std::vector<PixelCycles>* timing_;
     std::vector<std::uint64_t> bits_;
     std::size_t stage_ids_[16]{};
+    std::optional<VolumeTraceWriter> volume_trace_; // the volume path's records (volume_trace.hpp)
 };
 
 // Checks before any work that `path` can be created (its folder exists and is writable).

@@ -2,6 +2,7 @@
 // lists them), and the records of each pixel.
 #include "testbench/freeform.hpp"
 #include "testbench/testbench.hpp"
+#include "testbench/volume_trace.hpp"
 
 namespace texsim {
 
@@ -137,6 +138,7 @@ trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
             h.stages.push_back(StageSpec{"surf.lod",
                                          {field<Log2Value>("footprint"), field<Log2Value>("su"),
                                           field<Log2Value>("sv"), field<U3>("flags")}});
+        if (ff->volume()) declare_volume_stages(*ff->volume(), h); // vol.l*, vol.chars, vol.march
     }
     if (any_texture) {
         h.stages.push_back(StageSpec{"tex.lod", lod_fields()});
@@ -165,6 +167,7 @@ TraceSink::TraceSink(const Pipeline& p, const std::string& path,
                                             "inside.tri", "outside.tri", "contour",    "timing",
                                             "hit",        "vol.map",     "surf.lod"};
     for (int s = 0; s < kSlotCount; ++s) stage_ids_[s] = header_.find_stage(names[s]);
+    if (p.freeform() && p.freeform()->volume()) volume_trace_.emplace(header_);
 }
 
 void TraceSink::pixel(const PixelResult& px) {
@@ -235,6 +238,7 @@ void TraceSink::pixel(const PixelResult& px) {
                  c.out.color[1],          c.out.color[2], c.out.color[3]};
         emit(kContour);
     }
+    if (px.volume && volume_trace_) volume_trace_->write(writer_, px.x, px.y, *px.volume);
 }
 
 } // namespace texsim

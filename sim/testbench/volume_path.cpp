@@ -189,7 +189,8 @@ VolumePath::Sampled VolumePath::sample(const VolumeBinding& b, const std::array<
     return {l.out.color, l.color_e2e};
 }
 
-VolumePixel VolumePath::evaluate_surface(const Ray& ray, const Hit& hit) const {
+VolumePixel VolumePath::evaluate_surface(const Ray& ray, const Hit& hit,
+                                         const std::optional<Base>& base) const {
     const Object& o = scene_->objects.at(std::size_t(hit.object));
     const ObjectShading& sh = o.shading;
     const MaterialDesc mat = sh.material.value_or(MaterialDesc{});
@@ -198,6 +199,10 @@ VolumePixel VolumePath::evaluate_surface(const Ray& ray, const Hit& hit) const {
     px.chars = {o.color, mat.ambient, mat.diffuse, mat.specular};
     px.chars_e2e = {to_double4(o.color), double(mat.ambient), double(mat.diffuse),
                     double(mat.specular)};
+    if (base) {
+        px.chars.color = base->color;
+        px.chars_e2e.color = base->color_e2e;
+    }
     const glm::dvec3 exact = hit.object_point;
     const std::array<ObjectCoord, 3> p{quantise_object_coord(exact.x, coord_frac_),
                                        quantise_object_coord(exact.y, coord_frac_),
@@ -283,9 +288,10 @@ VolumePixel VolumePath::evaluate_march(const Hit& entry, const Hit& exit) const 
     return px;
 }
 
-VolumePixel VolumePath::evaluate(const Ray& ray, const Hit& hit, const Geometry& geometry) const {
+VolumePixel VolumePath::evaluate(const Ray& ray, const Hit& hit, const Geometry& geometry,
+                                 const std::optional<Base>& base) const {
     const Object& o = scene_->objects.at(std::size_t(hit.object));
-    if (!o.shading.volume) return evaluate_surface(ray, hit);
+    if (!o.shading.volume) return evaluate_surface(ray, hit, base);
     // The exit: the next hit along the same ray beyond the entry (the box's far face, or an
     // object inside the box, where the march then stops). None (the ray grazes an edge): a
     // march of zero length.

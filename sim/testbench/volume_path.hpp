@@ -72,10 +72,17 @@ public:
 
     // The pixel whose primary ray `ray` hit `hit` (hit.object handled). A ray-marched volume
     // asks `geometry` for the exit: the next hit along the ray after the entry.
-    VolumePixel evaluate(const Ray& ray, const Hit& hit, const Geometry& geometry) const;
-    // The same with the two hits given (tests give them analytically). A surface: `exit`
-    // unused.
-    VolumePixel evaluate_surface(const Ray& ray, const Hit& hit) const;
+    // `base`: the colour the object answers before its modulations (a 2D texture's sample on
+    // the free-form path, with its golden); none: the object's `color`.
+    struct Base {
+        Rgba8 color{};
+        std::array<double, 4> color_e2e{};
+    };
+    VolumePixel evaluate(const Ray& ray, const Hit& hit, const Geometry& geometry,
+                         const std::optional<Base>& base = std::nullopt) const;
+    // The same with the two hits given (tests give them analytically).
+    VolumePixel evaluate_surface(const Ray& ray, const Hit& hit,
+                                 const std::optional<Base>& base = std::nullopt) const;
     VolumePixel evaluate_march(const Hit& entry, const Hit& exit) const;
 
     const Volume& volume(std::size_t texture) const { return volumes_[texture]; }

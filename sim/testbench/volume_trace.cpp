@@ -116,28 +116,28 @@ std::vector<VolumeExrChannel> volume_exr_channels(const VolumePath& v) {
     std::vector<VolumeExrChannel> c;
     if (v.empty()) return c;
     for (int k = 0; k < 3; ++k) {
-        c.push_back({std::string("vol.") + "uvw"[k], [k](const VolumePixel& p) {
+        c.push_back({std::string("tex3d.") + "uvw"[k], [k](const VolumePixel& p) {
                          if (p.march) return float(p.march->entry[std::size_t(k)].to_double());
                          return p.lookups.empty()
                                     ? 0.0f
                                     : float(p.lookups[0].uvw[std::size_t(k)].to_double());
                      }});
     }
-    c.push_back({"vol.lookups", [](const VolumePixel& p) { return float(p.lookups.size()); }});
+    c.push_back({"tex3d.lookups", [](const VolumePixel& p) { return float(p.lookups.size()); }});
     if (v.has_march()) {
-        c.push_back({"vol.steps",
+        c.push_back({"march.steps",
                      [](const VolumePixel& p) { return p.march ? float(p.march->steps) : 0.0f; }});
-        c.push_back({"vol.samples", [](const VolumePixel& p) {
+        c.push_back({"march.samples", [](const VolumePixel& p) {
                          return p.march ? float(p.march->out.samples) : 0.0f;
                      }});
     }
-    c.push_back({"err.volume", [](const VolumePixel& p) {
+    c.push_back({"err.tex3d", [](const VolumePixel& p) {
                      double e = 0;
                      for (const VolumeLookup& l : p.lookups)
                          e = std::max(e, lookup_error(l, false));
                      return float(e);
                  }});
-    c.push_back({"e2e.volume", [](const VolumePixel& p) {
+    c.push_back({"e2e.tex3d", [](const VolumePixel& p) {
                      double e = 0;
                      for (const VolumeLookup& l : p.lookups) e = std::max(e, lookup_error(l, true));
                      return float(e);

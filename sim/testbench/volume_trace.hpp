@@ -36,8 +36,9 @@ struct VolumeExrChannel {
     std::string name;
     std::function<float(const VolumePixel&)> value; // 0 where a pixel has no VolumePixel
 };
-// vol.u, vol.v, vol.w (the first lookup's coordinates), vol.lookups, vol.steps, vol.samples,
-// err.volume (max stage-local lookup error, 8-bit LSB), e2e.volume, err.march.
+// tex3d.u, tex3d.v, tex3d.w (the first lookup's coordinates after the chain's offsets; a
+// march: its entry), tex3d.lookups, march.steps, march.samples, err.tex3d (max stage-local
+// lookup error, 8-bit LSB), e2e.tex3d, err.march.
 std::vector<VolumeExrChannel> volume_exr_channels(const VolumePath& v);
 
 // Statistics (8-bit LSB): "volume local" (≤ 1, SPEC §4.4's stage-local target), "volume e2e",

@@ -300,8 +300,8 @@ Object parse_object(const JsonNode& node, const std::map<std::string, std::size_
         c.finish();
         ob.contour = cb;
     }
-    ob.shading = parse_object_shading(o, is_free_form(ob.kind), ob.kind == ObjectKind::Box,
-                                      volume, ids); // volume features (scene_volume.cpp)
+    ob.shading = parse_object_shading(o, is_free_form(ob.kind), ob.kind == ObjectKind::Box, volume,
+                                      ids); // volume features (scene_volume.cpp)
     o.finish();
     return ob;
 }
