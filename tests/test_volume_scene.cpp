@@ -3,9 +3,14 @@
 // file, the JSON path and the value (exit 2 from the command line).
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <sstream>
 #include <string>
 
 #include "test_util.hpp"
+#include "testbench/freeform.hpp"
+#include "testbench/testbench.hpp"
+#include "testbench/volume_trace.hpp"
 #include "texsim/error.hpp"
 #include "texsim/scene.hpp"
 
@@ -219,4 +224,110 @@ TEST_CASE("a bad volume key from the command line: exit 2, the path on stderr") 
     CHECK(r.out.empty());
     CHECK(r.err.find("objects[0].material.shininess") != std::string::npos);
     CHECK(r.err.find("2000") != std::string::npos);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The scenes through the whole pipeline (Embree hits, the free-form path, the volume path).
+
+namespace {
+
+class Collect : public FrameSink {
+public:
+    void pixel(const PixelResult& px) override {
+        if (px.volume) pixels.push_back(px);
+    }
+    std::vector<PixelResult> pixels;
+};
+
+std::vector<PixelResult> render(const Pipeline& p) {
+    Collect c;
+    run_frame(p, {&c}, nullptr);
+    return c.pixels;
+}
+
+} // namespace
+
+TEST_CASE("solid_cube rendered: every lookup within its 8 voxels, stage-local correctly rounded") {
+    const Pipeline p(load_scene(texsim::testing::source_path("scenes/regress/solid_cube.json")));
+    REQUIRE(p.freeform());
+    REQUIRE(p.freeform()->volume());
+    const VolumePath& v = *p.freeform()->volume();
+    const auto pixels = render(p);
+    int interior = 0;
+    for (const PixelResult& px : pixels) {
+        REQUIRE(px.volume->lookups.size() == 1);
+        const VolumeLookup& l = px.volume->lookups[0];
+        const Voxels8 vox = VolumeSampler::fetch(v.volume(l.texture), l.addr);
+        for (std::size_t c = 0; c < 4; ++c) {
+            int lo = 255, hi = 0;
+            for (const Rgba8& x : vox) lo = std::min<int>(lo, x[c]), hi = std::max<int>(hi, x[c]);
+            CHECK(l.out.color[c] >= lo);
+            CHECK(l.out.color[c] <= hi);
+            interior += lo < hi;
+        }
+        CHECK(max_channel_error(l.out.color, l.color_local) <= 0.5);
+        CHECK(px.volume->lit);
+        CHECK(px.volume->chars.color == l.out.color); // replace: the colour is the sample
+    }
+    CHECK(pixels.size() > 600);
+    CHECK(interior > 100);
+}
+
+TEST_CASE("solid_cube with a constant volume and no material renders exactly that colour") {
+    Scene s = load_scene(texsim::testing::source_path("scenes/regress/solid_cube.json"));
+    s.volume.textures[0].colors = {Rgba8{91, 17, 230, 255}, Rgba8{91, 17, 230, 255}};
+    s.objects[0].shading.material.reset();
+    const Pipeline p(s);
+    const auto pixels = render(p);
+    CHECK(pixels.size() > 600);
+    for (const PixelResult& px : pixels) CHECK(px.color == Rgba8{91, 17, 230, 255});
+}
+
+TEST_CASE("chained rendered: the plain box answers its defaults, the sphere reads its chain") {
+    const Scene s = load_scene(texsim::testing::source_path("scenes/regress/chained.json"));
+    const Pipeline p(s);
+    const auto pixels = render(p);
+    int box = 0, sphere = 0;
+    for (const PixelResult& px : pixels) {
+        const VolumePixel& v = *px.volume;
+        if (px.object == 1) {
+            const MaterialDesc& m = *s.objects[1].shading.material;
+            CHECK(v.lookups.empty());
+            CHECK(v.chars.color == s.objects[1].color);
+            CHECK(v.chars.ambient == m.ambient);
+            CHECK(v.chars.diffuse == m.diffuse);
+            CHECK(v.chars.specular == m.specular);
+            ++box;
+        } else {
+            // tiles (after its two offsets: noise, noise2), gloss, noise: inner textures first.
+            REQUIRE(v.lookups.size() == 5);
+            CHECK(v.lookups[0].texture != v.lookups[2].texture);
+            CHECK(v.chars.color == v.lookups[2].out.color);
+            const MaterialDesc& m = *s.objects[0].shading.material;
+            CHECK(v.chars.specular == multiply8(m.specular, v.lookups[3].out.color[0]));
+            CHECK(v.chars.diffuse == multiply8(m.diffuse, v.lookups[4].out.color[0]));
+            ++sphere;
+        }
+    }
+    CHECK(box > 50);
+    CHECK(sphere > 300);
+}
+
+TEST_CASE("end-to-end error table of the volume scenes") {
+    for (const char* name : {"solid_cube", "tomography", "chained"}) {
+        const Pipeline p(load_scene(
+            texsim::testing::source_path(std::string("scenes/regress/") + name + ".json")));
+        StatsSink stats(p);
+        run_frame(p, {&stats}, nullptr);
+        std::ostringstream table;
+        stats.stats.print(table);
+        const std::string report = std::string(name) + ":\n" + table.str();
+        MESSAGE(report);
+        CHECK(stats.stats.passed());
+        const ErrorStat* local =
+            stats.stats.find(name == std::string("tomography") ? "march local" : "volume local");
+        REQUIRE(local);
+        CHECK(local->count > 0);
+        CHECK(local->max <= (name == std::string("tomography") ? 1.0 : 0.5));
+    }
 }

@@ -159,6 +159,7 @@ VolumePath::Sampled VolumePath::sample(const VolumeBinding& b, const std::array<
     const Volume& vol = volumes_[b.texture];
     const std::array<VolumeWrap, 3> wrap = wraps(b);
     VolumeLookup l;
+    l.texture = b.texture;
     l.mapping = mapping_.map(b.mapping, MappingIn{p[0], p[1], p[2]});
     const MappingGolden g = mapping_golden(b.mapping, exact.x, exact.y, exact.z);
     // The chain: this texture's own modulations move the coordinates it is read at.

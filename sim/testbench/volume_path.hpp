@@ -22,6 +22,7 @@ namespace texsim {
 // One 3D texture lookup (a chain's lookups come inner first: the offsets a texture's own
 // modulations give are read before it).
 struct VolumeLookup {
+    std::size_t texture = 0;             // index into Scene::volume.textures
     MappingOut mapping;                  // U, V, W of the hit point before the offsets
     std::array<MappedCoord, 3> uvw;      // after the offsets, saturated: the sampler's input
     VolumeAddress addr;                  // voxel indices and u0.8 weights
