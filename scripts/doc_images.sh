@@ -33,3 +33,11 @@ for s in two_ellipsoids cylinder heightnet; do
   oiiotool "$tmp/$s.exr" --ch study.exact_d "$tmp/$s.exr" --ch study.ellipse --absdiff \
     --mulc 0.5 --clamp:min=0:max=1 --colormap viridis -d uint8 -o "docs/img/${s}_paper_minus_ellipse.png"
 done
+# Volumes (docs/stage_volume.md, "In the pipeline"): the three scenes, and the ray march's
+# samples taken per pixel (viridis over 0 … 200: early termination made visible).
+for s in solid_cube tomography chained; do
+  "$texsim" render "scenes/$s.json" -o "$tmp/$s.exr" --quiet > /dev/null
+  oiiotool "$tmp/$s.exr" --ch R,G,B -d uint8 -o "docs/img/$s.png"
+done
+oiiotool "$tmp/tomography.exr" --ch march.samples --mulc 0.005 --clamp:min=0:max=1 \
+  --colormap viridis -d uint8 -o docs/img/tomography_samples.png

@@ -331,3 +331,24 @@ TEST_CASE("end-to-end error table of the volume scenes") {
         CHECK(local->max <= (name == std::string("tomography") ? 1.0 : 0.5));
     }
 }
+
+TEST_CASE("tomography rendered: every ray finds the box's exit, compositing within 1 LSB") {
+    const Pipeline p(load_scene(texsim::testing::source_path("scenes/regress/tomography.json")));
+    const auto pixels = render(p);
+    int zero_length = 0, early = 0;
+    for (const PixelResult& px : pixels) {
+        REQUIRE(px.volume->march);
+        const MarchResult& m = *px.volume->march;
+        bool same = true;
+        for (std::size_t k = 0; k < 3; ++k) same = same && m.entry[k].raw() == m.exit[k].raw();
+        zero_length += same;
+        early += m.out.samples < m.steps;
+        CHECK(max_channel_error(m.out.color, m.color_local) <= 1.0);
+        CHECK(px.color == m.out.color);
+    }
+    MESSAGE(pixels.size() << " rays, " << zero_length << " of zero length, " << early
+                          << " terminated early");
+    CHECK(pixels.size() > 1000);
+    CHECK(zero_length == 0);
+    CHECK(early > 0);
+}
