@@ -352,3 +352,18 @@ TEST_CASE("tomography rendered: every ray finds the box's exit, compositing with
     CHECK(zero_length == 0);
     CHECK(early > 0);
 }
+
+TEST_CASE("texsim info lists the volume features") {
+    TempDir dir;
+    const auto r = run_cli({"info", dir.write("scene.json", kScene)});
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    CHECK(r.out.find("3D textures 3") != std::string::npos);
+    CHECK(r.out.find("head: phantom 32x32x16") != std::string::npos);
+    CHECK(r.out.find("transfer functions 1") != std::string::npos);
+    CHECK(r.out.find("lights 1") != std::string::npos);
+    CHECK(r.out.find("color = cells (linear, offset_u by noise (cylindrical))") !=
+          std::string::npos);
+    CHECK(r.out.find("ray-marched volume head through bone (3 samples per voxel)") !=
+          std::string::npos);
+}

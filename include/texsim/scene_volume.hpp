@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <vector>
@@ -130,5 +131,9 @@ struct VolumeSceneDesc {
 
 const char* to_string(VolumeTextureKind k);
 const char* to_string(ModTarget t);
+// For `texsim info`: the 3D textures, transfer functions and lights, one per line ("  " first);
+// an object's features on one line fragment (", material …, modulate …").
+void print_volume_scene(std::ostream& out, const VolumeSceneDesc& s);
+void print_object_shading(std::ostream& out, const VolumeSceneDesc& s, const ObjectShading& o);
 
 } // namespace texsim

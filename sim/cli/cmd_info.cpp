@@ -28,6 +28,7 @@ void print_scene(std::ostream& out, const Scene& s) {
             out << " " << t.width << "x" << t.height;
         out << "\n";
     }
+    print_volume_scene(out, s.volume); // 3D textures, transfer functions, lights
     out << "objects " << s.objects.size() << "\n";
     for (std::size_t i = 0; i < s.objects.size(); ++i) {
         const Object& o = s.objects[i];
@@ -41,6 +42,7 @@ void print_scene(std::ostream& out, const Scene& s) {
             out << ", contour ";
             print_binding(out, s, o.contour->shape);
         }
+        print_object_shading(out, s.volume, o.shading);
         out << "\n";
     }
     out << "effects mipmap " << (s.effects.mipmap ? "on" : "off") << ", contour "

@@ -2,6 +2,7 @@
 // and chains"): every bad value is an InputError naming the file, the JSON path and the value.
 #include <cmath>
 #include <cstdint>
+#include <ostream>
 
 #include <glm/geometric.hpp>
 
@@ -266,6 +267,46 @@ ObjectShading parse_object_shading(JsonObject& object, bool free_form, bool box,
         sh.volume = d;
     }
     return sh;
+}
+
+namespace {
+
+void print_binding(std::ostream& out, const VolumeSceneDesc& s, const VolumeBinding& b) {
+    out << s.textures[b.texture].name << " (" << to_string(b.mapping);
+    for (const Modulation& m : b.modulate) {
+        out << ", " << to_string(m.target) << " by ";
+        print_binding(out, s, m.texture);
+    }
+    out << ")";
+}
+
+} // namespace
+
+void print_volume_scene(std::ostream& out, const VolumeSceneDesc& s) {
+    if (s.textures.empty() && s.transfer_functions.empty() && s.lights.empty()) return;
+    out << "3D textures " << s.textures.size() << "\n";
+    for (const VolumeTextureDesc& t : s.textures)
+        out << "  " << t.name << ": " << to_string(t.kind) << " " << t.size[0] << "x" << t.size[1]
+            << "x" << t.size[2] << "\n";
+    out << "transfer functions " << s.transfer_functions.size() << "\n";
+    for (const TransferFunctionDesc& t : s.transfer_functions)
+        out << "  " << t.name << ": " << t.points.size() << " points\n";
+    out << "lights " << s.lights.size() << "\n";
+}
+
+void print_object_shading(std::ostream& out, const VolumeSceneDesc& s, const ObjectShading& o) {
+    if (o.material)
+        out << ", material ambient " << int(o.material->ambient) << "/255 diffuse "
+            << int(o.material->diffuse) << "/255 specular " << int(o.material->specular)
+            << "/255 shininess " << o.material->shininess;
+    for (const Modulation& m : o.modulate) {
+        out << ", " << to_string(m.target) << (m.op == ModOp::Replace ? " = " : " *= ");
+        print_binding(out, s, m.texture);
+    }
+    if (o.volume)
+        out << ", ray-marched volume " << s.textures[o.volume->texture].name << " through "
+            << s.transfer_functions[o.volume->transfer_function].name << " ("
+            << o.volume->samples_per_voxel << " samples per voxel)";
 }
 
 const char* to_string(VolumeTextureKind k) {
