@@ -8,6 +8,7 @@
 #include "testbench/pipeline.hpp"
 #include "texsim/config.hpp"
 #include "texsim/scene.hpp"
+#include "texsim/volume.hpp"
 #include "timing/stage_timing.hpp"
 
 namespace texsim::cli {
@@ -33,10 +34,12 @@ void print_scene(std::ostream& out, const Scene& s) {
             out << " " << t.width << "x" << t.height;
         out << "\n";
     }
+    print_volume_scene(out, s.volume); // 3D textures, transfer functions, lights
     out << "objects " << s.objects.size() << "\n";
     for (std::size_t i = 0; i < s.objects.size(); ++i) {
         const Object& o = s.objects[i];
-        out << "  [" << i << "] plane";
+        out << "  [" << i << "] " << to_string(o.kind);
+        if (is_free_form(o.kind)) out << " (" << to_string(o.mapping) << " mapping)";
         if (o.texture) {
             out << ", texture ";
             print_binding(out, s, *o.texture);
@@ -45,6 +48,7 @@ void print_scene(std::ostream& out, const Scene& s) {
             out << ", contour ";
             print_binding(out, s, o.contour->shape);
         }
+        print_object_shading(out, s.volume, o.shading);
         out << "\n";
     }
     out << "effects mipmap " << (s.effects.mipmap ? "on" : "off") << ", contour "
@@ -80,7 +84,11 @@ std::string filter_list(const Pipeline& p) {
 void print_pipeline(std::ostream& out, const Pipeline& p) {
     const timing::StageTiming t = timing::stage_timing(p.scene().hardware);
     out << "pipeline";
-    for (const std::string& n : p.stage_names()) out << (n == "perspective" ? " " : " -> ") << n;
+    const char* sep = " ";
+    for (const std::string& n : p.stage_names()) {
+        out << sep << n;
+        sep = " -> ";
+    }
     out << "\n";
     for (const std::string& n : p.stage_names()) {
         out << "  " << n << ": ";
@@ -89,11 +97,28 @@ void print_pipeline(std::ostream& out, const Pipeline& p) {
                 << format<TexCoord>("TexCoord") << ", W " << format<WMantissa>("WMantissa")
                 << " x 2^exp, 1/W " << format<Reciprocal>("Reciprocal") << "; latency "
                 << t.perspective << ", II 1";
+        } else if (n == "hit") {
+            out << "the testbench's geometry (Embree 3, double; docs/geometry.md): primary ray -> "
+                << "object-space hit X, Y, Z " << format<ObjectCoord>("ObjectCoord") << " ("
+                << p.scene().hardware.volume_coord_frac_bits
+                << " fraction bits used), D^2 and d (u0.40 x 2^exp); not a hardware stage";
+        } else if (n == "mapping") {
+            out << "linear / cylindrical / spherical (CORDIC "
+                << p.scene().hardware.volume_cordic_iterations
+                << " iterations, digit-recurrence sqrt); out U, V, W "
+                << format<MappedCoord>("MappedCoord") << " (angles "
+                << p.scene().hardware.volume_angle_frac_bits
+                << " fraction bits), flags pole/seam/origin; latency not modelled (the timing "
+                << "model counts 0 cycles)";
         } else if (n == "lod") {
-            out << "in W " << format<WMantissa>("WMantissa") << "; log2 "
-                << format<Log2Value>("Log2Value") << "; out lambda " << format<Lambda>("Lambda")
-                << ", gamma " << format<LodWeight>("LodWeight") << ", levels; latency " << t.lod
-                << ", II 1";
+            out << (p.freeform() ? "planes: " : "") << "in W " << format<WMantissa>("WMantissa")
+                << "; log2 " << format<Log2Value>("Log2Value") << "; out lambda "
+                << format<Lambda>("Lambda") << ", gamma " << format<LodWeight>("LodWeight")
+                << ", levels; latency " << t.lod << ", II 1";
+            if (p.freeform())
+                out << "; free forms: the curved-surface LOD (2 delta D^2 / d times the mapping's "
+                    << "texel scale, the same log2 and " << format<Lambda>("Lambda")
+                    << " lambda; docs/stage_volume.md)";
         } else if (n == "address") {
             out << "in u, v " << format<TexCoord>("TexCoord") << ", levels; out texel indices, "
                 << "alpha/beta " << format<TexelWeight>("TexelWeight") << " per level; latency "
@@ -108,6 +133,13 @@ void print_pipeline(std::ostream& out, const Pipeline& p) {
                 << format<Blend>("Blend") << "; out Rgba8; latency " << t.filter_latency(1)
                 << " (bilinear) / " << t.filter_latency(2) << " (trilinear), II "
                 << t.filter_interval(1) << " / " << t.filter_interval(2);
+        } else if (n == "volume") {
+            out << "3D textures (8-voxel interpolation, " << format<BlendWeight>("BlendWeight")
+                << " weights), texture chains, Phong in the testbench (double); extra lookups "
+                << "not modelled by the timing model";
+        } else if (n == "march") {
+            out << "ray march through boxes: transfer function, front-to-back compositing "
+                << "(Rgba8); samples not modelled by the timing model";
         } else if (n == "contour") {
             out << "in T " << format<Blend>("Blend") << ", log2 Ps " << format<Lambda>("Lambda")
                 << "; T' " << format<ContourT>("ContourT") << "; out Rgba8; latency " << t.contour

@@ -1,5 +1,6 @@
 #include "testbench/pipeline.hpp"
 
+#include "testbench/freeform.hpp"
 #include <algorithm>
 
 namespace texsim {
@@ -107,6 +108,11 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
     planes_.reserve(scene_.objects.size());
     for (const Object& o : scene_.objects) {
         PlaneSetup p;
+        p.free_form = is_free_form(o.kind);
+        if (p.free_form) {
+            planes_.push_back(std::move(p));
+            continue;
+        }
         p.color = o.color;
         p.persp = make_perspective_setup(view_, o, 1, 1, scene_.hardware);
         if (o.texture) p.texture = bind(o, *o.texture);
@@ -121,6 +127,7 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
     if (has_contour_) contour_.emplace(scene_.hardware);
     // Row sets, after planes_ stops moving.
     for (PlaneSetup& p : planes_) {
+        if (p.free_form) continue;
         p.rows = row_sets_.size();
         row_sets_.push_back(&p.persp);
         for (std::optional<BoundTexture>* t : {&p.texture, &p.shape, &p.inside, &p.outside}) {
@@ -129,13 +136,28 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
             row_sets_.push_back(&(*t)->persp);
         }
     }
+    for (const Object& o : scene_.objects) {
+        if (is_free_form(o.kind)) {
+            freeform_ = std::make_unique<FreeformPath>(scene_, view_, chains_);
+            break;
+        }
+    }
 }
 
 std::vector<std::string> Pipeline::stage_names() const {
-    std::vector<std::string> n = {"perspective"};
+    std::vector<std::string> n;
+    const bool planes = std::any_of(planes_.begin(), planes_.end(),
+                                    [](const PlaneSetup& p) { return !p.free_form; });
     const bool textured = std::any_of(planes_.begin(), planes_.end(),
-                                      [](const PlaneSetup& p) { return p.texture || p.shape; });
+                                      [](const PlaneSetup& p) { return p.texture || p.shape; }) ||
+                          (freeform_ && freeform_->any_texture());
+    if (planes) n.push_back("perspective");
+    if (freeform_) n.insert(n.end(), {"hit", "mapping"});
     if (textured) n.insert(n.end(), {"lod", "address", "fetch", "filter"});
+    if (freeform_ && freeform_->volume()) {
+        n.push_back("volume");
+        if (freeform_->volume()->has_march()) n.push_back("march");
+    }
     if (has_contour_) n.push_back("contour");
     return n;
 }
@@ -156,6 +178,7 @@ std::vector<Filter> Pipeline::filters() const {
     }
     return used;
 }
+Pipeline::~Pipeline() = default;
 
 std::vector<PerspectiveNumerators> Pipeline::start_row(int x0, int y) const {
     std::vector<PerspectiveNumerators> n;
@@ -234,6 +257,8 @@ int Pipeline::visible_object(const std::vector<PerspectiveNumerators>& rows) con
 }
 
 Rgba8 Pipeline::shade(int x, int y, const std::vector<PerspectiveNumerators>& rows) const {
+    // Free forms have no colour-only path yet: the full evaluation gives the same colour.
+    if (freeform_) return evaluate(x, y, rows).color;
     const int object = visible_object(rows);
     if (object < 0) return scene_.background;
     const PlaneSetup& plane = planes_[std::size_t(object)];
@@ -265,6 +290,7 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
 
     PerspectiveOut best;
     for (std::size_t i = 0; i < planes_.size(); ++i) {
+        if (planes_[i].free_form) continue;
         const PerspectiveOut p = persp_.divide(planes_[i].persp, rows[planes_[i].rows]);
         if (!p.valid()) continue;
         if (px.object < 0 || nearer(p, best)) {
@@ -272,6 +298,8 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
             best = p;
         }
     }
+    // A free form nearer than the visible plane (or with no plane) takes the pixel.
+    if (freeform_ && freeform_->evaluate(x, y, px)) return px;
     if (px.object < 0) return px;
     const PlaneSetup& plane = planes_[std::size_t(px.object)];
     px.persp = best;

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "testbench/freeform_result.hpp"
+#include "testbench/volume_path.hpp"
 #include "texsim/address.hpp"
 #include "texsim/config.hpp"
 #include "texsim/contour.hpp"
@@ -60,6 +62,8 @@ struct PixelResult {
     PerspectiveGolden persp_local, persp_e2e;
     std::optional<SampleResult> texture;
     std::optional<ContourResult> contour;
+    std::optional<FreeformResult> freeform; // a free form is visible (persp is then unused)
+    std::optional<VolumePixel> volume;      // its volume features (volume_path.hpp), if it has any
     Rgba8 color{};
     std::array<double, 4> color_e2e{}; // end-to-end golden final colour, 0 … 255
 };
@@ -87,6 +91,7 @@ struct BoundTexture {
 };
 
 struct PlaneSetup {
+    bool free_form = false; // a free form's slot (freeform.hpp traces it): no plane rows
     PerspectiveSetup persp; // in units of the plane's (s, t): decides visibility
     std::size_t rows = 0;
     std::optional<BoundTexture> texture;
@@ -102,9 +107,12 @@ struct PipelineOptions {
     bool goldens = true;
 };
 
+class FreeformPath;
+
 class Pipeline {
 public:
     explicit Pipeline(const Scene& scene, PipelineOptions options = {});
+    ~Pipeline();
     Pipeline(const Pipeline&) = delete; // holds pointers into itself
     Pipeline& operator=(const Pipeline&) = delete;
 
@@ -114,11 +122,15 @@ public:
     const std::vector<MipChain>& textures() const { return chains_; }
     bool has_contour() const { return has_contour_; }
     const PipelineOptions& options() const { return options_; }
-    // The units built for this scene, in pipeline order: "perspective", and when some object
-    // is textured "lod", "address", "fetch", "filter", then "contour" when has_contour().
+    // The units built for this scene, in pipeline order: "perspective" when there is a plane,
+    // "hit" and "mapping" when there are free forms, "lod", "address", "fetch", "filter" when
+    // some object is textured, "volume" (3D textures, chains, Phong) and "march" when the free
+    // forms use them, "contour" when has_contour().
     std::vector<std::string> stage_names() const;
     // The filter modes the bindings use (each once, in the order nearest, bilinear, trilinear).
     std::vector<Filter> filters() const;
+    // The free-form path, composed when the scene has free forms (else null).
+    const FreeformPath* freeform() const { return freeform_.get(); }
 
     // Evaluates pixel (x, y); `rows` are the accumulators of every perspective row set at
     // this pixel, advanced by the caller with forward differences along the scanline.
@@ -157,6 +169,7 @@ private:
     std::optional<ContourUnit> contour_; // only when has_contour_
     bool has_contour_ = false;
     PipelineOptions options_;
+    std::unique_ptr<FreeformPath> freeform_;
     Lambda footprint_levels_; // log2 of lod.footprint's factor: 1 for paper, 0 for vulkan
 };
 
