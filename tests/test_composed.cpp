@@ -12,6 +12,7 @@
 #include "testbench/testbench.hpp"
 #include "texsim/scene.hpp"
 
+using texsim::testing::read_all;
 using texsim::testing::run_cli;
 using texsim::testing::source_path;
 using texsim::testing::TempDir;
@@ -29,13 +30,6 @@ std::string info_pipeline(const std::string& scene) {
     const std::size_t at = r.out.find("\npipeline ");
     REQUIRE(at != std::string::npos);
     return r.out.substr(at + 1);
-}
-
-std::string read_all(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
 }
 
 } // namespace
@@ -72,6 +66,34 @@ TEST_CASE("a scene without contour textures builds no contour stage; one with th
     CHECK_FALSE(has(r.stage_names(), "contour"));
 }
 
+TEST_CASE("free forms compose their own units: no perspective unit without planes") {
+    // cylinder: a free form only, textured; no plane, so no perspective rows.
+    const texsim::Scene ff = texsim::load_scene(source_path("scenes/regress/cylinder.json"));
+    REQUIRE(std::all_of(ff.objects.begin(), ff.objects.end(),
+                        [](const texsim::Object& o) { return texsim::is_free_form(o.kind); }));
+    const texsim::Pipeline p(ff);
+    REQUIRE(p.freeform() != nullptr);
+    CHECK(p.stage_names() ==
+          std::vector<std::string>{"hit", "mapping", "lod", "address", "fetch", "filter"});
+    CHECK(p.start_row(0, 0).empty());
+    const std::string info = info_pipeline("scenes/regress/cylinder.json");
+    CHECK(info.find("pipeline hit -> mapping -> lod") != std::string::npos);
+    CHECK(info.find("  perspective:") == std::string::npos);
+    CHECK(info.find("  mapping: ") != std::string::npos);
+
+    // A plane-only scene builds no free-form path (no Embree device).
+    const texsim::Pipeline planar(
+        texsim::load_scene(source_path("scenes/regress/plane_checker.json")));
+    CHECK(planar.freeform() == nullptr);
+
+    // The ray-marched phantom: the volume unit and the march are composed in.
+    const texsim::Pipeline tomo(texsim::load_scene(source_path("scenes/regress/tomography.json")));
+    CHECK(has(tomo.stage_names(), "volume"));
+    CHECK(has(tomo.stage_names(), "march"));
+    CHECK_FALSE(has(p.stage_names(), "volume"));
+    CHECK_FALSE(has(p.stage_names(), "march"));
+}
+
 TEST_CASE("each binding's filter is bound at setup to the mode the scene names") {
     texsim::Scene s = texsim::load_scene(source_path("scenes/regress/plane_checker.json"));
     for (texsim::Filter f :
@@ -94,8 +116,7 @@ TEST_CASE("each binding's filter is bound at setup to the mode the scene names")
 
 TEST_CASE("the functional model without goldens gives the same bit-exact trace") {
     const TempDir dir;
-    for (const char* rel : {"scenes/regress/plane_checker.json", "scenes/regress/plane_mips.json",
-                            "scenes/regress/plane_contour.json"}) {
+    for (const std::string& rel : texsim::testing::regression_scenes()) {
         const texsim::Scene scene = texsim::load_scene(source_path(rel));
         const texsim::Pipeline full(scene);
         const texsim::Pipeline functional(scene, texsim::PipelineOptions{false});
@@ -138,8 +159,7 @@ TEST_CASE("the functional model without goldens gives the same bit-exact trace")
 
 TEST_CASE("the functional fast path gives evaluate()'s colour on every pixel") {
     std::vector<texsim::Scene> scenes;
-    for (const char* rel : {"scenes/regress/plane_checker.json", "scenes/regress/plane_mips.json",
-                            "scenes/regress/plane_contour.json"}) {
+    for (const std::string& rel : texsim::testing::regression_scenes()) {
         scenes.push_back(texsim::load_scene(source_path(rel)));
         texsim::Scene off = scenes.back();
         off.effects.mipmap = false;
@@ -168,12 +188,12 @@ TEST_CASE("the functional fast path gives evaluate()'s colour on every pixel") {
             for (int x = 0; x < scene.camera.width; ++x) {
                 const texsim::PixelResult px = p.evaluate(x, y, rows);
                 differ += p.shade(x, y, rows) == px.color ? 0 : 1;
-                textured += px.texture || px.contour ? 1 : 0;
+                textured += px.texture || px.contour || px.freeform || px.volume ? 1 : 0;
                 p.step_row(rows);
             }
         }
         INFO(scene.file << " objects " << scene.objects.size());
-        CHECK(textured > 1000);
+        CHECK(textured > scene.camera.width * scene.camera.height / 8); // coverage
         CHECK(differ == 0);
     }
 }

@@ -16,6 +16,7 @@
 #include "texsim/scene.hpp"
 #include "texsim/surface_lod.hpp"
 
+using texsim::testing::read_all;
 using texsim::testing::run_cli;
 using texsim::testing::source_path;
 using texsim::testing::TempDir;
@@ -57,13 +58,6 @@ std::vector<texsim::PixelResult> frame(const texsim::Pipeline& p) {
         }
     }
     return out;
-}
-
-std::string read_all(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
 }
 
 } // namespace

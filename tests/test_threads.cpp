@@ -12,18 +12,12 @@
 #include "test_util.hpp"
 #include "testbench/testbench.hpp"
 
+using texsim::testing::read_all;
 using texsim::testing::run_cli;
 using texsim::testing::source_path;
 using texsim::testing::TempDir;
 
 namespace {
-
-std::string read_all(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 struct Exr {
     OIIO::ImageSpec spec;
@@ -55,8 +49,8 @@ std::string metadata(const OIIO::ImageSpec& s) {
 
 TEST_CASE("trace and EXR are identical for 1, 2 and 3 threads") {
     const TempDir dir;
-    for (const char* rel :
-         {"scenes/regress/plane_checker.json", "scenes/regress/plane_contour.json"}) {
+    // Every regression scene: the planar ones and the free forms (Embree from several threads).
+    for (const std::string& rel : texsim::testing::regression_scenes()) {
         INFO(rel);
         std::vector<std::string> traces;
         std::vector<Exr> exrs;
