@@ -9,9 +9,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 texsim="$build/sim/texsim"
-# TODO(free-form): add the free-form scene (scenes/*.json with spheres/cylinders) once it lands;
-# volume.cordic_iterations and the volume.* bits only matter there.
-scenes=${ACCURACY_SCENES:-"scenes/plane_checker.json scenes/plane_contour.json"}
+# two_ellipsoids is the free-form scene (spherical mapping: CORDIC and square root); the
+# volume.* knobs only matter there.
+scenes=${ACCURACY_SCENES:-"scenes/plane_checker.json scenes/plane_contour.json scenes/two_ellipsoids.json"}
 divide=${ACCURACY_DIVIDE:-1}
 jobs=${ACCURACY_JOBS:-1}
 doc=docs/accuracy.md
@@ -34,7 +34,9 @@ knobs=(
   "address.subtexel_bits=2,4,6,8"
   "trilinear.guard_bits=0,1,2,4,8"
   "contour.frac_bits=8,10,12,16"
-  "volume.cordic_iterations=4,8,16,24"
+  "volume.cordic_iterations=4,8,12,16,24"
+  "volume.angle_frac_bits=8,12,16,20,24"
+  "volume.coord_frac_bits=8,12,16,20,24"
 )
 # The products: NAME|--cost|--error|the --vary options.
 products=(
@@ -144,9 +146,11 @@ Regenerate every table and plot with
 scripts/accuracy_study.sh build
 \`\`\`
 
-> TODO(free-form): the free-form scene (spheres, cylinders: the volume stage) is not in the
-> study yet; add it to \`ACCURACY_SCENES\` in scripts/accuracy_study.sh when it lands. Until then
-> \`volume.cordic_iterations\` and the \`volume.*\` bits have no effect on any scene here.
+Scenes: plane_checker and plane_contour (the planar pipeline) and two_ellipsoids, the
+free-form scene (the paper's two ellipsoids, spherical mapping: CORDIC and digit-recurrence
+square root, the curved-surface LOD, over a checker floor). Free-form stage errors are in the
+final colour's and the λ columns (λ e2e covers the planar and the curved-surface LOD; \`u e2e\`
+columns are the planar floor's).
 
 ## What is measured
 
@@ -223,8 +227,16 @@ change that moves them.
   bits), \`lod.lambda_frac_bits\` and \`lod.log2_frac_bits\` (≤ 4 bits), \`trilinear.guard_bits\`
   (0 bits: mean 0.290 against 0.126). Above the defaults nothing improves measurably (3 Newton
   steps, 8 guard bits, 48 coefficient bits: the final mean moves by less than 0.001 LSB).
-- **Knobs without effect.** \`volume.cordic_iterations\` (and the other \`volume.*\` bits) on
-  both scenes: no scene has a free-form object yet (the TODO above). \`contour.frac_bits\` on
+- **The free-form mapping (two_ellipsoids).** \`volume.cordic_iterations\`: 4 / 8 / 12 / 16 / 24
+  iterations give a final max of 195 / 67.6 / 5.40 / 1.71 / 1.71 LSB (mean 17.5 / 1.01 / 0.150 /
+  0.113 / 0.1125): the default 16 (= \`volume.angle_frac_bits\`, the rule of docs/stage_volume.md)
+  is the knee, 24 buys nothing. \`volume.angle_frac_bits\` 8 / 12 / 16: max 98 / 8.5 / 1.71, no
+  gain above 16. \`volume.coord_frac_bits\` 8 / 12 / 16: max 25.2 / 2.13 / 1.71 (λ e2e max
+  23.4 / 1.81 / 0.68 LSB of λ: the curved-surface LOD is the most sensitive). None of the three
+  moves cycles or latency: **the timing model does not yet charge the mapping unit** (CORDIC
+  and square-root steps), so on the free forms the cost axis shows only the texture pipeline.
+  On the planar scenes the \`volume.*\` knobs have no effect (no free form).
+- **Knobs without effect.** \`contour.frac_bits\` on
   plane_checker (no contour object). \`persp.seed_bits\` from 8 bits up changes no column at all
   on plane_checker (two Newton–Raphson steps absorb the seed's error); 6 bits moves only the
   perspective stage's own error, 4 bits the final mean by 1e-5 LSB: at the default 2 steps a
