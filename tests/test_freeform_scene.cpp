@@ -29,23 +29,10 @@ const char* kFreeForms = R"({
 })";
 
 std::string edited(const std::string& from, const std::string& to) {
-    std::string s = kFreeForms;
-    const auto p = s.find(from);
-    REQUIRE(p != std::string::npos);
-    s.replace(p, from.size(), to);
-    return s;
+    return texsim::testing::replaced_once(kFreeForms, from, to);
 }
 
-void expect_error(const std::string& scene, std::initializer_list<std::string> needles) {
-    TempDir dir;
-    const std::string path = dir.write("scene.json", scene);
-    const auto r = run_cli({"info", path});
-    INFO("stderr: " << r.err);
-    CHECK(r.code == 2);
-    CHECK(r.out.empty());
-    CHECK(r.err.find(path) != std::string::npos);
-    for (const auto& n : needles) CHECK(r.err.find(n) != std::string::npos);
-}
+const auto& expect_error = texsim::testing::expect_info_error;
 
 } // namespace
 

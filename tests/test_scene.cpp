@@ -29,26 +29,11 @@ const char* kGoodScene = R"({
   ]
 })";
 
-// kGoodScene with `from` replaced by `to` (exactly once).
 std::string edited(const std::string& from, const std::string& to) {
-    std::string s = kGoodScene;
-    const auto p = s.find(from);
-    REQUIRE(p != std::string::npos);
-    s.replace(p, from.size(), to);
-    return s;
+    return texsim::testing::replaced_once(kGoodScene, from, to);
 }
 
-// Runs `texsim info` on the scene text; expects exit 2 and every needle in stderr.
-void expect_error(const std::string& scene, std::initializer_list<std::string> needles) {
-    TempDir dir;
-    const std::string path = dir.write("scene.json", scene);
-    const auto r = run_cli({"info", path});
-    INFO("stderr: " << r.err);
-    CHECK(r.code == 2);
-    CHECK(r.out.empty());
-    CHECK(r.err.find(path) != std::string::npos);
-    for (const auto& n : needles) CHECK(r.err.find(n) != std::string::npos);
-}
+const auto& expect_error = texsim::testing::expect_info_error;
 
 } // namespace
 

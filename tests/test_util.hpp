@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <doctest/doctest.h>
+
 #include "cli/cli.hpp"
 #include "texsim/scene.hpp"
 
@@ -55,6 +57,28 @@ inline CliResult run_cli(std::vector<std::string> args) {
     std::ostringstream out, err;
     const int code = cli::run(int(argv.size()), argv.data(), out, err);
     return {code, out.str(), err.str()};
+}
+
+// `text` with `from` replaced by `to`, exactly once (the test fails if `from` is missing).
+inline std::string replaced_once(std::string text, const std::string& from, const std::string& to) {
+    const auto p = text.find(from);
+    REQUIRE_MESSAGE(p != std::string::npos, from);
+    text.replace(p, from.size(), to);
+    return text;
+}
+
+// Runs `texsim info` on the scene text; expects exit 2, nothing on stdout, and the file and
+// every needle named on stderr.
+inline void expect_info_error(const std::string& scene,
+                              std::initializer_list<std::string> needles) {
+    TempDir dir;
+    const std::string path = dir.write("scene.json", scene);
+    const auto r = run_cli({"info", path});
+    INFO("stderr: " << r.err);
+    CHECK(r.code == 2);
+    CHECK(r.out.empty());
+    CHECK(r.err.find(path) != std::string::npos);
+    for (const auto& n : needles) CHECK(r.err.find(n) != std::string::npos);
 }
 
 inline std::string source_path(const std::string& rel) {

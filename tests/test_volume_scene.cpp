@@ -51,11 +51,7 @@ const char* kScene = R"({
 })";
 
 std::string edited(const std::string& from, const std::string& to) {
-    std::string s = kScene;
-    const auto p = s.find(from);
-    REQUIRE_MESSAGE(p != std::string::npos, from);
-    s.replace(p, from.size(), to);
-    return s;
+    return texsim::testing::replaced_once(kScene, from, to);
 }
 
 // load_scene on the text throws InputError naming the file and every needle.

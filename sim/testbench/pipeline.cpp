@@ -1,28 +1,17 @@
 #include "testbench/pipeline.hpp"
 
-#include "testbench/freeform.hpp"
 #include <algorithm>
+
+#include "testbench/freeform.hpp"
+#include "testbench/golden_lookup.hpp"
 
 namespace texsim {
 
 namespace {
 
-std::array<double, 4> to_double(const Rgba8& c) {
-    return {double(c[0]), double(c[1]), double(c[2]), double(c[3])};
-}
-
-// The golden lookup of one level: bilinear (or nearest) from double coordinates.
+// The golden lookup of one level (golden_lookup.hpp) for this path's bindings.
 std::array<double, 4> golden_level(const BoundTexture& t, double u, double v, int level) {
-    const AddressGolden a = address_golden(t.address, u, v, level);
-    const MipLevel& l = t.chain->levels[level];
-    Quad q;
-    for (int k = 0; k < 4; ++k) {
-        const std::int32_t i = wrap_index(t.binding.wrap_s, a.i[k & 1], l.width);
-        const std::int32_t j = wrap_index(t.binding.wrap_t, a.j[k >> 1], l.height);
-        q[k] = (i < 0 || j < 0) ? t.binding.border : l.at(i, j);
-    }
-    if (t.binding.filter == Filter::Nearest) return to_double(q[0]);
-    return bilinear_golden(q, a.alpha, a.beta);
+    return texsim::golden_level(t.address, *t.chain, t.binding, u, v, level);
 }
 
 // Nearest visible plane first: the larger W = 1/τ is the nearer hit. Compared on the
