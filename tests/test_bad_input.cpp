@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 #include <OpenImageIO/deepdata.h>
 #include <OpenImageIO/imageio.h>
 
@@ -185,10 +187,17 @@ TEST_CASE("bad input: unsupported image formats and sizes") {
     const std::string empty = dir.write("empty.png", "");
     std::string scene = dir.write("s.json", image_scene(empty));
     expect_both(dir, scene, {"empty.png"});
-    // A folder where the image should be.
+    // A folder where the image should be (OpenImageIO's HEIF plugin loops allocating on one,
+    // so the loader refuses it before OpenImageIO sees it).
     fs::create_directory(dir.file("folder.png"));
     scene = dir.write("s.json", image_scene(dir.file("folder.png")));
-    expect_both(dir, scene, {"folder.png"});
+    expect_both(dir, scene, {"folder.png", "folder, not a file"});
+    // A named pipe: opening it for reading would block until a writer comes.
+    const std::string fifo = dir.file("pipe.png");
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+    scene = dir.write("s.json", image_scene(fifo));
+    expect_both(dir, scene, {"pipe.png", "not a regular file"});
+    fs::remove(fifo);
     // 20000 × 1: wider than 16384 texels.
     const std::string wide = dir.file("wide.png");
     write_image(wide, 20000, 1, 3);

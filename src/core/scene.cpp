@@ -60,7 +60,26 @@ Camera parse_camera(const JsonNode& node) {
     return c;
 }
 
+// OpenImageIO tries every format plugin on a file it cannot identify; on a folder some of them
+// (libheif) loop allocating, and on a pipe or a device they block, so only a regular file is
+// handed to it.
+void require_regular_file(const JsonNode& node, const std::string& path, const char* what) {
+    std::error_code ec;
+    const std::filesystem::file_status st = std::filesystem::status(path, ec);
+    std::string why;
+    if (ec || !std::filesystem::exists(st))
+        why = "no such file";
+    else if (std::filesystem::is_directory(st))
+        why = "it is a folder, not a file";
+    else if (!std::filesystem::is_regular_file(st))
+        why = "not a regular file";
+    if (!why.empty())
+        throw InputError(node.file() + ": " + node.path(),
+                         std::string("cannot read ") + what + " '" + path + "': " + why);
+}
+
 void check_image_file(const JsonNode& node, const std::string& path) {
+    require_regular_file(node, path, "image");
     auto in = OIIO::ImageInput::open(path);
     if (!in) {
         std::string why = OIIO::geterror();
@@ -180,6 +199,7 @@ Placement parse_placement(const JsonNode& node) {
 constexpr int kMaxHeightSamples = 4096;
 
 HeightField heights_from_image(const JsonNode& node, const std::string& path, double scale) {
+    require_regular_file(node, path, "height image");
     auto in = OIIO::ImageInput::open(path);
     if (!in) {
         std::string why = OIIO::geterror();
