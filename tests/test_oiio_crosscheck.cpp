@@ -30,6 +30,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/oiio_lookups.hpp"
+
 namespace {
 
 using namespace texsim;
@@ -70,31 +72,15 @@ MipLevel random_level(int w, int h, std::uint32_t seed) {
     return l;
 }
 
-// Every level of `chain` into one tiled UINT8 TIFF. OpenImageIO 2.4's TIFF writer does not
-// advertise "mipmap" (so no ImageOutput::AppendMIPLevel); like maketx, it then writes each
-// level as an appended subimage, and the TIFF reader presents those as MIP levels of subimage
-// 0 because the file says textureformat = "Plain Texture" (checked by check_file_bytes).
+// Every level of `chain` into one tiled TIFF, as the bench writes it (sim/bench), on a
+// writer that can hold them: tiles, and MIP levels or appended subimages.
 void write_mip_tiff(const std::string& path, const MipChain& chain) {
     auto out = OIIO::ImageOutput::create(path);
     REQUIRE(out);
     REQUIRE(out->supports("tiles"));
-    const bool mipmap = out->supports("mipmap") != 0;
-    REQUIRE((mipmap || (out->supports("multiimage") && out->supports("appendsubimage"))));
-    for (int L = 0; L < chain.levels_count(); ++L) {
-        const MipLevel& l = chain.levels[std::size_t(L)];
-        OIIO::ImageSpec spec(l.width, l.height, 4, OIIO::TypeDesc::UINT8);
-        spec.tile_width = 16;
-        spec.tile_height = 16;
-        spec.channelnames = {"R", "G", "B", "A"};
-        spec.alpha_channel = 3;
-        spec.attribute("textureformat", "Plain Texture");
-        const auto mode = L == 0   ? OIIO::ImageOutput::Create
-                          : mipmap ? OIIO::ImageOutput::AppendMIPLevel
-                                   : OIIO::ImageOutput::AppendSubimage;
-        REQUIRE_MESSAGE(out->open(path, spec, mode), out->geterror());
-        REQUIRE_MESSAGE(out->write_image(OIIO::TypeDesc::UINT8, l.texels.data()), out->geterror());
-    }
-    REQUIRE(out->close());
+    REQUIRE((out->supports("mipmap") ||
+             (out->supports("multiimage") && out->supports("appendsubimage"))));
+    texsim::bench::write_mip_tiff(path, chain);
 }
 
 // The file holds exactly texsim's bytes at every level (no premultiplication, no conversion).

@@ -40,8 +40,8 @@ TextureOpt make_opt(const TextureBinding& b, bool mipmap) {
     return opt;
 }
 
-// Every level of `chain` into one tiled UINT8 TIFF, appended subimages read back as MIP
-// levels (tests/test_oiio_crosscheck.cpp checks that OpenImageIO reads exactly these bytes).
+} // namespace
+
 void write_mip_tiff(const std::string& path, const MipChain& chain) {
     auto out = OIIO::ImageOutput::create(path);
     if (!out) throw std::runtime_error("OpenImageIO: cannot create " + path);
@@ -63,8 +63,6 @@ void write_mip_tiff(const std::string& path, const MipChain& chain) {
     }
     if (!out->close()) throw std::runtime_error("OpenImageIO: " + out->geterror());
 }
-
-} // namespace
 
 struct OiioLookups::Impl {
     std::filesystem::path dir;

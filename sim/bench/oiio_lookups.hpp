@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "texsim/texture.hpp"
+
 #include "testbench/pipeline.hpp"
 
 namespace texsim::bench {
@@ -39,5 +41,12 @@ private:
     std::unique_ptr<Impl> impl_;
     std::vector<OiioLookup> lookups_;
 };
+
+// Every level of `chain` into one tiled UINT8 TIFF (16×16 tiles, textureformat "Plain
+// Texture"). OpenImageIO 2.4's TIFF writer does not advertise "mipmap", so, like maketx, each
+// level is an appended subimage, which the TIFF reader presents as MIP levels of subimage 0
+// (tests/test_oiio_crosscheck.cpp checks that OpenImageIO reads exactly these bytes).
+// std::runtime_error on a failure.
+void write_mip_tiff(const std::string& path, const MipChain& chain);
 
 } // namespace texsim::bench
