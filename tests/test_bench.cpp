@@ -36,10 +36,17 @@ TEST_CASE("texsim bench prints every row, each ratio and the OpenImageIO line") 
          {"functional, colour only (shade)", "functional, all stage outputs",
           "functional + golden comparison", "timing model (cycle-accurate)",
           "OpenImageIO TextureSystem trilinear", "functional, colour only, 2 threads",
-          "functional, colour only, mipmap off", "functional, colour only, contour off"}) {
+          "functional, colour only, mipmap off"}) {
         INFO(row);
         CHECK(rate_of(r.out, row) > 0);
     }
+    // With the contour effect off, plane_contour's colour is the untextured inside colour: no
+    // lookups, so the row's figure is its frame time.
+    const std::size_t off = r.out.find("functional, colour only, contour off");
+    REQUIRE(off != std::string::npos);
+    const std::string line = r.out.substr(off, r.out.find('\n', off) - off);
+    CHECK(line.find("frame time ") != std::string::npos);
+    CHECK(line.find("nan") == std::string::npos);
     CHECK(r.out.find("simulated cycles/s") != std::string::npos);
     CHECK(r.out.find("wall-time scaling") != std::string::npos);
     CHECK(r.out.find("\nOpenImageIO 2.") != std::string::npos);

@@ -182,12 +182,20 @@ TEST_CASE("the functional fast path gives evaluate()'s colour on every pixel") {
     }
     for (const texsim::Scene& scene : scenes) {
         const texsim::Pipeline p(scene, texsim::PipelineOptions{false});
-        std::size_t differ = 0, textured = 0;
+        std::size_t differ = 0, span_differ = 0, textured = 0;
+        const int w = scene.camera.width;
+        std::vector<texsim::Rgba8> span(static_cast<std::size_t>(w)), tail(static_cast<std::size_t>(w));
         for (int y = 0; y < scene.camera.height; ++y) {
             std::vector<texsim::PerspectiveNumerators> rows = p.start_row(0, y);
-            for (int x = 0; x < scene.camera.width; ++x) {
+            p.shade_span(0, y, w, span.data());
+            // A span that starts mid-row, with a last batch shorter than the others.
+            const int x0 = 1 + y % 7;
+            p.shade_span(x0, y, w - x0, tail.data());
+            for (int x = 0; x < w; ++x) {
                 const texsim::PixelResult px = p.evaluate(x, y, rows);
                 differ += p.shade(x, y, rows) == px.color ? 0 : 1;
+                span_differ += span[std::size_t(x)] == px.color ? 0 : 1;
+                if (x >= x0) span_differ += tail[std::size_t(x - x0)] == px.color ? 0 : 1;
                 textured += px.texture || px.contour || px.freeform || px.volume ? 1 : 0;
                 p.step_row(rows);
             }
@@ -195,5 +203,6 @@ TEST_CASE("the functional fast path gives evaluate()'s colour on every pixel") {
         INFO(scene.file << " objects " << scene.objects.size());
         CHECK(textured > scene.camera.width * scene.camera.height / 8); // coverage
         CHECK(differ == 0);
+        CHECK(span_differ == 0);
     }
 }

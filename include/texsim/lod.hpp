@@ -69,6 +69,8 @@ public:
     LodOut compute(const LodSetup& s, const LodIn& in) const;
     // log2 of a normalised mantissa m ∈ [0.5, 1) by table and interpolation: −1 … 0.
     Log2Value log2_mantissa(WMantissa m) const;
+    // The log2 ROM: log2(1 + i/2^k), raw with lod.log2_frac_bits fraction bits, 2^k + 1 entries.
+    const std::vector<std::int64_t>& log2_table() const { return table_; }
 
 private:
     int table_bits_, log2_frac_bits_, lambda_frac_bits_;

@@ -31,7 +31,7 @@ struct Work {
     std::function<std::uint64_t()> frame;
     double lookups = 0; // per frame
     int threads = 1;
-    std::vector<double> rates{}, wall_rates{}, cycle_rates{}; // per round
+    std::vector<double> rates{}, wall_rates{}, cycle_rates{}, frame_rates{}; // per round
 };
 
 // Texture lookups of one frame as Pipeline::shade makes them (a lookup: one binding sampled at
@@ -44,11 +44,14 @@ std::size_t count_lookups(const Pipeline& p) {
         for (int x = 0; x < w; ++x) {
             const PixelResult px = p.evaluate(x, y, rows);
             p.step_row(rows);
-            n += px.texture ? 1 : 0;
-            // The shape is looked up only when the contour effect is on (Pipeline::shade).
+            // As Pipeline::shade looks them up: a contour's shape and outside only with the
+            // contour effect on, and then not the plane's own texture.
+            const bool contour = p.scene().effects.contour;
             if (px.contour)
-                n += (p.scene().effects.contour ? 1 : 0) + (px.contour->inside_textured ? 1 : 0) +
-                     (px.contour->outside_textured ? 1 : 0);
+                n += (contour ? 1 + (px.contour->outside_textured ? 1 : 0) : 0) +
+                     (px.contour->inside_textured ? 1 : 0);
+            else if (px.texture)
+                n += 1;
         }
     }
     return n;
@@ -63,11 +66,16 @@ enum class Path { Shade, Evaluate };
 std::uint64_t evaluate_rows(const Pipeline& p, Path path, int first, int step) {
     std::uint64_t sum = 0;
     const int w = p.scene().camera.width, h = p.scene().camera.height;
+    std::vector<Rgba8> span(static_cast<std::size_t>(w));
     for (int y = first; y < h; y += step) {
+        if (path == Path::Shade) {
+            p.shade_span(0, y, w, span.data());
+            for (const Rgba8& c : span) sum += c[0] + c[3];
+            continue;
+        }
         std::vector<PerspectiveNumerators> rows = p.start_row(0, y);
         for (int x = 0; x < w; ++x) {
-            const Rgba8 c =
-                path == Path::Shade ? p.shade(x, y, rows) : p.evaluate(x, y, rows).color;
+            const Rgba8 c = p.evaluate(x, y, rows).color;
             p.step_row(rows);
             sum += c[0] + c[3];
         }
@@ -197,6 +205,7 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
             wk.rates.push_back(frames * wk.lookups / cpu * double(wk.threads));
             wk.wall_rates.push_back(frames * wk.lookups / elapsed);
             wk.cycle_rates.push_back(cycles / cpu);
+            wk.frame_rates.push_back(frames / cpu * double(wk.threads));
         }
     }
 
@@ -217,7 +226,7 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
                    " over 1 thread";
         if (&wk == &work[kOiio]) note = "reference";
         if (wk.name.find(" off") != std::string::npos)
-            note = "frame time " + times(one_thread / lookups / (median(wk.rates) / wk.lookups)) +
+            note = "frame time " + times(median(work[0].frame_rates) / median(wk.frame_rates)) +
                    " of the full scene's";
         out << pad(wk.name, 40) << lpad(mega(per_thread), 12)
             << lpad(mega(median(wk.wall_rates)), 12) << lpad(times(per_thread / oiio_rate), 10)

@@ -85,6 +85,7 @@ BoundTexture Pipeline::bind(const Object& plane, const TextureBinding& b) {
     t.address = make_address_setup(*t.chain, b);
     t.lod = make_lod_setup(view_, plane, l0.width, l0.height, levels, b, scene_.hardware);
     t.filter = filter_function(b.filter);
+    t.fast.emplace(t, persp_, lod_, scene_.hardware);
     return t;
 }
 
@@ -218,17 +219,6 @@ SampleResult Pipeline::sample(const BoundTexture& t, const std::vector<Perspecti
     return r;
 }
 
-Pipeline::Lookup Pipeline::lookup(const BoundTexture& t,
-                                  const std::vector<PerspectiveNumerators>& rows, int x,
-                                  int y) const {
-    const PerspectiveOut p = persp_.divide(t.persp, rows[t.rows]);
-    Lookup l;
-    l.lod = lod_.compute(t.lod, LodIn{p.w_mant, p.w_exp, x, y});
-    l.tri =
-        t.filter(trilinear_, t, address_.compute(t.address, p.u, p.v, l.lod), l.lod.gamma, nullptr);
-    return l;
-}
-
 int Pipeline::visible_object(const std::vector<PerspectiveNumerators>& rows) const {
     // One plane: divide() flags kBehindEye exactly when N_w ≤ 0, so no division is needed.
     if (planes_.size() == 1) return rows[planes_[0].rows].n[2] > 0 ? 0 : -1;
@@ -243,31 +233,6 @@ int Pipeline::visible_object(const std::vector<PerspectiveNumerators>& rows) con
         }
     }
     return object;
-}
-
-Rgba8 Pipeline::shade(int x, int y, const std::vector<PerspectiveNumerators>& rows) const {
-    // Free forms have no colour-only path yet: the full evaluation gives the same colour.
-    if (freeform_) return evaluate(x, y, rows).color;
-    const int object = visible_object(rows);
-    if (object < 0) return scene_.background;
-    const PlaneSetup& plane = planes_[std::size_t(object)];
-    Rgba8 color = plane.color;
-    if (plane.texture) color = lookup(*plane.texture, rows, x, y).tri.color;
-    if (plane.shape) {
-        const ContourBinding& cb = *scene_.objects[std::size_t(object)].contour;
-        Rgba8 in = cb.inside.color, out = cb.outside.color;
-        if (plane.inside) in = lookup(*plane.inside, rows, x, y).tri.color;
-        if (plane.outside) out = lookup(*plane.outside, rows, x, y).tri.color;
-        if (scene_.effects.contour) {
-            // As in evaluate(): T with guard bits, λ less the filter-diameter factor.
-            const Lookup s = lookup(*plane.shape, rows, x, y);
-            color = contour_->compute(s.tri.unrounded[3], s.lod.lambda - footprint_levels_, in, out)
-                        .color;
-        } else {
-            color = in;
-        }
-    }
-    return color;
 }
 
 PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumerators>& rows) const {

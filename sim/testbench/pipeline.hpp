@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "testbench/fast_sampler.hpp"
 #include "testbench/freeform_result.hpp"
 #include "testbench/volume_path.hpp"
 #include "texsim/address.hpp"
@@ -86,8 +87,9 @@ struct BoundTexture {
     PerspectiveSetup persp;
     AddressSetup address;
     LodSetup lod;
-    FilterFn filter = nullptr; // from binding.filter
-    std::size_t rows = 0;      // index of its accumulators in the pipeline's row set
+    FilterFn filter = nullptr;       // from binding.filter
+    std::size_t rows = 0;            // index of its accumulators in the pipeline's row set
+    std::optional<FastSampler> fast; // the same lookup's colour path (shade())
 };
 
 struct PlaneSetup {
@@ -142,16 +144,17 @@ public:
     // read (and without dividing for visibility when the scene has one plane). Always equal to
     // evaluate(x, y, rows).color (tests/test_composed.cpp).
     Rgba8 shade(int x, int y, const std::vector<PerspectiveNumerators>& rows) const;
+    // The fast path over a span of scanline y: out[k] = shade(x0 + k, y, …) for 0 ≤ k < count,
+    // with each binding's lookups made in batches (FastSampler::sample_batch).
+    void shade_span(int x0, int y, int count, Rgba8* out) const;
     void step_row(std::vector<PerspectiveNumerators>& rows) const;
 
 private:
-    struct Lookup {
-        LodOut lod;
-        TrilinearOut tri;
-    };
-    Lookup lookup(const BoundTexture& t, const std::vector<PerspectiveNumerators>& rows, int x,
-                  int y) const;
     int visible_object(const std::vector<PerspectiveNumerators>& rows) const; // −1: none
+    // The contour stage's colour from the shape's lookup (raw unrounded T and λ) and the
+    // inside and outside colours.
+    Rgba8 contour_color(std::uint16_t t_unrounded, std::int32_t lambda, const Rgba8& in,
+                        const Rgba8& out) const;
     BoundTexture bind(const Object& plane, const TextureBinding& b);
     SampleResult sample(const BoundTexture& t, const std::vector<PerspectiveNumerators>& rows,
                         int x, int y, PerspectiveOut* persp_out = nullptr,

@@ -1,0 +1,144 @@
+// The functional model's colour path (Pipeline::shade, shade_span): the visible plane and its
+// lookups through the FastSamplers, the contour stage on the shape's lookup.
+#include <algorithm>
+
+#include "testbench/freeform.hpp"
+#include "testbench/pipeline.hpp"
+
+namespace texsim {
+
+Rgba8 Pipeline::shade(int x, int y, const std::vector<PerspectiveNumerators>& rows) const {
+    // Free forms have no colour-only path yet: the full evaluation gives the same colour.
+    if (freeform_) return evaluate(x, y, rows).color;
+    const int object = visible_object(rows);
+    if (object < 0) return scene_.background;
+    const PlaneSetup& plane = planes_[std::size_t(object)];
+    const auto lookup = [&](const BoundTexture& t) { return t.fast->sample(rows[t.rows], x, y); };
+    // A contour decides the colour alone (evaluate() also looks the plane's texture up).
+    if (!plane.shape) return plane.texture ? lookup(*plane.texture).color : plane.color;
+    const ContourBinding& cb = *scene_.objects[std::size_t(object)].contour;
+    const Rgba8 in = plane.inside ? lookup(*plane.inside).color : cb.inside.color;
+    if (!scene_.effects.contour) return in;
+    const Rgba8 out = plane.outside ? lookup(*plane.outside).color : cb.outside.color;
+    const FastSample s = lookup(*plane.shape);
+    return contour_color(s.t_unrounded, s.lambda, in, out);
+}
+
+Rgba8 Pipeline::contour_color(std::uint16_t t_unrounded, std::int32_t lambda, const Rgba8& in,
+                              const Rgba8& out) const {
+    // As in evaluate(): T with guard bits, λ less the filter-diameter factor.
+    return contour_
+        ->compute(Blend::from_raw(t_unrounded), Lambda::from_raw(lambda) - footprint_levels_, in,
+                  out)
+        .color;
+}
+
+void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
+    std::vector<PerspectiveNumerators> rows = start_row(x0, y);
+    if (freeform_) {
+        for (int k = 0; k < count; ++k, step_row(rows)) out[k] = evaluate(x0 + k, y, rows).color;
+        return;
+    }
+    constexpr int kBatch = FastSampler::kBatch;
+    constexpr std::size_t kB = std::size_t(kBatch);
+    const std::size_t sets = row_sets_.size();
+    // A batch's accumulators where they are needed as arrays: [set][u, v, w][pixel].
+    std::vector<std::int64_t> acc(sets * 3 * kB);
+    const auto row = [&](std::size_t set, int r) {
+        return acc.data() + (set * 3 + std::size_t(r)) * kB;
+    };
+    std::array<int, kBatch> object{}, pixel{}, xs{};
+    std::array<std::int64_t, 3 * kB> subset{};
+    std::array<Rgba8, kBatch> inside{}, outside{}, shape{};
+    std::array<std::uint16_t, kBatch> shape_t{};
+    std::array<std::int32_t, kBatch> shape_lambda{};
+    std::vector<PerspectiveNumerators> at(sets);
+    const bool one_plane = planes_.size() == 1;
+    for (int base = 0; base < count; base += kBatch) {
+        const int m = std::min(kBatch, count - base);
+        // Pixel base + k's accumulators are N + k·a, the value k forward differences
+        // (PerspectiveUnit::step_x) give.
+        const auto fill = [&](std::size_t set, int r) {
+            std::int64_t* dst = row(set, r);
+            const std::int64_t n = rows[set].n[std::size_t(r)];
+            const std::int64_t a = row_sets_[set]->a[std::size_t(r)];
+            for (int k = 0; k < m; ++k) dst[k] = n + std::int64_t(k) * a;
+        };
+        if (one_plane) {
+            // divide() flags kBehindEye exactly when N_w ≤ 0 (visible_object).
+            const std::int64_t w = rows[planes_[0].rows].n[2], a = planes_[0].persp.a[2];
+            for (int k = 0; k < m; ++k)
+                object[std::size_t(k)] = w + std::int64_t(k) * a > 0 ? 0 : -1;
+        } else {
+            for (std::size_t i = 0; i < sets; ++i)
+                for (int r = 0; r < 3; ++r) fill(i, r);
+            for (int k = 0; k < m; ++k) {
+                for (std::size_t i = 0; i < sets; ++i)
+                    for (int r = 0; r < 3; ++r) at[i].n[std::size_t(r)] = row(i, r)[k];
+                object[std::size_t(k)] = visible_object(at);
+            }
+        }
+        for (int k = 0; k < m; ++k)
+            out[base + k] = object[std::size_t(k)] < 0
+                                ? scene_.background
+                                : planes_[std::size_t(object[std::size_t(k)])].color;
+        for (std::size_t p = 0; p < planes_.size(); ++p) {
+            const PlaneSetup& plane = planes_[p];
+            if (!plane.texture && !plane.shape) continue;
+            int seen = 0; // the batch's pixels that see plane p
+            for (int k = 0; k < m; ++k)
+                if (object[std::size_t(k)] == int(p)) pixel[std::size_t(seen++)] = k;
+            if (seen == 0) continue;
+            const bool all = seen == m;
+            for (int c = 0; c < seen; ++c) xs[std::size_t(c)] = x0 + base + pixel[std::size_t(c)];
+            const auto lookups = [&](const BoundTexture& t, const FastSampler::Results& result) {
+                FastSampler::Numerators n;
+                if (all) {
+                    n.affine = true;
+                    n.start = rows[t.rows].n;
+                    n.step = t.persp.a;
+                } else {
+                    // The subset, packed.
+                    for (int r = 0; r < 3; ++r) {
+                        if (one_plane) fill(t.rows, r);
+                        for (int c = 0; c < seen; ++c)
+                            subset[std::size_t(r) * kB + std::size_t(c)] =
+                                row(t.rows, r)[pixel[std::size_t(c)]];
+                    }
+                    n.u = subset.data();
+                    n.v = subset.data() + kB;
+                    n.w = subset.data() + 2 * kB;
+                }
+                t.fast->colour_batch(n, xs.data(), y, seen, result);
+            };
+            if (!plane.shape) {
+                if (all) {
+                    lookups(*plane.texture, {out + base});
+                    continue;
+                }
+                lookups(*plane.texture, {inside.data()});
+                for (int c = 0; c < seen; ++c)
+                    out[base + pixel[std::size_t(c)]] = inside[std::size_t(c)];
+                continue;
+            }
+            const ContourBinding& cb = *scene_.objects[p].contour;
+            const bool contour = scene_.effects.contour;
+            if (plane.inside) lookups(*plane.inside, {inside.data()});
+            if (plane.outside && contour) lookups(*plane.outside, {outside.data()});
+            if (contour) lookups(*plane.shape, {shape.data(), shape_t.data(), shape_lambda.data()});
+            for (int c = 0; c < seen; ++c) {
+                const std::size_t i = std::size_t(c);
+                const Rgba8 in = plane.inside ? inside[i] : cb.inside.color;
+                out[base + pixel[i]] =
+                    contour ? contour_color(shape_t[i], shape_lambda[i], in,
+                                            plane.outside ? outside[i] : cb.outside.color)
+                            : in;
+            }
+        }
+        for (std::size_t i = 0; i < sets; ++i)
+            for (int r = 0; r < 3; ++r)
+                rows[i].n[std::size_t(r)] += std::int64_t(m) * row_sets_[i]->a[std::size_t(r)];
+    }
+}
+
+} // namespace texsim

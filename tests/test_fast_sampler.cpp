@@ -1,0 +1,285 @@
+// The functional fast path (testbench/fast_sampler.*, fast_sampler_avx512.cpp) against the
+// bit-exact units it stands for: random numerators over every knob that changes the datapath,
+// every filter and wrap mode, the scalar and the vector kernel, arrays and forward differences;
+// and whole full-size frames of the planar scenes against Pipeline::evaluate.
+#include <doctest/doctest.h>
+
+#include <OpenImageIO/imageio.h>
+
+#include "test_util.hpp"
+#include "testbench/fast_sampler.hpp"
+#include "testbench/pipeline.hpp"
+
+using texsim::testing::source_path;
+using texsim::testing::TempDir;
+using texsim::testing::TestRng;
+
+namespace {
+
+// A texture of random texels (w × h, written through OpenImageIO): a checker's two colours
+// would hide a channel mix-up.
+std::string write_noise(const TempDir& dir, int w, int h, TestRng& rng) {
+    std::vector<unsigned char> px(std::size_t(w) * std::size_t(h) * 4);
+    for (unsigned char& c : px) c = (unsigned char)rng.byte();
+    const std::string path =
+        dir.file("noise_" + std::to_string(w) + "x" + std::to_string(h) + ".png");
+    auto out = OIIO::ImageOutput::create(path);
+    REQUIRE(out);
+    OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
+    REQUIRE(out->open(path, spec));
+    REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, px.data()));
+    REQUIRE(out->close());
+    return path;
+}
+
+struct Case {
+    std::string knobs; // JSON of the "hardware" object's groups
+    texsim::Filter filter = texsim::Filter::Trilinear;
+    texsim::Wrap wrap_s = texsim::Wrap::Repeat, wrap_t = texsim::Wrap::Repeat;
+    int tex_w = 64, tex_h = 32;
+    std::string extra; // more binding keys
+};
+
+Case make(std::string knobs, texsim::Filter f = texsim::Filter::Trilinear,
+          texsim::Wrap s = texsim::Wrap::Repeat, texsim::Wrap t = texsim::Wrap::Repeat, int w = 64,
+          int h = 32, std::string extra = "") {
+    return Case{std::move(knobs), f, s, t, w, h, std::move(extra)};
+}
+
+texsim::Scene scene_for(const TempDir& dir, const Case& c, TestRng& rng) {
+    std::ostringstream s;
+    s << R"({"camera": {"position": [0, 1, 0], "look_at": [0, 0.8, 10], "up": [0, 1, 0],
+                        "fov_y_deg": 70, "resolution": [96, 64]},
+             "textures": {"noise": {"type": "image", "file": ")"
+      << write_noise(dir, c.tex_w, c.tex_h, rng) << R"("}},
+             "objects": [{"type": "plane", "origin": [0, 0, 0], "u_axis": [3, 0, 0.5],
+                          "v_axis": [-0.25, 0, 2],
+                          "texture": {"ref": "noise", "filter": ")"
+      << texsim::to_string(c.filter) << R"(", "wrap": [")" << texsim::to_string(c.wrap_s)
+      << R"(", ")" << texsim::to_string(c.wrap_t) << R"("], "border_color": [9, 200, 33, 140])"
+      << c.extra << R"(}}],
+             "hardware": {)"
+      << c.knobs << "}}";
+    return texsim::load_scene(dir.write("scene.json", s.str()));
+}
+
+// Numerators of one pixel: the plane's own (so the coordinates are the scene's), scaled or
+// replaced now and then to reach the horizon (tiny W), behind the eye (W ≤ 0), saturated u, v
+// and the coarsest levels.
+texsim::PerspectiveNumerators numerators(const texsim::PerspectiveSetup& s, TestRng& rng, int w,
+                                         int h, int coef_bits) {
+    texsim::PerspectiveNumerators n =
+        texsim::PerspectiveUnit::evaluate(s, rng.below(w), rng.below(h));
+    const std::int64_t limit = std::int64_t(1) << (coef_bits - 2);
+    const auto random_value = [&] {
+        return std::int64_t(rng.gen() % std::uint64_t(2 * limit)) - limit;
+    };
+    switch (rng.below(8)) {
+    case 0: // the horizon: W tiny, u, v large or saturated
+        n.n[2] = std::int64_t(rng.below(1 << 12)) - 16;
+        break;
+    case 1: // anything in range
+        for (std::int64_t& v : n.n) v = random_value();
+        break;
+    case 2: // W small: coarse levels and clamped λ
+        n.n[2] >>= rng.below(24);
+        break;
+    default:
+        break;
+    }
+    return n;
+}
+
+// The units in sequence, as Pipeline::evaluate runs them.
+struct Units {
+    explicit Units(const texsim::HardwareConfig& cfg)
+        : persp(cfg), lod(cfg), address(cfg), trilinear(cfg) {}
+    texsim::PerspectiveUnit persp;
+    texsim::LodUnit lod;
+    texsim::AddressUnit address;
+    texsim::TrilinearUnit trilinear;
+};
+
+// How often a case reached the horizon, saturation and the two-level blend.
+struct Coverage {
+    std::size_t behind = 0, saturated = 0, two_levels = 0, samples = 0;
+    void add(const Coverage& o) {
+        behind += o.behind;
+        saturated += o.saturated;
+        two_levels += o.two_levels;
+        samples += o.samples;
+    }
+    // The cases of a test, together, reach what they are for.
+    void check() const {
+        CHECK(behind > samples / 100);
+        CHECK(saturated > samples / 100);
+        CHECK(two_levels > samples / 20);
+    }
+};
+
+Coverage check_case(const Case& c, int samples) {
+    TempDir dir;
+    TestRng rng;
+    const texsim::Scene scene = scene_for(dir, c, rng);
+    const texsim::Pipeline p(scene, texsim::PipelineOptions{false});
+    const texsim::BoundTexture& t = *p.planes()[0].texture;
+    const texsim::HardwareConfig& cfg = scene.hardware;
+    const Units units(cfg);
+    const texsim::FastSampler scalar(t, units.persp, units.lod, cfg, false);
+    const texsim::FastSampler& fast = *t.fast; // vector kernel where the CPU and modes allow
+    INFO("knobs {" << c.knobs << "} filter " << std::string(texsim::to_string(c.filter)) << " wrap "
+                   << std::string(texsim::to_string(c.wrap_s)) << "/"
+                   << std::string(texsim::to_string(c.wrap_t)) << " " << c.tex_w << "x" << c.tex_h
+                   << c.extra);
+    const int w = scene.camera.width, h = scene.camera.height, coef = int(cfg.persp_coef_bits);
+    std::size_t differ = 0, batch_differ = 0, behind = 0, saturated = 0, two_levels = 0;
+    constexpr int kBatch = texsim::FastSampler::kBatch;
+    std::vector<texsim::PerspectiveNumerators> batch;
+    std::vector<int> xs;
+    std::vector<texsim::FastSample> expect;
+    const int y = rng.below(h);
+    for (int k = 0; k < samples; ++k) {
+        const texsim::PerspectiveNumerators n = numerators(t.persp, rng, w, h, coef);
+        const int x = rng.below(w);
+        const texsim::PerspectiveOut po = units.persp.divide(t.persp, n);
+        const texsim::LodOut lo = units.lod.compute(t.lod, {po.w_mant, po.w_exp, x, y});
+        const texsim::AddressOut ao = units.address.compute(t.address, po.u, po.v, lo);
+        const texsim::TrilinearOut tri = t.filter(units.trilinear, t, ao, lo.gamma, nullptr);
+        const texsim::FastSample s = scalar.sample(n, x, y);
+        behind += po.valid() ? 0 : 1;
+        saturated += po.flags & (texsim::kSaturatedU | texsim::kSaturatedV) ? 1 : 0;
+        two_levels += ao.two_levels ? 1 : 0;
+        bool same = s.color == tri.color && s.t_unrounded == tri.unrounded[3].raw() &&
+                    s.lambda == lo.lambda.raw() && s.fine.level == ao.fine.level &&
+                    s.fine.i == ao.fine.i && s.fine.j == ao.fine.j &&
+                    s.fine.alpha == ao.fine.alpha.raw() && s.fine.beta == ao.fine.beta.raw();
+        if (c.filter == texsim::Filter::Trilinear)
+            same = same && s.two_levels == ao.two_levels && s.coarse.level == ao.coarse.level &&
+                   s.coarse.i == ao.coarse.i && s.coarse.j == ao.coarse.j &&
+                   s.coarse.alpha == ao.coarse.alpha.raw() && s.coarse.beta == ao.coarse.beta.raw();
+        if (!same && differ++ < 3)
+            MESSAGE("pixel " << x << " N " << n.n[0] << " " << n.n[1] << " " << n.n[2]);
+        batch.push_back(n);
+        xs.push_back(x);
+        expect.push_back(s);
+        if (int(batch.size()) == kBatch || k + 1 == samples) {
+            // The batch paths: the vector kernel (or the scalar one), from arrays.
+            const int m = int(batch.size());
+            std::vector<std::int64_t> u(batch.size()), v(batch.size()), wv(batch.size());
+            for (int i = 0; i < m; ++i) {
+                u[std::size_t(i)] = batch[std::size_t(i)].n[0];
+                v[std::size_t(i)] = batch[std::size_t(i)].n[1];
+                wv[std::size_t(i)] = batch[std::size_t(i)].n[2];
+            }
+            texsim::FastSampler::Numerators arrays;
+            arrays.u = u.data();
+            arrays.v = v.data();
+            arrays.w = wv.data();
+            std::vector<texsim::Rgba8> colour(batch.size());
+            std::vector<std::uint16_t> tu(batch.size());
+            std::vector<std::int32_t> lambda(batch.size());
+            for (const texsim::FastSampler* f : {&fast, &scalar}) {
+                f->colour_batch(arrays, xs.data(), y, m, {colour.data(), tu.data(), lambda.data()});
+                for (int i = 0; i < m; ++i) {
+                    const texsim::FastSample& e = expect[std::size_t(i)];
+                    batch_differ += colour[std::size_t(i)] == e.color &&
+                                            tu[std::size_t(i)] == e.t_unrounded &&
+                                            lambda[std::size_t(i)] == e.lambda
+                                        ? 0
+                                        : 1;
+                }
+            }
+            std::vector<texsim::FastSample> staged(batch.size());
+            scalar.sample_batch(batch.data(), xs.data(), y, m, staged.data());
+            for (int i = 0; i < m; ++i)
+                batch_differ +=
+                    staged[std::size_t(i)].color == expect[std::size_t(i)].color ? 0 : 1;
+            batch.clear();
+            xs.clear();
+            expect.clear();
+        }
+    }
+    CHECK(differ == 0);
+    CHECK(batch_differ == 0);
+    return {behind, saturated, two_levels, std::size_t(samples)};
+}
+
+} // namespace
+
+TEST_CASE("fast sampler: every knob of the datapath, bit for bit against the units") {
+    const std::vector<std::string> knobs = {
+        "",
+        R"("persp": {"recip_frac_bits": 16, "newton_steps": 1})",
+        R"("persp": {"recip_frac_bits": 40, "newton_steps": 4, "seed_index_bits": 12, "seed_bits": 24})",
+        R"("persp": {"newton_steps": 0, "seed_index_bits": 3, "seed_bits": 4, "uv_frac_bits": 3})",
+        R"("persp": {"coef_bits": 48}, "lod": {"log2_table_bits": 10, "log2_frac_bits": 16})",
+        R"("persp": {"coef_bits": 12, "recip_frac_bits": 8})",
+        R"("lod": {"log2_table_bits": 1, "log2_interpolate": 0, "log2_frac_bits": 4, "lambda_frac_bits": 1})",
+        R"("lod": {"footprint": "vulkan", "lambda_frac_bits": 5}, "address": {"subtexel_bits": 1})",
+        R"("lod": {"distance": "exact"})",
+        R"("address": {"subtexel_bits": 4}, "trilinear": {"guard_bits": 0})",
+        R"("trilinear": {"guard_bits": 8})",
+    };
+    Coverage all;
+    for (const std::string& k : knobs) all.add(check_case(make(k), 3000));
+    all.check();
+}
+
+TEST_CASE("fast sampler: every filter and wrap mode, square, oblong and odd sizes") {
+    using texsim::Filter;
+    using texsim::Wrap;
+    Coverage all;
+    for (Filter f : {Filter::Nearest, Filter::Bilinear, Filter::Trilinear})
+        for (Wrap w : {Wrap::Repeat, Wrap::MirroredRepeat, Wrap::ClampToEdge, Wrap::ClampToBorder})
+            all.add(check_case(make("", f, w, Wrap::ClampToBorder == w ? Wrap::Repeat : w), 1500));
+    all.add(check_case(make("", Filter::Trilinear, Wrap::Repeat, Wrap::ClampToEdge, 48, 20), 2000));
+    all.add(check_case(make("", Filter::Trilinear, Wrap::Repeat, Wrap::Repeat, 1, 128), 2000));
+    all.add(check_case(make("", Filter::Trilinear, Wrap::ClampToBorder, Wrap::ClampToBorder, 256,
+                            256, R"(, "lod_bias": 1.5, "min_lod": 0.25, "max_lod": 3.5)"),
+                       2000));
+    all.check();
+}
+
+TEST_CASE("fast sampler: the vector kernel covers the modes it claims, on a CPU that has it") {
+    TempDir dir;
+    TestRng rng;
+    using texsim::Filter;
+    using texsim::Wrap;
+    const auto vectorized = [&](const Case& c) {
+        const texsim::Pipeline p(scene_for(dir, c, rng), texsim::PipelineOptions{false});
+        return p.planes()[0].texture->fast->vectorized();
+    };
+    const bool cpu = texsim::FastSampler::cpu_has_avx512();
+    CHECK(vectorized(make("")) == cpu);
+    CHECK(vectorized(make("", Filter::Bilinear, Wrap::ClampToBorder, Wrap::ClampToEdge)) == cpu);
+    CHECK_FALSE(vectorized(make("", Filter::Nearest)));
+    CHECK_FALSE(vectorized(make("", Filter::Trilinear, Wrap::MirroredRepeat)));
+    CHECK_FALSE(vectorized(make("", Filter::Trilinear, Wrap::Repeat, Wrap::Repeat, 48, 20)));
+    CHECK_FALSE(vectorized(make(R"("lod": {"distance": "exact"})")));
+    if (!cpu) MESSAGE("this CPU has no AVX-512 (with IFMA): the vector kernel was not run");
+}
+
+TEST_CASE("fast path: full-size frames of the planar scenes equal evaluate()") {
+    // The regression scenes are 64×48; a full frame reaches more levels, more wrap-arounds and
+    // more batch layouts (rows part background, part plane).
+    for (const char* rel :
+         {"scenes/plane_checker.json", "scenes/plane_mips.json", "scenes/plane_contour.json"}) {
+        const texsim::Scene scene = texsim::load_scene(source_path(rel));
+        const texsim::Pipeline p(scene, texsim::PipelineOptions{false});
+        const int w = scene.camera.width;
+        std::vector<texsim::Rgba8> span(static_cast<std::size_t>(w));
+        std::size_t differ = 0, textured = 0;
+        for (int y = 0; y < scene.camera.height; ++y) {
+            p.shade_span(0, y, w, span.data());
+            std::vector<texsim::PerspectiveNumerators> rows = p.start_row(0, y);
+            for (int x = 0; x < w; ++x, p.step_row(rows)) {
+                const texsim::PixelResult px = p.evaluate(x, y, rows);
+                differ += span[std::size_t(x)] == px.color ? 0 : 1;
+                textured += px.texture || px.contour ? 1 : 0;
+            }
+        }
+        INFO(rel);
+        CHECK(textured > std::size_t(w) * std::size_t(scene.camera.height) / 4);
+        CHECK(differ == 0);
+    }
+}
