@@ -99,8 +99,11 @@ TEXSIM_AVX512 inline V vector_texcoord(V num, V r, V k, int up, __mmask8& skip) 
 // a + w·(b − a) dropped to the guard bits (TrilinearUnit::lerp) on two channels in the 32-bit
 // lanes of each 64-bit lane: a·(256 − w) + b·w.
 TEXSIM_AVX512 inline V lerp(V a, V b, V wt, int drop, int up) {
-    const V s = _mm512_add_epi64(_mm512_mullo_epi64(a, _mm512_sub_epi64(splat(256), wt)),
-                                 _mm512_mullo_epi64(b, wt));
+    // The weight in both 32-bit halves of each lane; each product is below 2^24.
+    const V w2 = _mm512_or_si512(wt, _mm512_slli_epi64(wt, 32));
+    const V s =
+        _mm512_add_epi32(_mm512_mullo_epi32(a, _mm512_sub_epi32(_mm512_set1_epi32(256), w2)),
+                         _mm512_mullo_epi32(b, w2));
     return _mm512_slli_epi64(
         _mm512_and_si512(_mm512_srli_epi64(s, drop), splat(0x0000FFFF0000FFFFll)), up);
 }
@@ -131,7 +134,7 @@ TEXSIM_AVX512 inline void fetch_row(V texels, V width, V i0, V i1, V j, __mmask8
                                     __mmask8 out1, __mmask8 out_j, V border2, V& t0, V& t1) {
     const __mmask8 pair =
         _mm512_cmpeq_epi64_mask(i1, _mm512_add_epi64(i0, splat(1))) & __mmask8(~(out0 | out1));
-    const V row = _mm512_mullo_epi64(j, width);
+    const V row = _mm512_mul_epu32(j, width); // both ≥ 0 and below 2^31
     const V addr0 = _mm512_add_epi64(texels, _mm512_slli_epi64(_mm512_add_epi64(row, i0), 2));
     const V q = _mm512_mask_i64gather_epi64(border2, pair & __mmask8(~out_j), addr0, nullptr, 1);
     __m256i a = _mm512_cvtepi64_epi32(q), b = _mm512_cvtepi64_epi32(_mm512_srli_epi64(q, 32));
@@ -166,8 +169,11 @@ TEXSIM_AVX512 inline void level_blend(const LevelTables& t, V u, V v, V level, V
                                   splat(8 - t.subtexel));
     const V b = _mm512_sllv_epi64(_mm512_srlv_epi64(_mm512_and_si512(sv, frac_mask), dropb),
                                   splat(8 - t.subtexel));
-    const V width = table16(t.width, level), height = table16(t.height, level);
-    const V mask_s = table16(t.mask_s, level), mask_t = table16(t.mask_t, level);
+    // Only the tables the wrap modes read (the modes are the binding's, the same every call).
+    const V width = table16(t.width, level);
+    const V height = t.wrap_t == Wrap::Repeat ? width : table16(t.height, level);
+    const V mask_s = t.wrap_s == Wrap::Repeat ? table16(t.mask_s, level) : width;
+    const V mask_t = t.wrap_t == Wrap::Repeat ? table16(t.mask_t, level) : width;
     __mmask8 os0, os1, ot0, ot1;
     const V i_0 = wrap(i0, t.wrap_s, width, mask_s, os0);
     const V i_1 = wrap(_mm512_add_epi64(i0, one), t.wrap_s, width, mask_s, os1);
@@ -178,9 +184,12 @@ TEXSIM_AVX512 inline void level_blend(const LevelTables& t, V u, V v, V level, V
     fetch_row(texels, width, i_0, i_1, j_0, os0, os1, ot0, t.border2, t0, t1);
     fetch_row(texels, width, i_0, i_1, j_1, os0, os1, ot1, t.border2, t2, t3);
     // TrilinearUnit::bilinear: the row lerps exact in u8.8 (16-bit lanes), then β.
-    const V na = _mm512_sub_epi64(splat(256), a);
-    const V bottom = _mm512_add_epi64(_mm512_mullo_epi64(t0, na), _mm512_mullo_epi64(t1, a));
-    const V top = _mm512_add_epi64(_mm512_mullo_epi64(t2, na), _mm512_mullo_epi64(t3, a));
+    // The weights in every 16-bit lane: each product is below 2^16.
+    const V a2 = _mm512_or_si512(a, _mm512_slli_epi64(a, 16));
+    const V a16 = _mm512_or_si512(a2, _mm512_slli_epi64(a2, 32));
+    const V na16 = _mm512_sub_epi16(_mm512_set1_epi16(256), a16);
+    const V bottom = _mm512_add_epi16(_mm512_mullo_epi16(t0, na16), _mm512_mullo_epi16(t1, a16));
+    const V top = _mm512_add_epi16(_mm512_mullo_epi16(t2, na16), _mm512_mullo_epi16(t3, a16));
     even = lerp(_mm512_and_si512(bottom, lanes32), _mm512_and_si512(top, lanes32), b, t.drop, t.up);
     odd = lerp(_mm512_and_si512(_mm512_srli_epi64(bottom, 16), lanes32),
                _mm512_and_si512(_mm512_srli_epi64(top, 16), lanes32), b, t.drop, t.up);
@@ -204,16 +213,28 @@ TEXSIM_AVX512 std::uint64_t FastSampler::colour_avx512(const Numerators& n, int 
     const int up = TexCoord::frac_bits - uv_frac_;
     const V two = splat(std::int64_t(2) << R);
     const long long* seeds = reinterpret_cast<const long long*>(seeds_.data());
+    // Forward differences: the first group's lanes N + k·step, then eight steps a group.
+    V a_n0 = zero, a_n1 = zero, a_w = zero, a_step0 = zero, a_step1 = zero, a_step2 = zero;
+    if (n.affine) {
+        const V k = _mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0);
+        a_n0 = _mm512_add_epi64(splat(n.start[0]), _mm512_mullo_epi64(k, splat(n.step[0])));
+        a_n1 = _mm512_add_epi64(splat(n.start[1]), _mm512_mullo_epi64(k, splat(n.step[1])));
+        a_w = _mm512_add_epi64(splat(n.start[2]), _mm512_mullo_epi64(k, splat(n.step[2])));
+        a_step0 = splat(8 * n.step[0]);
+        a_step1 = splat(8 * n.step[1]);
+        a_step2 = splat(8 * n.step[2]);
+    }
     for (int g = 0; g < groups; ++g) {
         const int first = 8 * g;
         used[g] = __mmask8((1u << std::min(8, count - first)) - 1);
         V n0, n1, w;
         if (n.affine) {
-            const V k = _mm512_add_epi64(_mm512_set_epi64(7, 6, 5, 4, 3, 2, 1, 0), splat(first));
-            n0 = _mm512_add_epi64(splat(n.start[0]), _mm512_mullo_epi64(k, splat(n.step[0])));
-            n1 = _mm512_add_epi64(splat(n.start[1]), _mm512_mullo_epi64(k, splat(n.step[1])));
-            w = _mm512_maskz_add_epi64(used[g], splat(n.start[2]),
-                                       _mm512_mullo_epi64(k, splat(n.step[2])));
+            n0 = a_n0;
+            n1 = a_n1;
+            w = _mm512_maskz_mov_epi64(used[g], a_w);
+            a_n0 = _mm512_add_epi64(a_n0, a_step0);
+            a_n1 = _mm512_add_epi64(a_n1, a_step1);
+            a_w = _mm512_add_epi64(a_w, a_step2);
         } else {
             n0 = _mm512_maskz_loadu_epi64(used[g], n.u + first);
             n1 = _mm512_maskz_loadu_epi64(used[g], n.v + first);

@@ -42,8 +42,9 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
     constexpr int kBatch = FastSampler::kBatch;
     constexpr std::size_t kB = std::size_t(kBatch);
     const std::size_t sets = row_sets_.size();
-    // A batch's accumulators where they are needed as arrays: [set][u, v, w][pixel].
-    std::vector<std::int64_t> acc(sets * 3 * kB);
+    // A batch's accumulators where they are needed as arrays: [set][u, v, w][pixel] (not on
+    // the one-plane path's whole batches, which make them from N and a).
+    std::vector<std::int64_t> acc;
     const auto row = [&](std::size_t set, int r) {
         return acc.data() + (set * 3 + std::size_t(r)) * kB;
     };
@@ -52,10 +53,38 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
     std::array<Rgba8, kBatch> inside{}, outside{}, shape{};
     std::array<std::uint16_t, kBatch> shape_t{};
     std::array<std::int32_t, kBatch> shape_lambda{};
-    std::vector<PerspectiveNumerators> at(sets);
+    std::vector<PerspectiveNumerators> at;
     const bool one_plane = planes_.size() == 1;
+    // One textured plane: where N_w > 0 at both ends of a batch it is > 0 on all of it (N_w is
+    // affine along the row), and the lookups write the colours in place.
+    const bool direct = one_plane && planes_[0].texture && !planes_[0].shape;
+    std::array<int, kBatch> columns{};
+    const auto advance = [&](int m) {
+        for (std::size_t i = 0; i < sets; ++i)
+            for (int r = 0; r < 3; ++r)
+                rows[i].n[std::size_t(r)] += std::int64_t(m) * row_sets_[i]->a[std::size_t(r)];
+    };
     for (int base = 0; base < count; base += kBatch) {
         const int m = std::min(kBatch, count - base);
+        if (direct) {
+            const std::int64_t w = rows[planes_[0].rows].n[2], a = planes_[0].persp.a[2];
+            if (w > 0 && w + std::int64_t(m - 1) * a > 0) {
+                const BoundTexture& t = *planes_[0].texture;
+                FastSampler::Numerators n;
+                n.affine = true;
+                n.start = rows[t.rows].n;
+                n.step = t.persp.a;
+                for (int k = 0; k < m; ++k) columns[std::size_t(k)] = x0 + base + k;
+                t.fast->colour_batch(n, columns.data(), y, m, {out + base});
+                advance(m);
+                continue;
+            }
+            if (w <= 0 && w + std::int64_t(m - 1) * a <= 0) { // the whole batch is background
+                std::fill(out + base, out + base + m, scene_.background);
+                advance(m);
+                continue;
+            }
+        }
         // Pixel base + k's accumulators are N + k·a, the value k forward differences
         // (PerspectiveUnit::step_x) give.
         const auto fill = [&](std::size_t set, int r) {
@@ -64,6 +93,10 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
             const std::int64_t a = row_sets_[set]->a[std::size_t(r)];
             for (int k = 0; k < m; ++k) dst[k] = n + std::int64_t(k) * a;
         };
+        if (acc.empty()) {
+            acc.resize(sets * 3 * kB);
+            at.resize(sets);
+        }
         if (one_plane) {
             // divide() flags kBehindEye exactly when N_w ≤ 0 (visible_object).
             const std::int64_t w = rows[planes_[0].rows].n[2], a = planes_[0].persp.a[2];
@@ -135,9 +168,7 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
                             : in;
             }
         }
-        for (std::size_t i = 0; i < sets; ++i)
-            for (int r = 0; r < 3; ++r)
-                rows[i].n[std::size_t(r)] += std::int64_t(m) * row_sets_[i]->a[std::size_t(r)];
+        advance(m);
     }
 }
 
