@@ -234,6 +234,10 @@ TEST_CASE("fast sampler: every filter and wrap mode, square, oblong and odd size
             all.add(check_case(make("", f, w, Wrap::ClampToBorder == w ? Wrap::Repeat : w), 1500));
     all.add(check_case(make("", Filter::Trilinear, Wrap::Repeat, Wrap::ClampToEdge, 48, 20), 2000));
     all.add(check_case(make("", Filter::Trilinear, Wrap::Repeat, Wrap::Repeat, 1, 128), 2000));
+    all.add(
+        check_case(make("", Filter::Bilinear, Wrap::MirroredRepeat, Wrap::Repeat, 37, 19), 2000));
+    all.add(
+        check_case(make("", Filter::Trilinear, Wrap::Repeat, Wrap::MirroredRepeat, 192, 32), 2000));
     all.add(check_case(make("", Filter::Trilinear, Wrap::ClampToBorder, Wrap::ClampToBorder, 256,
                             256, R"(, "lod_bias": 1.5, "min_lod": 0.25, "max_lod": 3.5)"),
                        2000));
@@ -253,8 +257,8 @@ TEST_CASE("fast sampler: the vector kernel covers the modes it claims, on a CPU 
     CHECK(vectorized(make("")) == cpu);
     CHECK(vectorized(make("", Filter::Bilinear, Wrap::ClampToBorder, Wrap::ClampToEdge)) == cpu);
     CHECK_FALSE(vectorized(make("", Filter::Nearest)));
-    CHECK_FALSE(vectorized(make("", Filter::Trilinear, Wrap::MirroredRepeat)));
-    CHECK_FALSE(vectorized(make("", Filter::Trilinear, Wrap::Repeat, Wrap::Repeat, 48, 20)));
+    CHECK(vectorized(make("", Filter::Trilinear, Wrap::MirroredRepeat)) == cpu);
+    CHECK(vectorized(make("", Filter::Trilinear, Wrap::Repeat, Wrap::Repeat, 48, 20)) == cpu);
     CHECK_FALSE(vectorized(make(R"("lod": {"distance": "exact"})")));
     if (!cpu) MESSAGE("this CPU has no AVX-512 (with IFMA): the vector kernel was not run");
 }

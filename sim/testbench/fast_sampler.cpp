@@ -64,14 +64,12 @@ FastSampler::FastSampler(const BoundTexture& t, const PerspectiveUnit& persp, co
         if (wrap_mode_t_ == Wrap::Repeat && power_of_two(l.height)) f.mask_t = l.height - 1;
         levels_.push_back(f);
     }
-    const auto axis_ok = [&](Wrap w, bool mask_s) {
-        if (w == Wrap::ClampToEdge || w == Wrap::ClampToBorder) return true;
-        if (w != Wrap::Repeat) return false;
-        return std::all_of(levels_.begin(), levels_.end(),
-                           [&](const Level& l) { return (mask_s ? l.mask_s : l.mask_t) >= 0; });
-    };
+    pow2_s_ =
+        std::all_of(levels_.begin(), levels_.end(), [](const Level& l) { return l.mask_s >= 0; });
+    pow2_t_ =
+        std::all_of(levels_.begin(), levels_.end(), [](const Level& l) { return l.mask_t >= 0; });
     vector_ = allow_vector && cpu_has_avx512() && filter_ != Filter::Nearest && !exact_distance_ &&
-              levels_.size() <= 16 && axis_ok(wrap_mode_s_, true) && axis_ok(wrap_mode_t_, false);
+              levels_.size() <= 16;
     for (std::size_t k = 0; k < 16; ++k) {
         const Level& l = levels_[std::min(k, levels_.size() - 1)];
         v_texels_[k] = std::int64_t(reinterpret_cast<std::uintptr_t>(l.texels));

@@ -77,8 +77,8 @@ public:
     void colour_batch(const Numerators& n, const int* x, int y, int count,
                       const Results& out) const;
     // The binding runs colour_batch's vector kernel: trilinear or bilinear, lod.distance = z,
-    // each axis repeat (every level's size a power of two), clamp to edge or clamp to border,
-    // at most 16 levels — and `allow_vector` at construction, and the CPU's AVX-512.
+    // at most 16 levels (any wrap mode and size) — and `allow_vector` at construction, and the
+    // CPU's AVX-512 with IFMA.
     bool vectorized() const { return vector_; }
     static bool cpu_has_avx512();
 
@@ -140,6 +140,7 @@ private:
     std::vector<Level> levels_;
     // The vector kernel's per-level tables (16 entries, the last level repeated).
     bool vector_ = false;
+    bool pow2_s_ = false, pow2_t_ = false; // repeat on every level by a mask (power-of-two sizes)
     std::array<std::int64_t, 16> v_texels_{}, v_width_{}, v_height_{}, v_mask_s_{}, v_mask_t_{};
 };
 

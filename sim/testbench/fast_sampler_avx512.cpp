@@ -114,14 +114,37 @@ TEXSIM_AVX512 inline V table16(const std::array<std::int64_t, 16>& t, V level) {
                                      _mm512_loadu_si512(t.data() + 8));
 }
 
-// A texel index through the axis's wrap mode; `outside` gets the lanes whose texel is the
-// border colour.
-TEXSIM_AVX512 inline V wrap(V i, Wrap mode, V size, V mask, __mmask8& outside) {
-    const V zero = _mm512_setzero_si512();
+// i mod m in [0, m) for m > 0 and |i| < 2^51, exactly: the quotient from a double division
+// may be one off either way, and one correction step makes the remainder exact (the same
+// integer on every CPU, whatever the division rounded to).
+TEXSIM_AVX512 inline V mod_positive(V i, V m) {
+    const __m512d q = _mm512_roundscale_pd(
+        _mm512_div_pd(_mm512_cvtepi64_pd(i), _mm512_cvtepi64_pd(m)), _MM_FROUND_TO_NEG_INF);
+    V r = _mm512_sub_epi64(i, _mm512_mullo_epi64(_mm512_cvtpd_epi64(q), m));
+    r = _mm512_mask_add_epi64(r, _mm512_cmplt_epi64_mask(r, _mm512_setzero_si512()), r, m);
+    return _mm512_mask_sub_epi64(r, _mm512_cmpge_epi64_mask(r, m), r, m);
+}
+
+// A texel index through the axis's wrap mode (AddressUnit's Vulkan formulas; `pow2`: every
+// level's size is a power of two, and `mask` is size − 1); `outside` gets the lanes whose
+// texel is the border colour.
+TEXSIM_AVX512 inline V wrap(V i, Wrap mode, bool pow2, V size, V mask, __mmask8& outside) {
+    const V zero = _mm512_setzero_si512(), one = splat(1);
     outside = 0;
-    if (mode == Wrap::Repeat) return _mm512_and_si512(i, mask);
-    if (mode == Wrap::ClampToEdge)
-        return _mm512_min_epi64(_mm512_max_epi64(i, zero), _mm512_sub_epi64(size, splat(1)));
+    switch (mode) {
+    case Wrap::Repeat:
+        return pow2 ? _mm512_and_si512(i, mask) : mod_positive(i, size);
+    case Wrap::MirroredRepeat: {
+        const V n = _mm512_sub_epi64(mod_positive(i, _mm512_add_epi64(size, size)), size);
+        const V mirror = _mm512_mask_sub_epi64(n, _mm512_cmplt_epi64_mask(n, zero),
+                                               _mm512_sub_epi64(zero, one), n); // −(1 + n)
+        return _mm512_sub_epi64(_mm512_sub_epi64(size, one), mirror);
+    }
+    case Wrap::ClampToEdge:
+        return _mm512_min_epi64(_mm512_max_epi64(i, zero), _mm512_sub_epi64(size, one));
+    case Wrap::ClampToBorder:
+        break;
+    }
     outside = _mm512_cmplt_epi64_mask(i, zero) | _mm512_cmpge_epi64_mask(i, size);
     return _mm512_mask_mov_epi64(i, outside, zero);
 }
@@ -151,6 +174,7 @@ TEXSIM_AVX512 inline void fetch_row(V texels, V width, V i0, V i1, V j, __mmask8
 struct LevelTables {
     const std::array<std::int64_t, 16>&texels, &width, &height, &mask_s, &mask_t;
     Wrap wrap_s, wrap_t;
+    bool pow2_s, pow2_t;    // every level's width (height) a power of two
     int subtexel, drop, up; // address.subtexel_bits; the β lerp's drop and up shifts
     V border2;              // the border colour in both halves of each lane
 };
@@ -171,14 +195,16 @@ TEXSIM_AVX512 inline void level_blend(const LevelTables& t, V u, V v, V level, V
                                   splat(8 - t.subtexel));
     // Only the tables the wrap modes read (the modes are the binding's, the same every call).
     const V width = table16(t.width, level);
-    const V height = t.wrap_t == Wrap::Repeat ? width : table16(t.height, level);
-    const V mask_s = t.wrap_s == Wrap::Repeat ? table16(t.mask_s, level) : width;
-    const V mask_t = t.wrap_t == Wrap::Repeat ? table16(t.mask_t, level) : width;
+    const bool mask_s_used = t.wrap_s == Wrap::Repeat && t.pow2_s;
+    const bool mask_t_used = t.wrap_t == Wrap::Repeat && t.pow2_t;
+    const V height = mask_t_used ? width : table16(t.height, level);
+    const V mask_s = mask_s_used ? table16(t.mask_s, level) : width;
+    const V mask_t = mask_t_used ? table16(t.mask_t, level) : width;
     __mmask8 os0, os1, ot0, ot1;
-    const V i_0 = wrap(i0, t.wrap_s, width, mask_s, os0);
-    const V i_1 = wrap(_mm512_add_epi64(i0, one), t.wrap_s, width, mask_s, os1);
-    const V j_0 = wrap(j0, t.wrap_t, height, mask_t, ot0);
-    const V j_1 = wrap(_mm512_add_epi64(j0, one), t.wrap_t, height, mask_t, ot1);
+    const V i_0 = wrap(i0, t.wrap_s, t.pow2_s, width, mask_s, os0);
+    const V i_1 = wrap(_mm512_add_epi64(i0, one), t.wrap_s, t.pow2_s, width, mask_s, os1);
+    const V j_0 = wrap(j0, t.wrap_t, t.pow2_t, height, mask_t, ot0);
+    const V j_1 = wrap(_mm512_add_epi64(j0, one), t.wrap_t, t.pow2_t, height, mask_t, ot1);
     const V texels = table16(t.texels, level);
     V t0, t1, t2, t3;
     fetch_row(texels, width, i_0, i_1, j_0, os0, os1, ot0, t.border2, t0, t1);
@@ -320,6 +346,8 @@ TEXSIM_AVX512 std::uint64_t FastSampler::colour_avx512(const Numerators& n, int 
                              v_mask_t_,
                              wrap_mode_s_,
                              wrap_mode_t_,
+                             pow2_s_,
+                             pow2_t_,
                              subtexel_,
                              drop_g,
                              up_g,

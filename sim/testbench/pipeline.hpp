@@ -71,6 +71,16 @@ struct PixelResult {
 
 struct BoundTexture;
 
+// The texture lookups of one pixel as evaluate() makes them (the plane's texture, then a
+// contour's shape, inside and outside, those that exist), with their footprints: what the
+// timing model asks of the memory, from the fast path.
+struct PixelLookups {
+    int object = -1; // visible plane, −1 = background
+    int count = 0;
+    std::array<const MipChain*, 4> chain{};
+    std::array<FastSample, 4> sample{};
+};
+
 // The filter of one binding (nearest, bilinear or trilinear), bound when the pipeline is
 // built: fetches the texels `a` names and blends them (γ: the coarse level's weight); with
 // `local`, also the stage-local golden blend of the same texels and weights.
@@ -147,6 +157,10 @@ public:
     // The fast path over a span of scanline y: out[k] = shade(x0 + k, y, …) for 0 ≤ k < count,
     // with each binding's lookups made in batches (FastSampler::sample_batch).
     void shade_span(int x0, int y, int count, Rgba8* out) const;
+    // The lookups of pixel (x, y) through the fast path, for a scene without free forms
+    // (false when it has them: their pixels take evaluate()).
+    bool lookups(int x, int y, const std::vector<PerspectiveNumerators>& rows,
+                 PixelLookups& out) const;
     void step_row(std::vector<PerspectiveNumerators>& rows) const;
 
 private:

@@ -24,6 +24,24 @@ Rgba8 Pipeline::shade(int x, int y, const std::vector<PerspectiveNumerators>& ro
     return contour_color(s.t_unrounded, s.lambda, in, out);
 }
 
+bool Pipeline::lookups(int x, int y, const std::vector<PerspectiveNumerators>& rows,
+                       PixelLookups& out) const {
+    if (freeform_) return false;
+    out.object = visible_object(rows);
+    out.count = 0;
+    if (out.object < 0) return true;
+    const PlaneSetup& plane = planes_[std::size_t(out.object)];
+    for (const std::optional<BoundTexture>* t :
+         {&plane.texture, &plane.shape, &plane.inside, &plane.outside}) {
+        if (!*t) continue;
+        const BoundTexture& b = **t;
+        out.chain[std::size_t(out.count)] = b.chain;
+        out.sample[std::size_t(out.count)] = b.fast->sample(rows[b.rows], x, y);
+        ++out.count;
+    }
+    return true;
+}
+
 Rgba8 Pipeline::contour_color(std::uint16_t t_unrounded, std::int32_t lambda, const Rgba8& in,
                               const Rgba8& out) const {
     // As in evaluate(): T with guard bits, λ less the filter-diameter factor.
