@@ -114,7 +114,10 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
         }
         planes_.push_back(std::move(p));
     }
-    if (has_contour_) contour_.emplace(scene_.hardware);
+    if (has_contour_) {
+        contour_.emplace(scene_.hardware);
+        fast_contour_.emplace(scene_.hardware);
+    }
     // Row sets, after planes_ stops moving.
     for (PlaneSetup& p : planes_) {
         if (p.free_form) continue;

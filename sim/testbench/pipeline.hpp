@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "testbench/fast_contour.hpp"
 #include "testbench/fast_sampler.hpp"
 #include "testbench/freeform_result.hpp"
 #include "testbench/volume_path.hpp"
@@ -183,7 +184,8 @@ private:
     LodUnit lod_;
     AddressUnit address_;
     TrilinearUnit trilinear_;
-    std::optional<ContourUnit> contour_; // only when has_contour_
+    std::optional<ContourUnit> contour_;      // only when has_contour_
+    std::optional<FastContour> fast_contour_; // its colour path (shade())
     bool has_contour_ = false;
     PipelineOptions options_;
     std::unique_ptr<FreeformPath> freeform_;

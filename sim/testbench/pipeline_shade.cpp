@@ -44,11 +44,12 @@ bool Pipeline::lookups(int x, int y, const std::vector<PerspectiveNumerators>& r
 
 Rgba8 Pipeline::contour_color(std::uint16_t t_unrounded, std::int32_t lambda, const Rgba8& in,
                               const Rgba8& out) const {
-    // As in evaluate(): T with guard bits, λ less the filter-diameter factor.
-    return contour_
-        ->compute(Blend::from_raw(t_unrounded), Lambda::from_raw(lambda) - footprint_levels_, in,
-                  out)
-        .color;
+    // As in evaluate(): T with guard bits, λ less the filter-diameter factor, saturated into
+    // Lambda's s5.8 as the conversion there does.
+    const std::int64_t log2_ps =
+        std::clamp<std::int64_t>(std::int64_t(lambda) - std::int64_t(footprint_levels_.raw()),
+                                 Lambda::raw_min, Lambda::raw_max);
+    return fast_contour_->color(t_unrounded, std::int32_t(log2_ps), in, out);
 }
 
 void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
