@@ -14,6 +14,8 @@
 
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "timing/memory_model.hpp"
 #include "timing/texel_cache.hpp"
 #include "timing/timing_model.hpp"
@@ -27,20 +29,23 @@ constexpr std::uint64_t kBilinearLatency = 31;
 
 // N pixels, each touching the cache lines `lines` with `passes` filter passes.
 TimingStats run_pixels(const HardwareConfig& cfg, int n, std::vector<std::uint64_t> lines,
-                       int passes, bool warm, std::vector<Transaction>* retired = nullptr) {
+                       int passes, bool warm, std::vector<TimedPixel>* retired = nullptr,
+                       bool skip_idle = true) {
     TimingModel m(cfg, false);
+    m.set_skip_idle(skip_idle);
     if (warm)
         for (std::uint64_t l : lines) m.cache().warm(l);
     int issued = 0;
-    const auto source = [&](Transaction& x) {
+    const auto source = [&](TimedPixel& x) {
         if (issued == n) return false;
-        x.result.x = issued++;
-        x.work.lines = lines;
+        x.x = issued++;
+        x.y = 0;
+        for (std::uint64_t l : lines) x.work.lines.push_back(l);
         x.work.filter_passes = passes;
         return true;
     };
-    const auto sink = [&](Transaction&& x) {
-        if (retired) retired->push_back(std::move(x));
+    const auto sink = [&](const TimedPixel& x) {
+        if (retired) retired->push_back(x);
     };
     return m.run(source, sink);
 }
@@ -65,7 +70,7 @@ TEST_CASE("timing: stage latencies follow the configuration") {
 TEST_CASE("timing: N bilinear pixels, all hits, one unit: N + 31 cycles, every latency 31") {
     const HardwareConfig cfg;
     for (int n : {1, 2, 50}) {
-        std::vector<Transaction> out;
+        std::vector<TimedPixel> out;
         const TimingStats s = run_pixels(cfg, n, {7}, 1, true, &out);
         CHECK(s.cycles == std::uint64_t(n) + kBilinearLatency);
         CHECK(s.cache_misses == 0);
@@ -73,7 +78,7 @@ TEST_CASE("timing: N bilinear pixels, all hits, one unit: N + 31 cycles, every l
         CHECK(s.latency.percentile(0.5) == kBilinearLatency);
         REQUIRE(out.size() == std::size_t(n));
         for (int k = 0; k < n; ++k) {
-            CHECK(out[std::size_t(k)].result.x == k); // in order
+            CHECK(out[std::size_t(k)].x == k); // in order
             CHECK(out[std::size_t(k)].issue == std::uint64_t(k));
         }
         // Each stage busy / stall / starve covers every cycle.
@@ -210,4 +215,54 @@ TEST_CASE("timing: latency percentiles by nearest rank") {
     CHECK(h.percentile(0.9) == 90);
     CHECK(h.percentile(0.99) == 99);
     CHECK(h.max() == 100);
+}
+
+TEST_CASE("timing: a pixel's line list holds the 32 lines a pixel can touch, no more") {
+    // 4 lookups (texture, contour shape, inside, outside) × 2 levels × 4 texels.
+    LineList l;
+    for (std::uint64_t k = 0; k < 32; ++k) l.add_distinct(k);
+    for (std::uint64_t k = 0; k < 32; ++k) l.add_distinct(k); // already there: no change
+    CHECK(l.size() == 32);
+    CHECK(l[31] == 31);
+    CHECK_THROWS_AS(l.add_distinct(32), std::length_error);
+    l.clear();
+    CHECK(l.empty());
+}
+
+TEST_CASE("timing: skipping idle cycles changes no cycle and no statistic") {
+    // Cases with long waits (misses with one or two slots, a slow memory, a one-entry
+    // fragment FIFO, trilinear with one unit): every retire cycle and every statistic with
+    // idle cycles jumped over equals stepping every cycle.
+    struct Case {
+        int max_outstanding, fragment_fifo, fifo_depth, latency, passes;
+        std::vector<std::uint64_t> lines;
+    };
+    const Case cases[] = {{1, 256, 4, 200, 1, {1, 2}},
+                          {2, 8, 4, 50, 2, {1, 2, 3, 4, 5}},
+                          {32, 1, 1, 200, 2, {7}},
+                          {1, 3, 2, 1000, 1, {1, 2, 3}},
+                          {4, 256, 4, 0, 2, {1, 9, 17, 25, 33}}};
+    for (const Case& c : cases) {
+        HardwareConfig cfg;
+        cfg.memory_max_outstanding = c.max_outstanding;
+        cfg.timing_fragment_fifo = c.fragment_fifo;
+        cfg.timing_fifo_depth = c.fifo_depth;
+        cfg.memory_latency = c.latency;
+        cfg.cache_size_kib = 1; // 16 lines: the line numbers above evict one another
+        cfg.cache_ways = 1;
+        for (int n : {1, 7, 40}) {
+            INFO("outstanding " << c.max_outstanding << " fragment " << c.fragment_fifo << " n "
+                                << n);
+            std::vector<TimedPixel> a, b;
+            const TimingStats sa = run_pixels(cfg, n, c.lines, c.passes, false, &a, true);
+            const TimingStats sb = run_pixels(cfg, n, c.lines, c.passes, false, &b, false);
+            CHECK(to_json(sa).dump() == to_json(sb).dump());
+            REQUIRE(a.size() == b.size());
+            for (std::size_t k = 0; k < a.size(); ++k) {
+                CHECK(a[k].issue == b[k].issue);
+                CHECK(a[k].retire == b[k].retire);
+                CHECK(a[k].all_hits == b[k].all_hits);
+            }
+        }
+    }
 }

@@ -120,6 +120,47 @@ TEST_CASE("timing: pixels leaving the timing model are the functional model's, b
     }
 }
 
+TEST_CASE("timing: the model needs only x, y and the work - idle cycles skipped or stepped") {
+    // The frame's PixelWork described once (FrameWork, no PixelResult in the model) gives the
+    // cycles and statistics of run_frame_timing, with idle cycles jumped over or stepped one
+    // by one, on every regression scene, with knobs that make long memory waits.
+    for (const std::string& rel : texsim::testing::regression_scenes()) {
+        for (int variant = 0; variant < 3; ++variant) {
+            INFO(rel << " variant " << variant);
+            Scene scene = load_scene(source_path(rel));
+            if (variant == 1) {
+                scene.hardware.memory_max_outstanding = 1;
+                scene.hardware.timing_fragment_fifo = 3;
+                scene.hardware.timing_raster = 1;
+            } else if (variant == 2) {
+                scene.hardware.memory_latency = 3000;
+                scene.hardware.timing_fifo_depth = 1;
+                scene.hardware.cache_ports = 1;
+                scene.hardware.timing_layout = 2;
+            }
+            const Pipeline p(scene);
+            const int w = scene.camera.width;
+            const timing::FrameTiming ft = timing::run_frame_timing(p);
+            const timing::FrameWork work(p);
+            REQUIRE(work.pixels() == ft.cycles.size());
+            for (bool skip : {true, false}) {
+                std::size_t same = 0, n = 0;
+                const timing::TimingStats s = work.run(
+                    [&](const timing::TimedPixel& x) {
+                        const PixelCycles& c =
+                            ft.cycles[std::size_t(x.y) * std::size_t(w) + std::size_t(x.x)];
+                        same += c.issue == x.issue && c.retire == x.retire;
+                        ++n;
+                    },
+                    skip);
+                CHECK(n == ft.cycles.size());
+                CHECK(same == n);
+                CHECK(timing::to_json(s).dump() == timing::to_json(ft.stats).dump());
+            }
+        }
+    }
+}
+
 TEST_CASE(
     "timing: texsim render --timing prints cycles - --stats writes JSON - bad options exit 2") {
     TempDir dir;

@@ -138,7 +138,7 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
     if (lookups == 0) throw InputError(o.scene, "the frame makes no texture lookups");
 
     std::vector<Work> work;
-    constexpr std::size_t kOiio = 4; // the reference row
+    constexpr std::size_t kOiio = 5; // the reference row
     work.push_back({"functional, colour only (shade)",
                     [&] { return evaluate_frame(functional, Path::Shade, 1); }, lookups});
     work.push_back({"functional, all stage outputs",
@@ -147,6 +147,10 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
                     [&] { return evaluate_frame(golden, Path::Evaluate, 1); }, lookups});
     work.push_back({"timing model (cycle-accurate)",
                     [&] { return timing::run_frame_timing(functional).stats.cycles; }, lookups});
+    // The same frame's work described once, outside the measurement: the cycle loop's share.
+    const timing::FrameWork frame_work(functional);
+    work.push_back(
+        {"timing model, cycle loop alone", [&] { return frame_work.run().cycles; }, lookups});
     work.push_back({"OpenImageIO TextureSystem trilinear",
                     [&] {
                         g_sink += std::uint64_t(oiio.run_once());

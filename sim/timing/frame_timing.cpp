@@ -59,19 +59,88 @@ FrameTiming run_frame_timing(const Pipeline& p, CycleObserver* observer,
     RasterWalk walk(p, RasterOrder(cfg.timing_raster), int(cfg.timing_tile_size));
     FrameTiming out;
     out.cycles.resize(std::size_t(w) * std::size_t(h));
-    const auto source = [&](Transaction& x) {
-        if (!walk.next(x.result)) return false;
-        x.work = memory.describe(x.result);
+    const auto record = [&](const TimedPixel& x) {
+        if (x.retire > UINT32_MAX) throw std::range_error("timing: more than 2^32 cycles");
+        out.cycles[std::size_t(x.y) * std::size_t(w) + std::size_t(x.x)] = {
+            std::uint32_t(x.issue), std::uint32_t(x.retire)};
+    };
+    if (!retired) {
+        // The PixelResult is needed only to describe the pixel's work.
+        PixelResult px;
+        const auto source = [&](TimedPixel& x) {
+            if (!walk.next(px)) return false;
+            x.x = px.x;
+            x.y = px.y;
+            memory.describe(px, x.work);
+            return true;
+        };
+        out.stats = model.run(source, record);
+        return out;
+    }
+    // The PixelResults of the pixels in flight (and the one about to issue), by sequence
+    // number: the source evaluates pixel n into slot n, its retirement hands it on.
+    std::size_t slots = 1;
+    while (slots < model.max_in_flight() + 1) slots *= 2;
+    std::vector<PixelResult> results(slots);
+    std::uint64_t produced = 0;
+    const auto source = [&](TimedPixel& x) {
+        PixelResult& px = results[std::size_t(produced) & (slots - 1)];
+        if (!walk.next(px)) return false;
+        ++produced;
+        x.x = px.x;
+        x.y = px.y;
+        memory.describe(px, x.work);
         return true;
     };
-    const auto sink = [&](Transaction&& x) {
-        if (x.retire > UINT32_MAX) throw std::range_error("timing: more than 2^32 cycles");
-        out.cycles[std::size_t(x.result.y) * std::size_t(w) + std::size_t(x.result.x)] = {
-            std::uint32_t(x.issue), std::uint32_t(x.retire)};
-        if (retired) retired(x);
+    Transaction t;
+    const auto sink = [&](const TimedPixel& x) {
+        record(x);
+        t.result = std::move(results[std::size_t(x.seq) & (slots - 1)]);
+        t.work = x.work;
+        t.seq = x.seq;
+        t.issue = x.issue;
+        t.retire = x.retire;
+        t.all_hits = x.all_hits;
+        retired(t);
     };
     out.stats = model.run(source, sink);
     return out;
+}
+
+FrameWork::FrameWork(const Pipeline& p)
+    : cfg_(p.scene().hardware), contour_stage_(p.has_contour()) {
+    const TextureMemory memory(p, Layout(cfg_.timing_layout), int(cfg_.cache_line_bytes));
+    RasterWalk walk(p, RasterOrder(cfg_.timing_raster), int(cfg_.timing_tile_size));
+    PixelResult px;
+    PixelWork w;
+    first_line_.push_back(0);
+    while (walk.next(px)) {
+        memory.describe(px, w);
+        xy_.push_back({px.x, px.y});
+        passes_level_.push_back({w.filter_passes, w.level});
+        lines_.insert(lines_.end(), w.lines.begin(), w.lines.end());
+        if (lines_.size() > UINT32_MAX) throw std::range_error("timing: frame too large");
+        first_line_.push_back(std::uint32_t(lines_.size()));
+    }
+}
+
+TimingStats FrameWork::run(const std::function<void(const TimedPixel&)>& retired,
+                           bool skip_idle) const {
+    TimingModel model(cfg_, contour_stage_);
+    model.set_skip_idle(skip_idle);
+    std::size_t k = 0;
+    const auto source = [&](TimedPixel& x) {
+        if (k == xy_.size()) return false;
+        x.x = xy_[k][0];
+        x.y = xy_[k][1];
+        x.work.filter_passes = passes_level_[k][0];
+        x.work.level = passes_level_[k][1];
+        for (std::uint32_t l = first_line_[k]; l < first_line_[k + 1]; ++l)
+            x.work.lines.push_back(lines_[l]);
+        ++k;
+        return true;
+    };
+    return model.run(source, retired);
 }
 
 } // namespace texsim::timing

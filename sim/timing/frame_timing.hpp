@@ -29,7 +29,30 @@ struct FrameTiming {
 };
 
 // Runs the frame; `retired` (optional) sees every transaction as it leaves, in raster order.
+// Without `retired` no PixelResult outlives its pixel's description.
 FrameTiming run_frame_timing(const Pipeline& p, CycleObserver* observer = nullptr,
                              const std::function<void(const Transaction&)>& retired = {});
+
+// A frame's pixels in the raster order, described for the hardware once (x, y and PixelWork,
+// compactly), so that the timing model can run on them again without the functional model:
+// the bench's "cycle loop alone" row, and a check that the model needs nothing else.
+class FrameWork {
+public:
+    explicit FrameWork(const Pipeline& p);
+    std::size_t pixels() const { return xy_.size(); }
+    // Runs a fresh TimingModel of the pipeline's configuration over the pixels (with
+    // TimingModel::set_skip_idle(skip_idle)); run_frame_timing(p).stats gives the same.
+    TimingStats run(const std::function<void(const TimedPixel&)>& retired = {},
+                    bool skip_idle = true) const;
+
+private:
+    HardwareConfig cfg_;
+    bool contour_stage_ = false;
+    std::vector<std::array<std::int32_t, 2>> xy_;
+    std::vector<std::array<std::int32_t, 2>> passes_level_;
+    std::vector<std::uint32_t> first_line_; // pixel k's lines: lines_[first_line_[k] …
+                                            // first_line_[k + 1])
+    std::vector<std::uint64_t> lines_;
+};
 
 } // namespace texsim::timing

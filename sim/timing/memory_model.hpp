@@ -8,7 +8,7 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <deque>
+#include <vector>
 
 namespace texsim::timing {
 
@@ -18,17 +18,38 @@ public:
         : latency_(latency), transfer_(line_transfer), max_outstanding_(max_outstanding),
           line_bytes_(line_bytes) {}
 
-    // Misses in flight at cycle t.
+    // Misses in flight at cycle t (t non-decreasing from call to call).
     int outstanding(std::uint64_t t) {
-        while (!in_flight_.empty() && in_flight_.front() <= t) in_flight_.pop_front();
-        return int(in_flight_.size());
+        while (size_ != 0 && ring_[head_] <= t) {
+            head_ = (head_ + 1) & (ring_.size() - 1);
+            --size_;
+        }
+        return int(size_);
     }
+    // The same without dropping the arrived misses.
+    int outstanding_at(std::uint64_t t) const {
+        std::size_t arrived = 0;
+        while (arrived < size_ && ring_[(head_ + arrived) & (ring_.size() - 1)] <= t) ++arrived;
+        return int(size_ - arrived);
+    }
+    bool can_request_at(std::uint64_t t) const { return outstanding_at(t) < max_outstanding_; }
     bool can_request(std::uint64_t t) { return outstanding(t) < max_outstanding_; }
+    // The first arrival after cycle t (a slot frees); UINT64_MAX if none.
+    std::uint64_t next_arrival_after(std::uint64_t t) const {
+        for (std::size_t k = 0; k < size_; ++k) {
+            const std::uint64_t a = ring_[(head_ + k) & (ring_.size() - 1)];
+            if (a > t) return a;
+        }
+        return UINT64_MAX;
+    }
     // A miss requested at cycle t; returns its arrival cycle.
     std::uint64_t request(std::uint64_t t) {
         const std::uint64_t start = std::max(t + 1 + std::uint64_t(latency_), bus_free_);
         bus_free_ = start + std::uint64_t(transfer_);
-        in_flight_.push_back(bus_free_); // arrivals are increasing: the bus is in order
+        if (size_ == ring_.size()) grow();
+        // Arrivals are increasing (the bus is in order): a ring in arrival order.
+        ring_[(head_ + size_) & (ring_.size() - 1)] = bus_free_;
+        ++size_;
         ++requests_;
         return bus_free_;
     }
@@ -39,7 +60,15 @@ public:
 private:
     int latency_, transfer_, max_outstanding_, line_bytes_;
     std::uint64_t bus_free_ = 0;
-    std::deque<std::uint64_t> in_flight_;
+    void grow() {
+        std::vector<std::uint64_t> bigger(2 * ring_.size());
+        for (std::size_t k = 0; k < size_; ++k) bigger[k] = ring_[(head_ + k) & (ring_.size() - 1)];
+        ring_ = std::move(bigger);
+        head_ = 0;
+    }
+    // Arrival cycles of the misses in flight: a ring (size a power of two), oldest at head_.
+    std::vector<std::uint64_t> ring_ = std::vector<std::uint64_t>(64);
+    std::size_t head_ = 0, size_ = 0;
     std::uint64_t requests_ = 0;
 };
 

@@ -6,8 +6,10 @@ namespace texsim::timing {
 
 PipeStage::PipeStage(std::string name, StageKind kind, const StageTiming& timing, TimedFifo* in,
                      TimedFifo* out)
-    : kind_(kind), timing_(timing), in_(in), out_(out) {
+    : kind_(kind), work_dependent_(kind == StageKind::TexelRead || kind == StageKind::Filter),
+      timing_(timing), in_(in), out_(out) {
     stats_.name = std::move(name);
+    fixed_latency_ = latency(PixelWork{});
     // Pipeline registers: one per latency cycle (the filter: one per cycle of a pass).
     int regs = 1;
     switch (kind) {
@@ -31,20 +33,25 @@ PipeStage::PipeStage(std::string name, StageKind kind, const StageTiming& timing
         break;
     }
     capacity_ = std::size_t(std::max(1, regs));
+    // One more slot than registers: a transaction may enter before the head leaves.
+    std::size_t n = 1;
+    while (n < capacity_ + 1) n *= 2;
+    pipe_.resize(n);
+    mask_ = n - 1;
 }
 
-int PipeStage::interval(const Transaction& x) const {
+int PipeStage::interval(const PixelWork& w) const {
     switch (kind_) {
     case StageKind::TexelRead:
-        return timing_.lines_interval(int(x.work.lines.size()));
+        return timing_.lines_interval(w.lines.size());
     case StageKind::Filter:
-        return timing_.filter_interval(x.work.filter_passes);
+        return timing_.filter_interval(w.filter_passes);
     default:
         return 1;
     }
 }
 
-int PipeStage::latency(const Transaction& x) const {
+int PipeStage::latency(const PixelWork& w) const {
     switch (kind_) {
     case StageKind::Perspective:
         return timing_.perspective;
@@ -53,62 +60,40 @@ int PipeStage::latency(const Transaction& x) const {
     case StageKind::Address:
         return timing_.address;
     case StageKind::TexelRead:
-        return timing_.lines_interval(int(x.work.lines.size()));
+        return timing_.lines_interval(w.lines.size());
     case StageKind::Filter:
-        return timing_.filter_latency(x.work.filter_passes);
+        return timing_.filter_latency(w.filter_passes);
     case StageKind::Contour:
         return timing_.contour;
     }
     return 1;
 }
 
-void PipeStage::step(std::uint64_t t, TransactionPool& pool, const Retire& retire,
-                     StageSignals& sig, CycleSignals& cycle) {
-    const bool out_free = out_ == nullptr || out_->can_push();
-    const bool head_leaves = !pipe_.empty() && pipe_.front().eligible <= t && out_free;
-    const bool room = pipe_.size() - (head_leaves ? 1 : 0) < capacity_;
-    const bool ready = room && t >= next_accept_;
-    sig.valid = in_->can_pop(t);
-    sig.ready = ready;
-    if (in_->has_entry()) {
-        const Transaction& x = pool.at(in_->front().seq);
-        sig.x = x.result.x;
-        sig.y = x.result.y;
+// What step() does at cycle τ depends on τ only through front().eligible ≤ τ (the head may
+// leave, or is blocked), in_->front().visible ≤ τ and τ ≥ next_accept_ (it may accept); the
+// rest is its own state and its FIFOs'.
+std::uint64_t PipeStage::sleep(std::uint64_t tau) {
+    const bool out_free = out_ == nullptr || out_->can_push_next();
+    sleep_from_ = tau;
+    std::uint64_t e = UINT64_MAX;
+    if (size_ != 0) {
+        if (front().eligible > tau)
+            e = front().eligible; // it leaves, or starts being blocked (a stall)
+        else if (out_free)
+            e = tau; // it leaves at τ
     }
-    bool accepted = false;
-    if (sig.valid && ready) {
-        const std::uint64_t seq = in_->pop().seq;
-        const Transaction& x = pool.at(seq);
-        const int ii = interval(x);
-        pipe_.push_back({seq, t + std::uint64_t(latency(x)) - 1});
-        next_accept_ = t + std::uint64_t(ii);
-        ++stats_.transactions;
-        stats_.issue_cycles += std::uint64_t(ii);
-        if (kind_ == StageKind::Filter) cycle.filter_level = x.work.level;
-        accepted = true;
-    }
-    bool blocked = false, pushed = false;
-    if (!pipe_.empty() && pipe_.front().eligible <= t) {
-        if (out_ == nullptr) {
-            retire(pipe_.front().seq, t);
-            pipe_.pop_front();
-            pushed = true;
-        } else if (out_->can_push()) {
-            out_->push({pipe_.front().seq, t + 1});
-            pipe_.pop_front();
-            pushed = true;
-        } else {
-            blocked = true; // output FIFO full
-        }
-    }
-    if (blocked)
-        ++stats_.stall;
-    else if (accepted || pushed || !pipe_.empty())
-        ++stats_.busy;
+    if (e != tau && in_->has_entry() && size_ < capacity_)
+        e = std::min(e, std::max({tau, in_->front().visible, next_accept_}));
+    // What step() counts in a cycle in which nothing moves.
+    if (size_ != 0 && front().eligible <= tau && !out_free)
+        sleep_count_ = &stats_.stall; // blocked
+    else if (size_ != 0)
+        sleep_count_ = &stats_.busy;
     else if (in_->has_entry())
-        ++stats_.stall; // its input is there but not yet usable (texels in flight)
+        sleep_count_ = &stats_.stall;
     else
-        ++stats_.starve;
+        sleep_count_ = &stats_.starve;
+    return e;
 }
 
 } // namespace texsim::timing

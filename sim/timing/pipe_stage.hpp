@@ -8,9 +8,8 @@
 #pragma once
 
 #include <cstdint>
-#include <deque>
-#include <functional>
 #include <string>
+#include <vector>
 
 #include "timing/cycle_signals.hpp"
 #include "timing/stage_timing.hpp"
@@ -24,33 +23,120 @@ enum class StageKind { Perspective, Lod, Address, TexelRead, Filter, Contour };
 
 class PipeStage {
 public:
-    using Retire = std::function<void(std::uint64_t seq, std::uint64_t cycle)>;
-
     PipeStage(std::string name, StageKind kind, const StageTiming& timing, TimedFifo* in,
               TimedFifo* out);
 
-    // `retire` is called instead of pushing when the stage has no output FIFO.
-    void step(std::uint64_t t, TransactionPool& pool, const Retire& retire, StageSignals& sig,
-              CycleSignals& cycle);
-    bool empty() const { return pipe_.empty(); }
+    // What a step did: took its input FIFO's head, pushed into its output FIFO (or retired).
+    static constexpr int kPopped = 1, kPushed = 2;
+
+    // One cycle. `retire(seq, t)` is called instead of pushing when the stage has no output
+    // FIFO. With kObserve, `sig` and `cycle` receive the handshake (else they are unused and
+    // may be null). Returns kPopped | kPushed as they happened.
+    template <bool kObserve, class Retire>
+    int step(std::uint64_t t, TransactionPool& pool, Retire&& retire, StageSignals* sig,
+             CycleSignals* cycle);
+    // At the start of cycle τ (before any stage steps): the first cycle ≥ τ at which a step
+    // could do more than count, given that its FIFOs do not change (UINT64_MAX: only a
+    // neighbour can unblock it). A step in the cycles before that counts what cycle τ's
+    // would; wake(t) adds those counts for cycles τ … t − 1 (none are stepped).
+    std::uint64_t sleep(std::uint64_t tau);
+    void wake(std::uint64_t t) { *sleep_count_ += t - sleep_from_; }
+
+    bool empty() const { return size_ == 0; }
+    std::size_t capacity() const { return capacity_; }
     const StageStats& stats() const { return stats_; }
 
-    int interval(const Transaction& x) const;
-    int latency(const Transaction& x) const;
+    int interval(const PixelWork& w) const;
+    int latency(const PixelWork& w) const;
 
 private:
     struct InFlight {
         std::uint64_t seq;
         std::uint64_t eligible; // first cycle it may leave
     };
+    const InFlight& front() const { return pipe_[head_]; }
+    void pop_pipe() {
+        head_ = (head_ + 1) & mask_;
+        --size_;
+    }
+
     StageKind kind_;
+    bool work_dependent_;   // II and latency depend on the pixel's work (read, filter)
+    int fixed_latency_ = 1; // the latency of the other kinds
     const StageTiming& timing_;
     TimedFifo* in_;
     TimedFifo* out_;
     std::size_t capacity_;
-    std::deque<InFlight> pipe_;
+    std::vector<InFlight> pipe_; // ring, size a power of two > capacity_
+    std::size_t mask_ = 0, head_ = 0, size_ = 0;
     std::uint64_t next_accept_ = 0;
     StageStats stats_;
+    std::uint64_t sleep_from_ = 0;
+    std::uint64_t* sleep_count_ = &stats_.starve;
 };
+
+template <bool kObserve, class Retire>
+[[gnu::always_inline]] inline int PipeStage::step(std::uint64_t t, TransactionPool& pool,
+                                                  Retire&& retire, StageSignals* sig,
+                                                  CycleSignals* cycle) {
+    const bool out_free = out_ == nullptr || out_->can_push();
+    const bool head_leaves = size_ != 0 && front().eligible <= t && out_free;
+    const bool room = size_ - (head_leaves ? 1 : 0) < capacity_;
+    const bool ready = room && t >= next_accept_;
+    const bool valid = in_->can_pop(t);
+    if constexpr (kObserve) {
+        sig->valid = valid;
+        sig->ready = ready;
+        if (in_->has_entry()) {
+            const TimedPixel& x = pool.at(in_->front().seq);
+            sig->x = x.x;
+            sig->y = x.y;
+        }
+    }
+    bool accepted = false;
+    if (valid && ready) {
+        const std::uint64_t seq = in_->pop().seq;
+        int ii = 1, l = fixed_latency_;
+        if (work_dependent_) {
+            const TimedPixel& x = pool.at(seq);
+            if (kind_ == StageKind::TexelRead) {
+                ii = l = x.lines_ii;
+            } else {
+                ii = x.filter_ii;
+                l = timing_.filter_pass + ii - 1;
+                if constexpr (kObserve) cycle->filter_level = x.work.level;
+            }
+        }
+        pipe_[(head_ + size_) & mask_] = {seq, t + std::uint64_t(l) - 1};
+        ++size_;
+        next_accept_ = t + std::uint64_t(ii);
+        ++stats_.transactions;
+        stats_.issue_cycles += std::uint64_t(ii);
+        accepted = true;
+    }
+    bool blocked = false, pushed = false;
+    if (size_ != 0 && front().eligible <= t) {
+        if (out_ == nullptr) {
+            retire(front().seq, t);
+            pop_pipe();
+            pushed = true;
+        } else if (out_->can_push()) {
+            out_->push({front().seq, t + 1});
+            pop_pipe();
+            pushed = true;
+        } else {
+            blocked = true; // output FIFO full
+        }
+    }
+    if (blocked)
+        ++stats_.stall;
+    else if (accepted || pushed || size_ != 0)
+        ++stats_.busy;
+    else if (in_->has_entry())
+        ++stats_.stall; // its input is there but not yet usable (texels in flight)
+    else
+        ++stats_.starve;
+    return (accepted ? kPopped : 0) | (pushed ? kPushed : 0);
+}
 
 } // namespace texsim::timing

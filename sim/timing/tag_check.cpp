@@ -1,7 +1,5 @@
 #include "timing/tag_check.hpp"
 
-#include <algorithm>
-
 namespace texsim::timing {
 
 TagCheck::TagCheck(const StageTiming& timing, TimedFifo* in, TimedFifo* fragment_fifo,
@@ -10,63 +8,28 @@ TagCheck::TagCheck(const StageTiming& timing, TimedFifo* in, TimedFifo* fragment
     stats_.name = "tag";
 }
 
-void TagCheck::step(std::uint64_t t, TransactionPool& pool, StageSignals& sig,
-                    CycleSignals& cycle) {
-    sig.valid = in_->can_pop(t);
-    sig.ready = !current_ && fragments_->can_push();
-    if (in_->has_entry()) {
-        const Transaction& x = pool.at(in_->front().seq);
-        sig.x = x.result.x;
-        sig.y = x.result.y;
+// step() at cycle τ depends on τ only through in_->front().visible ≤ τ (valid) and, for a line
+// that misses, whether a miss slot is free at τ (one frees at the next arrival); a line that
+// hits is checked at once. Only the tag check changes the cache and the memory.
+std::uint64_t TagCheck::sleep(std::uint64_t tau, const TransactionPool& pool) {
+    sleep_from_ = tau;
+    if (!checking_) {
+        // Counted as step() counts a cycle without a pixel: stall if its input is valid.
+        sleep_count_ = &stats_.starve;
+        if (!in_->has_entry()) return UINT64_MAX;
+        const std::uint64_t visible = in_->front().visible;
+        if (visible > tau) return visible; // it accepts, or starts stalling
+        sleep_count_ = &stats_.stall;
+        return fragments_->can_push_next() ? tau : UINT64_MAX;
     }
-    bool accepted = false;
-    if (sig.valid && sig.ready) {
-        Checking c;
-        c.seq = in_->pop().seq;
-        c.ready = t + 1;
-        const Transaction& x = pool.at(c.seq);
-        ++stats_.transactions;
-        stats_.issue_cycles += std::uint64_t(timing_.lines_interval(int(x.work.lines.size())));
-        current_ = c;
-        accepted = true;
+    if (next_line_ < line_count_) {
+        sleep_count_ = &stats_.stall; // a miss waiting for a slot
+        const std::uint64_t line = pool.at(seq_).work.lines[next_line_];
+        if (cache_->probe(line).hit || memory_->can_request_at(tau)) return tau;
+        return memory_->next_arrival_after(tau);
     }
-    if (!current_) {
-        // Input waiting while the fragment FIFO is full is a stall; no input is starvation.
-        ++(sig.valid ? stats_.stall : stats_.starve);
-        return;
-    }
-    Checking& c = *current_;
-    Transaction& x = pool.at(c.seq);
-    bool waiting_for_slot = false;
-    for (int port = 0; port < timing_.cache_ports && c.next_line < x.work.lines.size(); ++port) {
-        const std::uint64_t line = x.work.lines[c.next_line];
-        const TexelCache::Probe p = cache_->probe(line);
-        if (p.hit) {
-            cache_->access(line, 0);
-            c.ready = std::max(c.ready, p.ready);
-        } else {
-            if (!memory_->can_request(t)) {
-                waiting_for_slot = true;
-                break;
-            }
-            const std::uint64_t arrival = memory_->request(t);
-            cache_->access(line, arrival);
-            c.ready = std::max(c.ready, arrival);
-            c.all_hits = false;
-            ++cycle.misses;
-        }
-        ++c.next_line;
-    }
-    if (c.next_line == x.work.lines.size() && fragments_->can_push()) {
-        fragments_->push({c.seq, c.ready});
-        x.all_hits = c.all_hits;
-        cycle.tag_done = true;
-        cycle.tag_hit = c.all_hits;
-        current_.reset();
-        ++stats_.busy;
-        return;
-    }
-    ++((waiting_for_slot && !accepted) ? stats_.stall : stats_.busy);
+    sleep_count_ = &stats_.busy; // done, waiting for room in the fragment FIFO
+    return fragments_->can_push_next() ? tau : UINT64_MAX;
 }
 
 } // namespace texsim::timing

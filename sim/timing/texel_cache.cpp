@@ -14,11 +14,12 @@ TexelCache::TexelCache(std::int64_t size_bytes, int ways, int line_bytes) : ways
                                       std::to_string(line_bytes) + " bytes, fewer than its " +
                                       std::to_string(ways) + " ways");
     sets_ = int(lines / ways);
+    if (sets_ > 1 && (sets_ & (sets_ - 1)) == 0) set_mask_ = std::uint64_t(sets_ - 1);
     ways_array_.resize(std::size_t(sets_) * std::size_t(ways_));
 }
 
 TexelCache::Probe TexelCache::probe(std::uint64_t line) const {
-    const std::size_t set = std::size_t(line % std::uint64_t(sets_));
+    const std::size_t set = set_of(line);
     for (int w = 0; w < ways_; ++w) {
         const Way& way = ways_array_[set * std::size_t(ways_) + std::size_t(w)];
         if (way.valid && way.line == line) return {true, way.ready};
@@ -26,8 +27,22 @@ TexelCache::Probe TexelCache::probe(std::uint64_t line) const {
     return {false, 0};
 }
 
+bool TexelCache::access_if_hit(std::uint64_t line, std::uint64_t& ready) {
+    Way* base = &ways_array_[set_of(line) * std::size_t(ways_)];
+    for (int w = 0; w < ways_; ++w) {
+        Way& way = base[w];
+        if (way.valid && way.line == line) {
+            way.last_use = ++stamp_;
+            ++hits_;
+            ready = way.ready;
+            return true;
+        }
+    }
+    return false;
+}
+
 TexelCache::Probe TexelCache::access(std::uint64_t line, std::uint64_t fill_ready) {
-    const std::size_t set = std::size_t(line % std::uint64_t(sets_));
+    const std::size_t set = set_of(line);
     Way* base = &ways_array_[set * std::size_t(ways_)];
     ++stamp_;
     Way* victim = base;

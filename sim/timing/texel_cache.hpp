@@ -20,6 +20,9 @@ public:
     };
     // Looks `line` up without changing anything.
     Probe probe(std::uint64_t line) const;
+    // On a hit: access(line, ·) (LRU updated, the hit counted) and true with the line's
+    // ready cycle in `ready`; on a miss: nothing changes (as probe), false.
+    bool access_if_hit(std::uint64_t line, std::uint64_t& ready);
     // Looks `line` up and updates LRU; on a miss allocates it (evicting the least recently
     // used way of its set) with its data arriving at `fill_ready`.
     Probe access(std::uint64_t line, std::uint64_t fill_ready);
@@ -33,6 +36,9 @@ public:
     int ways() const { return ways_; }
 
 private:
+    std::size_t set_of(std::uint64_t line) const {
+        return std::size_t(set_mask_ ? line & set_mask_ : line % std::uint64_t(sets_));
+    }
     struct Way {
         std::uint64_t line = 0;
         std::uint64_t ready = 0;
@@ -40,6 +46,7 @@ private:
         bool valid = false;
     };
     int sets_, ways_;
+    std::uint64_t set_mask_ = 0;  // sets_ − 1 when sets_ is a power of two > 1, else 0
     std::vector<Way> ways_array_; // sets_ × ways_
     std::uint64_t stamp_ = 0;
     std::uint64_t hits_ = 0, misses_ = 0;

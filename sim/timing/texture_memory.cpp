@@ -72,9 +72,7 @@ void TextureMemory::add_level(std::size_t texture, const LevelAddress& a, int pa
         if (a.border_mask >> k & 1) continue;
         const std::uint64_t addr = texel_address(texture, a.level, a.i[std::size_t(k & 1)],
                                                  a.j[std::size_t(k >> 1)], pair_fine);
-        const std::uint64_t line = addr / std::uint64_t(line_bytes_);
-        if (std::find(w.lines.begin(), w.lines.end(), line) == w.lines.end())
-            w.lines.push_back(line);
+        w.lines.add_distinct(addr / std::uint64_t(line_bytes_));
     }
 }
 
@@ -88,9 +86,9 @@ void TextureMemory::add_lookup(const MipChain* chain, const SampleResult& s, Pix
     }
 }
 
-PixelWork TextureMemory::describe(const PixelResult& px) const {
-    PixelWork w;
-    if (px.object < 0) return w;
+void TextureMemory::describe(const PixelResult& px, PixelWork& w) const {
+    w.clear();
+    if (px.object < 0) return;
     if (px.freeform) {
         // A free form's lookup (testbench/freeform.hpp): the texels of its binding's chain.
         const FreeformSetup* f = pipeline_.freeform()->setup(px.object);
@@ -98,7 +96,7 @@ PixelWork TextureMemory::describe(const PixelResult& px) const {
             add_lookup(f->texture->chain, *px.texture, w);
             w.level = px.texture->addr.fine.level;
         }
-        return w;
+        return;
     }
     const PlaneSetup& plane = pipeline_.planes()[std::size_t(px.object)];
     if (px.texture && plane.texture) {
@@ -113,7 +111,6 @@ PixelWork TextureMemory::describe(const PixelResult& px) const {
         if (px.contour->outside_textured && plane.outside)
             add_lookup(plane.outside->chain, px.contour->outside, w);
     }
-    return w;
 }
 
 } // namespace texsim::timing

@@ -28,8 +28,13 @@ public:
     // Byte address of texel (i, j) of `level` of texture `texture`; `pair_fine` is the fine
     // level of the trilinear pair the texel belongs to (mip_pair), or `level` itself.
     std::uint64_t texel_address(std::size_t texture, int level, int i, int j, int pair_fine) const;
-    // The pixel's lines and filter passes, from every lookup it made.
-    PixelWork describe(const PixelResult& px) const;
+    // The pixel's lines and filter passes, from every lookup it made, into `w` (cleared first).
+    void describe(const PixelResult& px, PixelWork& w) const;
+    PixelWork describe(const PixelResult& px) const {
+        PixelWork w;
+        describe(px, w);
+        return w;
+    }
     std::uint64_t total_bytes() const { return total_bytes_; }
 
 private:

@@ -1,56 +1,78 @@
 #include "timing/timing_model.hpp"
 
 #include <algorithm>
-#include <optional>
+#include <stdexcept>
 
 namespace texsim::timing {
+
+namespace {
+
+std::vector<std::string> names_of(bool contour_stage) {
+    std::vector<std::string> n = {"raster", "perspective", "lod",   "address",
+                                  "tag",    "read",        "filter"};
+    if (contour_stage) n.push_back("contour");
+    return n;
+}
+
+// FIFO k sits between stage k and stage k+1; the one into "read" is the fragment FIFO.
+std::vector<TimedFifo> make_fifos(const StageTiming& timing, bool contour_stage) {
+    const std::vector<std::string> names = names_of(contour_stage);
+    std::vector<TimedFifo> f;
+    for (std::size_t k = 0; k + 1 < names.size(); ++k)
+        f.emplace_back(names[k + 1] == "read" ? timing.fragment_fifo : timing.fifo_depth);
+    return f;
+}
+
+} // namespace
 
 TimingModel::TimingModel(const HardwareConfig& cfg, bool contour_stage)
     : timing_(stage_timing(cfg)),
       cache_(cfg.cache_size_kib * 1024, int(cfg.cache_ways), int(cfg.cache_line_bytes)),
       memory_(timing_.memory_latency, timing_.line_transfer, timing_.max_outstanding,
               int(cfg.cache_line_bytes)),
-      contour_stage_(contour_stage) {
+      contour_stage_(contour_stage), fifos_(make_fifos(timing_, contour_stage)),
+      tag_(timing_, &fifos_[3], &fifos_[4], &cache_, &memory_) {
     const std::vector<std::string> names = stage_names();
-    // FIFO k sits between stage k and stage k+1; the one into "read" is the fragment FIFO.
-    for (std::size_t k = 0; k + 1 < names.size(); ++k) {
-        const bool fragment = names[k + 1] == "read";
-        fifos_.push_back(
-            std::make_unique<TimedFifo>(fragment ? timing_.fragment_fifo : timing_.fifo_depth));
-        fifo_names_.push_back(fragment ? "fragment" : names[k] + "->" + names[k + 1]);
-    }
-    auto fifo = [&](std::size_t k) { return k < fifos_.size() ? fifos_[k].get() : nullptr; };
+    for (std::size_t k = 0; k + 1 < names.size(); ++k)
+        fifo_names_.push_back(names[k + 1] == "read" ? "fragment" : names[k] + "->" + names[k + 1]);
+    auto fifo = [&](std::size_t k) { return k < fifos_.size() ? &fifos_[k] : nullptr; };
     const StageKind front[] = {StageKind::Perspective, StageKind::Lod, StageKind::Address};
+    pipes_.reserve(6);
     for (std::size_t k = 0; k < 3; ++k)
-        pipes_.push_back(
-            std::make_unique<PipeStage>(names[k + 1], front[k], timing_, fifo(k), fifo(k + 1)));
-    tag_ = std::make_unique<TagCheck>(timing_, fifo(3), fifo(4), &cache_, &memory_);
-    back_.push_back(
-        std::make_unique<PipeStage>("read", StageKind::TexelRead, timing_, fifo(4), fifo(5)));
-    back_.push_back(
-        std::make_unique<PipeStage>("filter", StageKind::Filter, timing_, fifo(5), fifo(6)));
+        pipes_.emplace_back(names[k + 1], front[k], timing_, fifo(k), fifo(k + 1));
+    pipes_.emplace_back("read", StageKind::TexelRead, timing_, fifo(4), fifo(5));
+    pipes_.emplace_back("filter", StageKind::Filter, timing_, fifo(5), fifo(6));
     if (contour_stage_)
-        back_.push_back(
-            std::make_unique<PipeStage>("contour", StageKind::Contour, timing_, fifo(6), fifo(7)));
+        pipes_.emplace_back("contour", StageKind::Contour, timing_, fifo(6), fifo(7));
 }
 
 std::vector<std::string> TimingModel::stage_names() const {
-    std::vector<std::string> n = {"raster", "perspective", "lod",   "address",
-                                  "tag",    "read",        "filter"};
-    if (contour_stage_) n.push_back("contour");
-    return n;
+    return names_of(contour_stage_);
 }
 
-std::uint64_t TimingModel::unloaded_latency(const Transaction& x) const {
-    std::uint64_t l = 0;
-    for (const auto& p : pipes_) l += std::uint64_t(p->latency(x));
-    l += std::uint64_t(timing_.lines_interval(int(x.work.lines.size()))); // tag
-    for (const auto& p : back_) l += std::uint64_t(p->latency(x));
+std::uint64_t TimingModel::unloaded_latency(const PixelWork& w) const {
+    std::uint64_t l = std::uint64_t(timing_.lines_interval(w.lines.size())); // tag
+    for (const PipeStage& p : pipes_) l += std::uint64_t(p.latency(w));
     return l;
 }
 
+std::size_t TimingModel::max_in_flight() const {
+    std::size_t n = 1; // the tag check
+    for (const TimedFifo& f : fifos_) n += std::size_t(f.depth());
+    for (const PipeStage& p : pipes_) n += p.capacity();
+    return n;
+}
+
 TimingStats TimingModel::run(const Source& source, const Sink& sink) {
-    TransactionPool pool;
+    if (observer_) return run_cycles<true, false>(source, sink);
+    return skip_idle_ ? run_cycles<false, true>(source, sink)
+                      : run_cycles<false, false>(source, sink);
+}
+
+template <bool kObserve, bool kSkipIdle>
+TimingStats TimingModel::run_cycles(const Source& source, const Sink& sink) {
+    static_assert(!(kObserve && kSkipIdle), "an observer sees every cycle of every stage");
+    TransactionPool pool(max_in_flight());
     TimingStats stats;
     StageStats raster;
     raster.name = "raster";
@@ -58,82 +80,119 @@ TimingStats TimingModel::run(const Source& source, const Sink& sink) {
     bool source_done = false;
     std::uint64_t last_retire = 0;
     CycleSignals sig;
-    sig.stages.resize(stage_names().size());
-    if (observer_) observer_->begin(stage_names());
-
-    const PipeStage::Retire retire = [&](std::uint64_t seq, std::uint64_t t) {
-        Transaction& x = pool.front(seq);
+    if constexpr (kObserve) {
+        sig.stages.resize(stage_names().size());
+        observer_->begin(stage_names());
+    }
+    const auto retire = [&](std::uint64_t seq, std::uint64_t t) {
+        TimedPixel& x = pool.front(seq);
         x.retire = t;
         last_retire = t;
         stats.latency.add(t - x.issue);
         stats.filter_passes += std::uint64_t(x.work.filter_passes);
         ++stats.pixels;
-        sig.retire = true;
-        sink(std::move(x));
+        if constexpr (kObserve) sig.retire = true;
+        if (sink) sink(x);
         pool.pop_front();
     };
-
-    for (std::uint64_t t = 0;; ++t) {
+    const std::size_t n_pipes = pipes_.size();
+    // Stage k's signals (stage_names() order), or none without an observer.
+    const auto stage_sig = [&](std::size_t k) -> StageSignals* {
+        if constexpr (kObserve)
+            return &sig.stages[k];
+        else
+            return nullptr;
+    };
+    // Cycles in a row in which nothing moved. Filter-bound, every other cycle is such a cycle;
+    // a longer run (a memory wait) is worth looking for a jump.
+    int idle_run = 0;
+    std::uint64_t t = 0;
+    for (;; ++t) {
         if (!pending && !source_done) {
-            // The source fills the pool's next slot in place (these transactions are large).
-            Transaction& x = pool.fresh_next();
+            // The source fills the pool's next slot in place.
+            TimedPixel& x = pool.fresh_next();
             if (source(x))
                 pending = true;
             else
                 source_done = true;
         }
         if (source_done && !pending && pool.empty()) break;
-        for (auto& f : fifos_) f->begin_cycle();
-        {
-            // A fresh record each cycle, reusing the stage array (no allocation per cycle).
-            std::vector<StageSignals> stages = std::move(sig.stages);
-            std::fill(stages.begin(), stages.end(), StageSignals{});
-            sig = CycleSignals{};
+        for (TimedFifo& f : fifos_) f.begin_cycle();
+        if constexpr (kSkipIdle) {
+            if (idle_run >= 2 && !(pending && fifos_[0].can_push())) {
+                // Nothing moved for two cycles and the raster cannot issue: jump to the first
+                // cycle at which a stage can move, counting the cycles before it as their
+                // steps would.
+                std::uint64_t next = tag_.sleep(t, pool);
+                for (PipeStage& p : pipes_) next = std::min(next, p.sleep(t));
+                if (next == UINT64_MAX) throw std::logic_error("timing: no stage can ever move");
+                if (next > t) {
+                    for (PipeStage& p : pipes_) p.wake(next);
+                    tag_.wake(next);
+                    (pending ? raster.stall : raster.starve) += next - t;
+                    for (TimedFifo& f : fifos_) f.begin_cycle(next - t); // cycles t + 1 … next
+                    t = next;
+                }
+            }
+        }
+        if constexpr (kObserve) {
+            std::fill(sig.stages.begin(), sig.stages.end(), StageSignals{});
             sig.cycle = t;
-            sig.stages = std::move(stages);
+            sig.tag_done = sig.tag_hit = sig.retire = false;
+            sig.misses = sig.outstanding = sig.fragment_fifo = 0;
+            sig.filter_level = -1;
         }
         // Downstream first; with registered FIFO flags the order does not change the result.
-        const std::size_t n_back = back_.size();
-        for (std::size_t k = n_back; k-- > 0;)
-            back_[k]->step(t, pool, retire, sig.stages[5 + k], sig);
-        tag_->step(t, pool, sig.stages[4], sig);
-        for (std::size_t k = 3; k-- > 0;) pipes_[k]->step(t, pool, retire, sig.stages[1 + k], sig);
+        int did = 0;
+        for (std::size_t k = n_pipes; k-- > n_front_;)
+            did |= pipes_[k].step<kObserve>(t, pool, retire, stage_sig(k + 2), &sig);
+        did |= tag_.step<kObserve>(t, pool, stage_sig(4), &sig);
+        for (std::size_t k = n_front_; k-- > 0;)
+            did |= pipes_[k].step<kObserve>(t, pool, retire, stage_sig(k + 1), &sig);
         // Raster: one pixel per cycle into the unit.
-        StageSignals& rs = sig.stages[0];
-        rs.valid = pending;
-        rs.ready = fifos_[0]->can_push();
-        if (pending) {
-            rs.x = pool.next().result.x;
-            rs.y = pool.next().result.y;
+        const bool raster_ready = fifos_[0].can_push();
+        if constexpr (kObserve) {
+            StageSignals& rs = sig.stages[0];
+            rs.valid = pending;
+            rs.ready = raster_ready;
+            if (pending) {
+                rs.x = pool.next().x;
+                rs.y = pool.next().y;
+            }
         }
-        if (pending && rs.ready) {
-            pool.next().issue = t;
-            const Transaction& x = pool.commit_next();
-            fifos_[0]->push({x.seq, t + 1});
+        if (pending && raster_ready) {
+            TimedPixel& x = pool.commit_next();
+            x.issue = t;
+            x.lines_ii = timing_.lines_interval(x.work.lines.size());
+            x.filter_ii = timing_.filter_interval(x.work.filter_passes);
+            fifos_[0].push({x.seq, t + 1});
             pending = false;
+            did = 1;
             ++raster.busy;
             ++raster.transactions;
             ++raster.issue_cycles;
         } else {
             ++(pending ? raster.stall : raster.starve);
         }
-        sig.outstanding = memory_.outstanding(t);
-        sig.fragment_fifo = int(fifos_[4]->size());
-        if (observer_) observer_->cycle(sig);
-        for (auto& f : fifos_) f->end_cycle();
+        idle_run = did != 0 ? 0 : idle_run + 1;
+        if constexpr (kObserve) {
+            sig.outstanding = memory_.outstanding(t);
+            sig.fragment_fifo = int(fifos_[4].size());
+            observer_->cycle(sig);
+        }
     }
     stats.cycles = stats.pixels ? last_retire + 1 : 0;
     stats.stages.push_back(raster);
-    for (const auto& p : pipes_) stats.stages.push_back(p->stats());
-    stats.stages.push_back(tag_->stats());
-    for (const auto& p : back_) stats.stages.push_back(p->stats());
+    for (std::size_t k = 0; k < n_front_; ++k) stats.stages.push_back(pipes_[k].stats());
+    stats.stages.push_back(tag_.stats());
+    for (std::size_t k = n_front_; k < n_pipes; ++k) stats.stages.push_back(pipes_[k].stats());
     for (std::size_t k = 0; k < fifos_.size(); ++k)
-        stats.fifos.push_back({fifo_names_[k], fifos_[k]->depth(), fifos_[k]->full_cycles()});
+        stats.fifos.push_back({fifo_names_[k], fifos_[k].depth(), fifos_[k].full_cycles()});
     stats.cache_hits = cache_.hits();
     stats.cache_misses = cache_.misses();
     stats.memory_requests = memory_.requests();
     stats.bytes_read = memory_.bytes_read();
-    if (observer_) observer_->end(stats.cycles);
+    if constexpr (kObserve) observer_->end(stats.cycles);
     return stats;
 }
 

@@ -1,15 +1,30 @@
-// The clocked model of the texture unit (SPEC §5): transactions from the functional model move
-// through
+// The clocked model of the texture unit (SPEC §5): pixels move through
 //   raster → perspective → lod → address → tag → [fragment FIFO] → read → filter [→ contour]
 // with a TimedFifo of timing.fifo_depth between consecutive stages (the fragment FIFO has
-// timing.fragment_fifo entries), a TexelCache and a MemoryModel behind the tag check. Values
-// are never recomputed: each Transaction carries its PixelResult from issue to retirement, so
-// what leaves is exactly what the functional model produced. Pixels retire in issue order.
+// timing.fragment_fifo entries), a TexelCache and a MemoryModel behind the tag check. Pixels
+// retire in issue order.
+//
+// The model sees only what a pixel asks of the hardware: its screen position and its PixelWork
+// (cache lines, filter passes, level). Values are never computed here: the caller keeps them
+// (run_frame_timing pairs each retired pixel with its PixelResult), so what leaves is exactly
+// what the functional model produced.
+//
+// Interface for a source of pixels (the functional Pipeline through run_frame_timing, a fast
+// functional path, a test's hand-made work):
+//   TimingModel m(cfg, contour_stage);
+//   m.run([&](TimedPixel& p) {         // called once per pixel, in raster (issue) order
+//             if (done) return false;  // no more pixels: not called again
+//             p.x = …; p.y = …;        // p arrives reset: x = y = −1, p.work empty
+//             p.work.lines.add_distinct(line); p.work.filter_passes = …; p.work.level = …;
+//             return true;
+//         },
+//         [&](const TimedPixel& p) { … p.issue, p.retire, p.all_hits … });  // or {} for none
+// The source is called at most once per cycle, one pixel ahead of the raster's issue; the
+// pixel it fills is the next to enter the unit.
 #pragma once
 
 #include <cstdint>
 #include <functional>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,10 +41,11 @@ namespace texsim::timing {
 
 class TimingModel {
 public:
-    // Fills the next transaction's result and work; false when there are no more pixels.
-    using Source = std::function<bool(Transaction&)>;
-    // Receives each retired transaction (issue and retire cycles set), in issue order.
-    using Sink = std::function<void(Transaction&&)>;
+    // Fills the next pixel's x, y and work; false when there are no more pixels.
+    using Source = std::function<bool(TimedPixel&)>;
+    // Receives each retired pixel (issue and retire cycles set), in issue order; the
+    // reference is valid during the call. May be empty.
+    using Sink = std::function<void(const TimedPixel&)>;
 
     // `contour_stage`: the pipeline has a contour stage (Pipeline::has_contour()).
     TimingModel(const HardwareConfig& cfg, bool contour_stage);
@@ -38,28 +54,45 @@ public:
 
     TexelCache& cache() { return cache_; }
     const StageTiming& timing() const { return timing_; }
+    // Per-cycle signals go to the observer (a VCD writer); without one none are built.
     void set_observer(CycleObserver* o) { observer_ = o; }
+    // With no observer, a stage that cannot move (blocked by a full FIFO, waiting for its
+    // input, a memory arrival or the end of its latency) is not stepped until the cycle it
+    // could, or a neighbour's push or pop changes its FIFOs; its statistics count the cycles
+    // it skipped as the step would have, and runs of cycles in which no stage moves are
+    // jumped over. The results are the same either way (tests/test_timing.cpp compares
+    // them). On by default.
+    void set_skip_idle(bool on) { skip_idle_ = on; }
     // Stage names in pipeline order: raster, perspective, lod, address, tag, read, filter[,
     // contour].
     std::vector<std::string> stage_names() const;
-    // Σ of the stage latencies of a transaction when nothing stalls (tag and read with their
-    // II): the cycles from its issue to its retirement.
-    std::uint64_t unloaded_latency(const Transaction& x) const;
+    // Σ of the stage latencies of a pixel when nothing stalls (tag and read with their II):
+    // the cycles from its issue to its retirement.
+    std::uint64_t unloaded_latency(const PixelWork& w) const;
+    std::uint64_t unloaded_latency(const Transaction& x) const { return unloaded_latency(x.work); }
+    // The most pixels the unit holds at once: its FIFOs' depths, its stages' registers and the
+    // tag check's pixel.
+    std::size_t max_in_flight() const;
 
     // Runs until the source is exhausted and every pixel retired; can run once.
     TimingStats run(const Source& source, const Sink& sink);
 
 private:
+    template <bool kObserve, bool kSkipIdle>
+    TimingStats run_cycles(const Source& source, const Sink& sink);
+
     StageTiming timing_;
     TexelCache cache_;
     MemoryModel memory_;
     bool contour_stage_;
-    std::vector<std::unique_ptr<TimedFifo>> fifos_; // fifos_[k] feeds stage k+1 (raster = 0)
+    std::vector<TimedFifo> fifos_; // fifos_[k] feeds stage k+1 (raster = 0)
     std::vector<std::string> fifo_names_;
-    std::vector<std::unique_ptr<PipeStage>> pipes_; // perspective, lod, address
-    std::unique_ptr<TagCheck> tag_;
-    std::vector<std::unique_ptr<PipeStage>> back_; // read, filter[, contour]
+    // perspective, lod, address, then read, filter[, contour]; the tag check sits between.
+    std::vector<PipeStage> pipes_;
+    std::size_t n_front_ = 3;
+    TagCheck tag_;
     CycleObserver* observer_ = nullptr;
+    bool skip_idle_ = true;
 };
 
 } // namespace texsim::timing

@@ -1,9 +1,9 @@
-// The transactions in flight, in issue order. Every stage and FIFO holds sequence numbers;
-// the pool holds the (large) transactions once. Retirement is in order, so the pool is a
-// window [front_seq, front_seq + size).
+// The pixels in flight, in issue order. Every stage and FIFO holds sequence numbers; the pool
+// holds the pixels once. Retirement is in order, so the pool is a window [front_seq,
+// front_seq + size) of a ring whose capacity the model sizes once: the most pixels its FIFOs
+// and stages can hold, plus the one the raster has not issued yet.
 #pragma once
 
-#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -14,40 +14,43 @@ namespace texsim::timing {
 
 class TransactionPool {
 public:
-    TransactionPool() : ring_(64) {}
+    // Room for `capacity` pixels in the window plus the next slot.
+    explicit TransactionPool(std::size_t capacity) {
+        std::size_t n = 2;
+        while (n < capacity + 1) n *= 2;
+        ring_.resize(n);
+        mask_ = n - 1;
+    }
 
-    // The slot after the window, reset to a default Transaction (its work.lines keeps its
-    // capacity): a source fills it in place, commit_next() then adds it. Valid until
-    // commit_next(). The ring always has a free slot.
-    Transaction& fresh_next() {
-        Transaction& x = next();
-        x.result = PixelResult{};
-        x.work.lines.clear();
-        x.work.filter_passes = 0;
-        x.work.level = 0;
+    // The slot after the window, reset (x, y −1, no work): a source fills it in place,
+    // commit_next() then adds it. Valid until commit_next().
+    TimedPixel& fresh_next() {
+        TimedPixel& x = next();
+        x.x = x.y = -1;
+        x.work.clear();
         x.seq = x.issue = x.retire = 0;
         x.all_hits = true;
         return x;
     }
-    Transaction& next() { return ring_[(head_ + size_) & (ring_.size() - 1)]; }
-    // The next slot joins the window as the newest transaction. References stay valid until
-    // the next commit_next(), which may grow the ring.
-    Transaction& commit_next() {
-        next().seq = front_seq_ + size_;
+    TimedPixel& next() { return ring_[(head_ + size_) & mask_]; }
+    // The next slot joins the window as the newest pixel.
+    TimedPixel& commit_next() {
+        if (size_ == mask_) throw std::logic_error("timing: more pixels in flight than slots");
+        TimedPixel& x = next();
+        x.seq = front_seq_ + size_;
         ++size_;
-        if (size_ == ring_.size()) grow();
-        return at(front_seq_ + size_ - 1);
+        return x;
     }
-    Transaction& at(std::uint64_t seq) { return ring_[index(seq)]; }
-    const Transaction& at(std::uint64_t seq) const { return ring_[index(seq)]; }
-    // The oldest transaction, which must be `seq` (in-order retirement); pop_front() drops it.
-    Transaction& front(std::uint64_t seq) {
+    TimedPixel& at(std::uint64_t seq) { return ring_[index(seq)]; }
+    const TimedPixel& at(std::uint64_t seq) const { return ring_[index(seq)]; }
+    // The oldest pixel, which must be `seq` (in-order retirement); pop_front() drops it.
+    TimedPixel& front(std::uint64_t seq) {
         if (size_ == 0 || seq != front_seq_)
             throw std::logic_error("timing: out-of-order retirement");
         return ring_[head_];
     }
     void pop_front() {
-        head_ = (head_ + 1) & (ring_.size() - 1);
+        head_ = (head_ + 1) & mask_;
         --size_;
         ++front_seq_;
     }
@@ -56,17 +59,11 @@ public:
 
 private:
     std::size_t index(std::uint64_t seq) const {
-        return (head_ + std::size_t(seq - front_seq_)) & (ring_.size() - 1);
-    }
-    void grow() {
-        std::vector<Transaction> bigger(2 * ring_.size());
-        for (std::size_t k = 0; k < size_; ++k)
-            bigger[k] = std::move(ring_[(head_ + k) & (ring_.size() - 1)]);
-        ring_ = std::move(bigger);
-        head_ = 0;
+        return (head_ + std::size_t(seq - front_seq_)) & mask_;
     }
 
-    std::vector<Transaction> ring_; // size a power of two, > size_
+    std::vector<TimedPixel> ring_; // size a power of two, > size_ (the next slot is free)
+    std::size_t mask_ = 0;
     std::size_t head_ = 0, size_ = 0;
     std::uint64_t front_seq_ = 0;
 };
