@@ -6,7 +6,9 @@ namespace texsim::timing {
 
 PipeStage::PipeStage(std::string name, StageKind kind, const StageTiming& timing, TimedFifo* in,
                      TimedFifo* out)
-    : kind_(kind), work_dependent_(kind == StageKind::TexelRead || kind == StageKind::Filter),
+    : kind_(kind), work_(kind == StageKind::TexelRead ? Work::Lines
+                         : kind == StageKind::Filter  ? Work::Passes
+                                                      : Work::Fixed),
       timing_(timing), in_(in), out_(out) {
     stats_.name = std::move(name);
     fixed_latency_ = latency(PixelWork{});

@@ -29,10 +29,18 @@ public:
     // What a step did: took its input FIFO's head, pushed into its output FIFO (or retired).
     static constexpr int kPopped = 1, kPushed = 2;
 
-    // One cycle. `retire(seq, t)` is called instead of pushing when the stage has no output
-    // FIFO. With kObserve, `sig` and `cycle` receive the handshake (else they are unused and
-    // may be null). Returns kPopped | kPushed as they happened.
-    template <bool kObserve, class Retire>
+    // How a step finds a pixel's II and latency: fixed (perspective, lod, address, contour),
+    // from its lines (read) or its filter passes (filter). A template argument of step(), so
+    // that each stage's step is compiled (and its branches predicted) on its own.
+    enum class Work { Fixed, Lines, Passes };
+    Work work() const { return work_; }
+    bool last() const { return out_ == nullptr; }
+
+    // One cycle; kWork = work(), kLast = last(). `retire(seq, t)` is called instead of pushing
+    // when the stage has no output FIFO. With kObserve, `sig` and `cycle` receive the
+    // handshake (else they are unused and may be null). Returns kPopped | kPushed as they
+    // happened.
+    template <bool kObserve, Work kWork, bool kLast, class Retire>
     int step(std::uint64_t t, TransactionPool& pool, Retire&& retire, StageSignals* sig,
              CycleSignals* cycle);
     // At the start of cycle τ (before any stage steps): the first cycle ≥ τ at which a step
@@ -61,8 +69,8 @@ private:
     }
 
     StageKind kind_;
-    bool work_dependent_;   // II and latency depend on the pixel's work (read, filter)
-    int fixed_latency_ = 1; // the latency of the other kinds
+    Work work_;
+    int fixed_latency_ = 1; // the latency of Work::Fixed kinds
     const StageTiming& timing_;
     TimedFifo* in_;
     TimedFifo* out_;
@@ -75,11 +83,11 @@ private:
     std::uint64_t* sleep_count_ = &stats_.starve;
 };
 
-template <bool kObserve, class Retire>
+template <bool kObserve, PipeStage::Work kWork, bool kLast, class Retire>
 [[gnu::always_inline]] inline int PipeStage::step(std::uint64_t t, TransactionPool& pool,
                                                   Retire&& retire, StageSignals* sig,
                                                   CycleSignals* cycle) {
-    const bool out_free = out_ == nullptr || out_->can_push();
+    const bool out_free = kLast || out_->can_push();
     const bool head_leaves = size_ != 0 && front().eligible <= t && out_free;
     const bool room = size_ - (head_leaves ? 1 : 0) < capacity_;
     const bool ready = room && t >= next_accept_;
@@ -97,15 +105,13 @@ template <bool kObserve, class Retire>
     if (valid && ready) {
         const std::uint64_t seq = in_->pop().seq;
         int ii = 1, l = fixed_latency_;
-        if (work_dependent_) {
+        if constexpr (kWork == Work::Lines) {
+            ii = l = pool.at(seq).lines_ii;
+        } else if constexpr (kWork == Work::Passes) {
             const TimedPixel& x = pool.at(seq);
-            if (kind_ == StageKind::TexelRead) {
-                ii = l = x.lines_ii;
-            } else {
-                ii = x.filter_ii;
-                l = timing_.filter_pass + ii - 1;
-                if constexpr (kObserve) cycle->filter_level = x.work.level;
-            }
+            ii = x.filter_ii;
+            l = timing_.filter_pass + ii - 1;
+            if constexpr (kObserve) cycle->filter_level = x.work.level;
         }
         pipe_[(head_ + size_) & mask_] = {seq, t + std::uint64_t(l) - 1};
         ++size_;
@@ -116,7 +122,7 @@ template <bool kObserve, class Retire>
     }
     bool blocked = false, pushed = false;
     if (size_ != 0 && front().eligible <= t) {
-        if (out_ == nullptr) {
+        if constexpr (kLast) {
             retire(front().seq, t);
             pop_pipe();
             pushed = true;
@@ -128,14 +134,13 @@ template <bool kObserve, class Retire>
             blocked = true; // output FIFO full
         }
     }
-    if (blocked)
-        ++stats_.stall;
-    else if (accepted || pushed || size_ != 0)
-        ++stats_.busy;
-    else if (in_->has_entry())
-        ++stats_.stall; // its input is there but not yet usable (texels in flight)
-    else
-        ++stats_.starve;
+    // Busy; stall when blocked, or when its input is there but not yet usable (texels in
+    // flight); starve. Chosen without branches (the pattern is data-dependent).
+    const bool busy = accepted || pushed || size_ != 0;
+    std::uint64_t* count = in_->has_entry() ? &stats_.stall : &stats_.starve;
+    count = busy ? &stats_.busy : count;
+    count = blocked ? &stats_.stall : count;
+    ++*count;
     return (accepted ? kPopped : 0) | (pushed ? kPushed : 0);
 }
 

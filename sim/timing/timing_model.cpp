@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 namespace texsim::timing {
 
@@ -44,6 +45,12 @@ TimingModel::TimingModel(const HardwareConfig& cfg, bool contour_stage)
     pipes_.emplace_back("filter", StageKind::Filter, timing_, fifo(5), fifo(6));
     if (contour_stage_)
         pipes_.emplace_back("contour", StageKind::Contour, timing_, fifo(6), fifo(7));
+    // run_cycles() steps them with these template arguments.
+    using W = PipeStage::Work;
+    const W work[] = {W::Fixed, W::Fixed, W::Fixed, W::Lines, W::Passes, W::Fixed};
+    for (std::size_t k = 0; k < pipes_.size(); ++k)
+        if (pipes_[k].work() != work[k] || pipes_[k].last() != (k + 1 == pipes_.size()))
+            throw std::logic_error("timing: stage " + std::to_string(k) + " out of place");
 }
 
 std::vector<std::string> TimingModel::stage_names() const {
@@ -143,12 +150,20 @@ TimingStats TimingModel::run_cycles(const Source& source, const Sink& sink) {
             sig.filter_level = -1;
         }
         // Downstream first; with registered FIFO flags the order does not change the result.
+        // Each stage's step is its own instance (kWork, kLast; checked in the constructor).
+        using W = PipeStage::Work;
         int did = 0;
-        for (std::size_t k = n_pipes; k-- > n_front_;)
-            did |= pipes_[k].step<kObserve>(t, pool, retire, stage_sig(k + 2), &sig);
+        if (contour_stage_) {
+            did |= pipes_[5].step<kObserve, W::Fixed, true>(t, pool, retire, stage_sig(7), &sig);
+            did |= pipes_[4].step<kObserve, W::Passes, false>(t, pool, retire, stage_sig(6), &sig);
+        } else {
+            did |= pipes_[4].step<kObserve, W::Passes, true>(t, pool, retire, stage_sig(6), &sig);
+        }
+        did |= pipes_[3].step<kObserve, W::Lines, false>(t, pool, retire, stage_sig(5), &sig);
         did |= tag_.step<kObserve>(t, pool, stage_sig(4), &sig);
-        for (std::size_t k = n_front_; k-- > 0;)
-            did |= pipes_[k].step<kObserve>(t, pool, retire, stage_sig(k + 1), &sig);
+        did |= pipes_[2].step<kObserve, W::Fixed, false>(t, pool, retire, stage_sig(3), &sig);
+        did |= pipes_[1].step<kObserve, W::Fixed, false>(t, pool, retire, stage_sig(2), &sig);
+        did |= pipes_[0].step<kObserve, W::Fixed, false>(t, pool, retire, stage_sig(1), &sig);
         // Raster: one pixel per cycle into the unit.
         const bool raster_ready = fifos_[0].can_push();
         if constexpr (kObserve) {
