@@ -74,9 +74,9 @@ int PipeStage::latency(const PixelWork& w) const {
 // What step() does at cycle τ depends on τ only through front().eligible ≤ τ (the head may
 // leave, or is blocked), in_->front().visible ≤ τ and τ ≥ next_accept_ (it may accept); the
 // rest is its own state and its FIFOs'.
-std::uint64_t PipeStage::sleep(std::uint64_t tau) {
+std::uint64_t PipeStage::next_move(std::uint64_t tau) {
     const bool out_free = out_ == nullptr || out_->can_push_next();
-    sleep_from_ = tau;
+    skipped_from_ = tau;
     std::uint64_t e = UINT64_MAX;
     if (size_ != 0) {
         if (front().eligible > tau)
@@ -88,13 +88,13 @@ std::uint64_t PipeStage::sleep(std::uint64_t tau) {
         e = std::min(e, std::max({tau, in_->front().visible, next_accept_}));
     // What step() counts in a cycle in which nothing moves.
     if (size_ != 0 && front().eligible <= tau && !out_free)
-        sleep_count_ = &stats_.stall; // blocked
+        skipped_count_ = &stats_.stall; // blocked
     else if (size_ != 0)
-        sleep_count_ = &stats_.busy;
+        skipped_count_ = &stats_.busy;
     else if (in_->has_entry())
-        sleep_count_ = &stats_.stall;
+        skipped_count_ = &stats_.stall;
     else
-        sleep_count_ = &stats_.starve;
+        skipped_count_ = &stats_.starve;
     return e;
 }
 

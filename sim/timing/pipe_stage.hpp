@@ -46,9 +46,9 @@ public:
     // At the start of cycle τ (before any stage steps): the first cycle ≥ τ at which a step
     // could do more than count, given that its FIFOs do not change (UINT64_MAX: only a
     // neighbour can unblock it). A step in the cycles before that counts what cycle τ's
-    // would; wake(t) adds those counts for cycles τ … t − 1 (none are stepped).
-    std::uint64_t sleep(std::uint64_t tau);
-    void wake(std::uint64_t t) { *sleep_count_ += t - sleep_from_; }
+    // would; count_skipped(t) adds those counts for cycles τ … t − 1 (none are stepped).
+    std::uint64_t next_move(std::uint64_t tau);
+    void count_skipped(std::uint64_t t) { *skipped_count_ += t - skipped_from_; }
 
     bool empty() const { return size_ == 0; }
     std::size_t capacity() const { return capacity_; }
@@ -79,8 +79,8 @@ private:
     std::size_t mask_ = 0, head_ = 0, size_ = 0;
     std::uint64_t next_accept_ = 0;
     StageStats stats_;
-    std::uint64_t sleep_from_ = 0;
-    std::uint64_t* sleep_count_ = &stats_.starve;
+    std::uint64_t skipped_from_ = 0;
+    std::uint64_t* skipped_count_ = &stats_.starve;
 };
 
 template <bool kObserve, PipeStage::Work kWork, bool kLast, class Retire>

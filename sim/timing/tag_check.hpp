@@ -31,9 +31,9 @@ public:
     // Returns kPopped | kPushed as they happened.
     template <bool kObserve>
     int step(std::uint64_t t, TransactionPool& pool, StageSignals* sig, CycleSignals* cycle);
-    // As PipeStage::sleep / wake.
-    std::uint64_t sleep(std::uint64_t tau, const TransactionPool& pool);
-    void wake(std::uint64_t t) { *sleep_count_ += t - sleep_from_; }
+    // As PipeStage::next_move / count_skipped.
+    std::uint64_t next_move(std::uint64_t tau, const TransactionPool& pool);
+    void count_skipped(std::uint64_t t) { *skipped_count_ += t - skipped_from_; }
 
     bool empty() const { return !checking_; }
     const StageStats& stats() const { return stats_; }
@@ -51,8 +51,8 @@ private:
     std::uint64_t ready_ = 0; // the pixel's texels are all in the cache from this cycle
     bool all_hits_ = true;
     StageStats stats_;
-    std::uint64_t sleep_from_ = 0;
-    std::uint64_t* sleep_count_ = &stats_.starve;
+    std::uint64_t skipped_from_ = 0;
+    std::uint64_t* skipped_count_ = &stats_.starve;
 };
 
 template <bool kObserve>

@@ -27,20 +27,6 @@ TexelCache::Probe TexelCache::probe(std::uint64_t line) const {
     return {false, 0};
 }
 
-bool TexelCache::access_if_hit(std::uint64_t line, std::uint64_t& ready) {
-    Way* base = &ways_array_[set_of(line) * std::size_t(ways_)];
-    for (int w = 0; w < ways_; ++w) {
-        Way& way = base[w];
-        if (way.valid && way.line == line) {
-            way.last_use = ++stamp_;
-            ++hits_;
-            ready = way.ready;
-            return true;
-        }
-    }
-    return false;
-}
-
 TexelCache::Probe TexelCache::access(std::uint64_t line, std::uint64_t fill_ready) {
     const std::size_t set = set_of(line);
     Way* base = &ways_array_[set * std::size_t(ways_)];

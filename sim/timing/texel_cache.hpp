@@ -22,7 +22,19 @@ public:
     Probe probe(std::uint64_t line) const;
     // On a hit: access(line, ·) (LRU updated, the hit counted) and true with the line's
     // ready cycle in `ready`; on a miss: nothing changes (as probe), false.
-    bool access_if_hit(std::uint64_t line, std::uint64_t& ready);
+    bool access_if_hit(std::uint64_t line, std::uint64_t& ready) {
+        Way* base = &ways_array_[set_of(line) * std::size_t(ways_)];
+        for (int w = 0; w < ways_; ++w) {
+            Way& way = base[w];
+            if (way.valid && way.line == line) {
+                way.last_use = ++stamp_;
+                ++hits_;
+                ready = way.ready;
+                return true;
+            }
+        }
+        return false;
+    }
     // Looks `line` up and updates LRU; on a miss allocates it (evicting the least recently
     // used way of its set) with its data arriving at `fill_ready`.
     Probe access(std::uint64_t line, std::uint64_t fill_ready);

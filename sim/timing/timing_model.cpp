@@ -45,6 +45,10 @@ TimingModel::TimingModel(const HardwareConfig& cfg, bool contour_stage)
     pipes_.emplace_back("filter", StageKind::Filter, timing_, fifo(5), fifo(6));
     if (contour_stage_)
         pipes_.emplace_back("contour", StageKind::Contour, timing_, fifo(6), fifo(7));
+    for (int n = 0; n <= LineList::kCapacity; ++n) {
+        lines_ii_[std::size_t(n)] = timing_.lines_interval(n);
+        filter_ii_[std::size_t(n)] = timing_.filter_interval(n);
+    }
     // run_cycles() steps them with these template arguments.
     using W = PipeStage::Work;
     const W work[] = {W::Fixed, W::Fixed, W::Fixed, W::Lines, W::Passes, W::Fixed};
@@ -130,12 +134,12 @@ TimingStats TimingModel::run_cycles(const Source& source, const Sink& sink) {
                 // Nothing moved for two cycles and the raster cannot issue: jump to the first
                 // cycle at which a stage can move, counting the cycles before it as their
                 // steps would.
-                std::uint64_t next = tag_.sleep(t, pool);
-                for (PipeStage& p : pipes_) next = std::min(next, p.sleep(t));
+                std::uint64_t next = tag_.next_move(t, pool);
+                for (PipeStage& p : pipes_) next = std::min(next, p.next_move(t));
                 if (next == UINT64_MAX) throw std::logic_error("timing: no stage can ever move");
                 if (next > t) {
-                    for (PipeStage& p : pipes_) p.wake(next);
-                    tag_.wake(next);
+                    for (PipeStage& p : pipes_) p.count_skipped(next);
+                    tag_.count_skipped(next);
                     (pending ? raster.stall : raster.starve) += next - t;
                     for (TimedFifo& f : fifos_) f.begin_cycle(next - t); // cycles t + 1 … next
                     t = next;
@@ -178,8 +182,11 @@ TimingStats TimingModel::run_cycles(const Source& source, const Sink& sink) {
         if (pending && raster_ready) {
             TimedPixel& x = pool.commit_next();
             x.issue = t;
-            x.lines_ii = timing_.lines_interval(x.work.lines.size());
-            x.filter_ii = timing_.filter_interval(x.work.filter_passes);
+            x.lines_ii = lines_ii_[std::size_t(x.work.lines.size())];
+            const int passes = x.work.filter_passes;
+            x.filter_ii = passes >= 0 && passes <= LineList::kCapacity
+                              ? filter_ii_[std::size_t(passes)]
+                              : timing_.filter_interval(passes);
             fifos_[0].push({x.seq, t + 1});
             pending = false;
             did = 1;

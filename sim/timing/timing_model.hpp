@@ -23,6 +23,7 @@
 // pixel it fills is the next to enter the unit.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -93,6 +94,9 @@ private:
     TagCheck tag_;
     CycleObserver* observer_ = nullptr;
     bool skip_idle_ = true;
+    // StageTiming::lines_interval and filter_interval of 0 … LineList::kCapacity lines or
+    // passes (a pixel makes at most 8 passes: 4 lookups × 2 levels), looked up at issue.
+    std::array<int, LineList::kCapacity + 1> lines_ii_{}, filter_ii_{};
 };
 
 } // namespace texsim::timing
