@@ -28,16 +28,17 @@ public:
     RasterWalk(const Pipeline& p, RasterOrder order, int tile)
         : p_(p),
           order_(raster_order(p.scene().camera.width, p.scene().camera.height, order, tile)) {}
-    bool next(PixelResult& out) {
-        if (i_ >= order_.size()) return false;
+    bool done() const { return i_ >= order_.size(); }
+    // The next pixel (not done()), returned as evaluate() makes it: a caller that initialises
+    // a PixelResult with it copies nothing.
+    PixelResult next() {
         const auto [x, y] = order_[i_];
         if (i_ == 0 || order_[i_ - 1][1] != y || order_[i_ - 1][0] != x - 1)
             rows_ = p_.start_row(x, y);
         else
             p_.step_row(rows_);
-        out = p_.evaluate(x, y, rows_);
         ++i_;
-        return true;
+        return p_.evaluate(x, y, rows_);
     }
 
 private:
@@ -66,9 +67,9 @@ FrameTiming run_frame_timing(const Pipeline& p, CycleObserver* observer,
     };
     if (!retired) {
         // The PixelResult is needed only to describe the pixel's work.
-        PixelResult px;
         const auto source = [&](TimedPixel& x) {
-            if (!walk.next(px)) return false;
+            if (walk.done()) return false;
+            const PixelResult px = walk.next();
             x.x = px.x;
             x.y = px.y;
             memory.describe(px, x.work);
@@ -84,8 +85,9 @@ FrameTiming run_frame_timing(const Pipeline& p, CycleObserver* observer,
     std::vector<PixelResult> results(slots);
     std::uint64_t produced = 0;
     const auto source = [&](TimedPixel& x) {
+        if (walk.done()) return false;
         PixelResult& px = results[std::size_t(produced) & (slots - 1)];
-        if (!walk.next(px)) return false;
+        px = walk.next();
         ++produced;
         x.x = px.x;
         x.y = px.y;
@@ -111,10 +113,10 @@ FrameWork::FrameWork(const Pipeline& p)
     : cfg_(p.scene().hardware), contour_stage_(p.has_contour()) {
     const TextureMemory memory(p, Layout(cfg_.timing_layout), int(cfg_.cache_line_bytes));
     RasterWalk walk(p, RasterOrder(cfg_.timing_raster), int(cfg_.timing_tile_size));
-    PixelResult px;
     PixelWork w;
     first_line_.push_back(0);
-    while (walk.next(px)) {
+    while (!walk.done()) {
+        const PixelResult px = walk.next();
         memory.describe(px, w);
         xy_.push_back({px.x, px.y});
         passes_level_.push_back({w.filter_passes, w.level});
