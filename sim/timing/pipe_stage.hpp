@@ -87,7 +87,7 @@ template <bool kObserve, PipeStage::Work kWork, bool kLast, class Retire>
 [[gnu::always_inline]] inline int PipeStage::step(std::uint64_t t, TransactionPool& pool,
                                                   Retire&& retire, StageSignals* sig,
                                                   CycleSignals* cycle) {
-    const bool out_free = kLast || out_->can_push();
+    const bool out_free = kLast || out_->can_push(t);
     const bool head_leaves = size_ != 0 && front().eligible <= t && out_free;
     const bool room = size_ - (head_leaves ? 1 : 0) < capacity_;
     const bool ready = room && t >= next_accept_;
@@ -103,7 +103,7 @@ template <bool kObserve, PipeStage::Work kWork, bool kLast, class Retire>
     }
     bool accepted = false;
     if (valid && ready) {
-        const std::uint64_t seq = in_->pop().seq;
+        const std::uint64_t seq = in_->pop(t).seq;
         int ii = 1, l = fixed_latency_;
         if constexpr (kWork == Work::Lines) {
             ii = l = pool.at(seq).lines_ii;
@@ -126,8 +126,8 @@ template <bool kObserve, PipeStage::Work kWork, bool kLast, class Retire>
             retire(front().seq, t);
             pop_pipe();
             pushed = true;
-        } else if (out_->can_push()) {
-            out_->push({front().seq, t + 1});
+        } else if (out_->can_push(t)) {
+            out_->push({front().seq, t + 1}, t);
             pop_pipe();
             pushed = true;
         } else {

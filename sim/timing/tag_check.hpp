@@ -59,7 +59,7 @@ template <bool kObserve>
 [[gnu::always_inline]] inline int TagCheck::step(std::uint64_t t, TransactionPool& pool,
                                                  StageSignals* sig, CycleSignals* cycle) {
     const bool valid = in_->can_pop(t);
-    const bool ready = !checking_ && fragments_->can_push();
+    const bool ready = !checking_ && fragments_->can_push(t);
     if constexpr (kObserve) {
         sig->valid = valid;
         sig->ready = ready;
@@ -71,7 +71,7 @@ template <bool kObserve>
     }
     bool accepted = false;
     if (valid && ready) {
-        seq_ = in_->pop().seq;
+        seq_ = in_->pop(t).seq;
         next_line_ = 0;
         line_count_ = pool.at(seq_).work.lines.size();
         ready_ = t + 1;
@@ -107,8 +107,8 @@ template <bool kObserve>
         }
         ++next_line_;
     }
-    if (next_line_ == lines.size() && fragments_->can_push()) {
-        fragments_->push({seq_, ready_});
+    if (next_line_ == lines.size() && fragments_->can_push(t)) {
+        fragments_->push({seq_, ready_}, t);
         x.all_hits = all_hits_;
         if constexpr (kObserve) {
             cycle->tag_done = true;

@@ -128,9 +128,8 @@ TimingStats TimingModel::run_cycles(const Source& source, const Sink& sink) {
                 source_done = true;
         }
         if (source_done && !pending && pool.empty()) break;
-        for (TimedFifo& f : fifos_) f.begin_cycle();
         if constexpr (kSkipIdle) {
-            if (idle_run >= 2 && !(pending && fifos_[0].can_push())) {
+            if (idle_run >= 2 && !(pending && fifos_[0].can_push(t))) {
                 // Nothing moved for two cycles and the raster cannot issue: jump to the first
                 // cycle at which a stage can move, counting the cycles before it as their
                 // steps would.
@@ -141,7 +140,6 @@ TimingStats TimingModel::run_cycles(const Source& source, const Sink& sink) {
                     for (PipeStage& p : pipes_) p.count_skipped(next);
                     tag_.count_skipped(next);
                     (pending ? raster.stall : raster.starve) += next - t;
-                    for (TimedFifo& f : fifos_) f.begin_cycle(next - t); // cycles t + 1 … next
                     t = next;
                 }
             }
@@ -169,7 +167,7 @@ TimingStats TimingModel::run_cycles(const Source& source, const Sink& sink) {
         did |= pipes_[1].step<kObserve, W::Fixed, false>(t, pool, retire, stage_sig(2), &sig);
         did |= pipes_[0].step<kObserve, W::Fixed, false>(t, pool, retire, stage_sig(1), &sig);
         // Raster: one pixel per cycle into the unit.
-        const bool raster_ready = fifos_[0].can_push();
+        const bool raster_ready = fifos_[0].can_push(t);
         if constexpr (kObserve) {
             StageSignals& rs = sig.stages[0];
             rs.valid = pending;
@@ -187,7 +185,7 @@ TimingStats TimingModel::run_cycles(const Source& source, const Sink& sink) {
             x.filter_ii = passes >= 0 && passes <= LineList::kCapacity
                               ? filter_ii_[std::size_t(passes)]
                               : timing_.filter_interval(passes);
-            fifos_[0].push({x.seq, t + 1});
+            fifos_[0].push({x.seq, t + 1}, t);
             pending = false;
             did = 1;
             ++raster.busy;
@@ -209,7 +207,7 @@ TimingStats TimingModel::run_cycles(const Source& source, const Sink& sink) {
     stats.stages.push_back(tag_.stats());
     for (std::size_t k = n_front_; k < n_pipes; ++k) stats.stages.push_back(pipes_[k].stats());
     for (std::size_t k = 0; k < fifos_.size(); ++k)
-        stats.fifos.push_back({fifo_names_[k], fifos_[k].depth(), fifos_[k].full_cycles()});
+        stats.fifos.push_back({fifo_names_[k], fifos_[k].depth(), fifos_[k].full_cycles(t)});
     stats.cache_hits = cache_.hits();
     stats.cache_misses = cache_.misses();
     stats.memory_requests = memory_.requests();
