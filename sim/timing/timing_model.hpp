@@ -20,7 +20,7 @@
 //         },
 //         [&](const TimedPixel& p) { … p.issue, p.retire, p.all_hits … });  // or {} for none
 // The source is called at most once per cycle, one pixel ahead of the raster's issue; the
-// pixel it fills is the next to enter the unit.
+// pixel it fills is the next to enter the unit. Both are std::function: one call per pixel.
 #pragma once
 
 #include <array>
@@ -57,12 +57,11 @@ public:
     const StageTiming& timing() const { return timing_; }
     // Per-cycle signals go to the observer (a VCD writer); without one none are built.
     void set_observer(CycleObserver* o) { observer_ = o; }
-    // With no observer, a stage that cannot move (blocked by a full FIFO, waiting for its
-    // input, a memory arrival or the end of its latency) is not stepped until the cycle it
-    // could, or a neighbour's push or pop changes its FIFOs; its statistics count the cycles
-    // it skipped as the step would have, and runs of cycles in which no stage moves are
-    // jumped over. The results are the same either way (tests/test_timing.cpp compares
-    // them). On by default.
+    // With no observer, a run of cycles in which no stage can move (all blocked or waiting:
+    // for an input, a memory arrival, the end of a latency) is jumped over, each stage's
+    // statistics counting the skipped cycles as its steps would have. The results are the
+    // same either way (tests/test_timing.cpp and test_timing_frame.cpp compare them). On by
+    // default.
     void set_skip_idle(bool on) { skip_idle_ = on; }
     // Stage names in pipeline order: raster, perspective, lod, address, tag, read, filter[,
     // contour].
