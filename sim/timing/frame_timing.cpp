@@ -28,16 +28,17 @@ public:
     RasterWalk(const Pipeline& p, RasterOrder order, int tile)
         : p_(p),
           order_(raster_order(p.scene().camera.width, p.scene().camera.height, order, tile)) {}
-    bool next(PixelResult& out) {
-        if (i_ >= order_.size()) return false;
+    bool done() const { return i_ >= order_.size(); }
+    // The next pixel (not done()), returned as evaluate() makes it: a caller that initialises
+    // a PixelResult with it copies nothing.
+    PixelResult next() {
         const auto [x, y] = order_[i_];
         if (i_ == 0 || order_[i_ - 1][1] != y || order_[i_ - 1][0] != x - 1)
             rows_ = p_.start_row(x, y);
         else
             p_.step_row(rows_);
-        out = p_.evaluate(x, y, rows_);
         ++i_;
-        return true;
+        return p_.evaluate(x, y, rows_);
     }
 
 private:
@@ -59,19 +60,89 @@ FrameTiming run_frame_timing(const Pipeline& p, CycleObserver* observer,
     RasterWalk walk(p, RasterOrder(cfg.timing_raster), int(cfg.timing_tile_size));
     FrameTiming out;
     out.cycles.resize(std::size_t(w) * std::size_t(h));
-    const auto source = [&](Transaction& x) {
-        if (!walk.next(x.result)) return false;
-        x.work = memory.describe(x.result);
+    const auto record = [&](const TimedPixel& x) {
+        if (x.retire > UINT32_MAX) throw std::range_error("timing: more than 2^32 cycles");
+        out.cycles[std::size_t(x.y) * std::size_t(w) + std::size_t(x.x)] = {
+            std::uint32_t(x.issue), std::uint32_t(x.retire)};
+    };
+    if (!retired) {
+        // The PixelResult is needed only to describe the pixel's work.
+        const auto source = [&](TimedPixel& x) {
+            if (walk.done()) return false;
+            const PixelResult px = walk.next();
+            x.x = px.x;
+            x.y = px.y;
+            memory.describe(px, x.work);
+            return true;
+        };
+        out.stats = model.run(source, record);
+        return out;
+    }
+    // The PixelResults of the pixels in flight (and the one about to issue), by sequence
+    // number: the source evaluates pixel n into slot n, its retirement hands it on.
+    std::size_t slots = 1;
+    while (slots < model.max_in_flight() + 1) slots *= 2;
+    std::vector<PixelResult> results(slots);
+    std::uint64_t produced = 0;
+    const auto source = [&](TimedPixel& x) {
+        if (walk.done()) return false;
+        PixelResult& px = results[std::size_t(produced) & (slots - 1)];
+        px = walk.next();
+        ++produced;
+        x.x = px.x;
+        x.y = px.y;
+        memory.describe(px, x.work);
         return true;
     };
-    const auto sink = [&](Transaction&& x) {
-        if (x.retire > UINT32_MAX) throw std::range_error("timing: more than 2^32 cycles");
-        out.cycles[std::size_t(x.result.y) * std::size_t(w) + std::size_t(x.result.x)] = {
-            std::uint32_t(x.issue), std::uint32_t(x.retire)};
-        if (retired) retired(x);
+    Transaction t;
+    const auto sink = [&](const TimedPixel& x) {
+        record(x);
+        t.result = std::move(results[std::size_t(x.seq) & (slots - 1)]);
+        t.work = x.work;
+        t.seq = x.seq;
+        t.issue = x.issue;
+        t.retire = x.retire;
+        t.all_hits = x.all_hits;
+        retired(t);
     };
     out.stats = model.run(source, sink);
     return out;
+}
+
+FrameWork::FrameWork(const Pipeline& p)
+    : cfg_(p.scene().hardware), contour_stage_(p.has_contour()) {
+    const TextureMemory memory(p, Layout(cfg_.timing_layout), int(cfg_.cache_line_bytes));
+    RasterWalk walk(p, RasterOrder(cfg_.timing_raster), int(cfg_.timing_tile_size));
+    PixelWork w;
+    first_line_.push_back(0);
+    while (!walk.done()) {
+        const PixelResult px = walk.next();
+        memory.describe(px, w);
+        xy_.push_back({px.x, px.y});
+        passes_level_.push_back({w.filter_passes, w.level});
+        lines_.insert(lines_.end(), w.lines.begin(), w.lines.end());
+        if (lines_.size() > UINT32_MAX) throw std::range_error("timing: frame too large");
+        first_line_.push_back(std::uint32_t(lines_.size()));
+    }
+}
+
+TimingStats FrameWork::run(const std::function<void(const TimedPixel&)>& retired,
+                           bool skip_idle) const {
+    TimingModel model(cfg_, contour_stage_);
+    model.set_skip_idle(skip_idle);
+    std::size_t k = 0;
+    const auto source = [&](TimedPixel& x) {
+        if (k == xy_.size()) return false;
+        x.x = xy_[k][0];
+        x.y = xy_[k][1];
+        x.work.filter_passes = passes_level_[k][0];
+        x.work.level = passes_level_[k][1];
+        for (std::uint32_t l = first_line_[k]; l < first_line_[k + 1]; ++l)
+            x.work.lines.push_back(lines_[l]);
+        ++k;
+        return true;
+    };
+    return model.run(source, retired);
 }
 
 } // namespace texsim::timing

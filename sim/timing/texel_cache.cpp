@@ -14,11 +14,12 @@ TexelCache::TexelCache(std::int64_t size_bytes, int ways, int line_bytes) : ways
                                       std::to_string(line_bytes) + " bytes, fewer than its " +
                                       std::to_string(ways) + " ways");
     sets_ = int(lines / ways);
+    if (sets_ > 1 && (sets_ & (sets_ - 1)) == 0) set_mask_ = std::uint64_t(sets_ - 1);
     ways_array_.resize(std::size_t(sets_) * std::size_t(ways_));
 }
 
 TexelCache::Probe TexelCache::probe(std::uint64_t line) const {
-    const std::size_t set = std::size_t(line % std::uint64_t(sets_));
+    const std::size_t set = set_of(line);
     for (int w = 0; w < ways_; ++w) {
         const Way& way = ways_array_[set * std::size_t(ways_) + std::size_t(w)];
         if (way.valid && way.line == line) return {true, way.ready};
@@ -27,7 +28,7 @@ TexelCache::Probe TexelCache::probe(std::uint64_t line) const {
 }
 
 TexelCache::Probe TexelCache::access(std::uint64_t line, std::uint64_t fill_ready) {
-    const std::size_t set = std::size_t(line % std::uint64_t(sets_));
+    const std::size_t set = set_of(line);
     Way* base = &ways_array_[set * std::size_t(ways_)];
     ++stamp_;
     Way* victim = base;
