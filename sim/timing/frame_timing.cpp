@@ -32,16 +32,29 @@ public:
     // The next pixel (not done()), returned as evaluate() makes it: a caller that initialises
     // a PixelResult with it copies nothing.
     PixelResult next() {
+        const auto [x, y] = advance();
+        return p_.evaluate(x, y, rows_);
+    }
+    // The next pixel's lookups through the fast path (Pipeline::lookups), for a scene without
+    // free forms.
+    void next_lookups(int& x, int& y, PixelLookups& out) {
+        const auto xy = advance();
+        x = xy[0];
+        y = xy[1];
+        p_.lookups(x, y, rows_, out);
+    }
+
+private:
+    std::array<int, 2> advance() {
         const auto [x, y] = order_[i_];
         if (i_ == 0 || order_[i_ - 1][1] != y || order_[i_ - 1][0] != x - 1)
             rows_ = p_.start_row(x, y);
         else
             p_.step_row(rows_);
         ++i_;
-        return p_.evaluate(x, y, rows_);
+        return {x, y};
     }
 
-private:
     const Pipeline& p_;
     std::vector<std::array<int, 2>> order_;
     std::size_t i_ = 0;
@@ -65,6 +78,18 @@ FrameTiming run_frame_timing(const Pipeline& p, CycleObserver* observer,
         out.cycles[std::size_t(x.y) * std::size_t(w) + std::size_t(x.x)] = {
             std::uint32_t(x.issue), std::uint32_t(x.retire)};
     };
+    if (!retired && !p.freeform()) {
+        // Only the work is needed: the fast path's lookups and footprints describe it.
+        PixelLookups lookups;
+        const auto source = [&](TimedPixel& x) {
+            if (walk.done()) return false;
+            walk.next_lookups(x.x, x.y, lookups);
+            memory.describe(lookups, x.work);
+            return true;
+        };
+        out.stats = model.run(source, record);
+        return out;
+    }
     if (!retired) {
         // The PixelResult is needed only to describe the pixel's work.
         const auto source = [&](TimedPixel& x) {

@@ -66,23 +66,41 @@ std::uint64_t TextureMemory::texel_address(std::size_t texture, int level, int i
     return 0;
 }
 
-void TextureMemory::add_level(std::size_t texture, const LevelAddress& a, int pair_fine,
+void TextureMemory::add_level(std::size_t texture, int level, const std::array<std::int32_t, 2>& i,
+                              const std::array<std::int32_t, 2>& j, int pair_fine,
                               PixelWork& w) const {
     for (int k = 0; k < 4; ++k) {
-        if (a.border_mask >> k & 1) continue;
-        const std::uint64_t addr = texel_address(texture, a.level, a.i[std::size_t(k & 1)],
-                                                 a.j[std::size_t(k >> 1)], pair_fine);
+        const std::int32_t ti = i[std::size_t(k & 1)], tj = j[std::size_t(k >> 1)];
+        if (ti < 0 || tj < 0) continue; // the border colour: no texel fetched
+        const std::uint64_t addr = texel_address(texture, level, ti, tj, pair_fine);
         w.lines.add_distinct(addr / std::uint64_t(line_bytes_));
     }
 }
 
 void TextureMemory::add_lookup(const MipChain* chain, const SampleResult& s, PixelWork& w) const {
     const std::size_t texture = std::size_t(chain - pipeline_.textures().data());
-    add_level(texture, s.addr.fine, s.addr.fine.level, w);
+    const LevelAddress &f = s.addr.fine, &c = s.addr.coarse;
+    add_level(texture, f.level, f.i, f.j, f.level, w);
     w.filter_passes += 1;
     if (s.addr.two_levels) {
-        add_level(texture, s.addr.coarse, s.addr.fine.level, w);
+        add_level(texture, c.level, c.i, c.j, f.level, w);
         w.filter_passes += 1;
+    }
+}
+
+void TextureMemory::describe(const PixelLookups& px, PixelWork& w) const {
+    w.clear();
+    for (int k = 0; k < px.count; ++k) {
+        const std::size_t texture =
+            std::size_t(px.chain[std::size_t(k)] - pipeline_.textures().data());
+        const FastSample& s = px.sample[std::size_t(k)];
+        add_level(texture, s.fine.level, s.fine.i, s.fine.j, s.fine.level, w);
+        w.filter_passes += 1;
+        if (s.two_levels) {
+            add_level(texture, s.coarse.level, s.coarse.i, s.coarse.j, s.fine.level, w);
+            w.filter_passes += 1;
+        }
+        if (k == 0) w.level = s.fine.level;
     }
 }
 

@@ -30,6 +30,8 @@ public:
     std::uint64_t texel_address(std::size_t texture, int level, int i, int j, int pair_fine) const;
     // The pixel's lines and filter passes, from every lookup it made, into `w` (cleared first).
     void describe(const PixelResult& px, PixelWork& w) const;
+    // The same from the fast path's lookups (Pipeline::lookups): the same lines and passes.
+    void describe(const PixelLookups& px, PixelWork& w) const;
     PixelWork describe(const PixelResult& px) const {
         PixelWork w;
         describe(px, w);
@@ -44,7 +46,9 @@ private:
         std::vector<std::uint64_t> level_base; // per level, in this layout
     };
     void add_lookup(const MipChain* chain, const SampleResult& s, PixelWork& w) const;
-    void add_level(std::size_t texture, const LevelAddress& a, int pair_fine, PixelWork& w) const;
+    // The four texels of a level's footprint (i, j < 0: a border texel, not fetched).
+    void add_level(std::size_t texture, int level, const std::array<std::int32_t, 2>& i,
+                   const std::array<std::int32_t, 2>& j, int pair_fine, PixelWork& w) const;
 
     const Pipeline& pipeline_;
     Layout layout_;
