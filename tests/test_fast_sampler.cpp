@@ -287,3 +287,37 @@ TEST_CASE("fast path: full-size frames of the planar scenes equal evaluate()") {
         CHECK(differ == 0);
     }
 }
+
+TEST_CASE("fast path: a span's lookups equal each pixel's, footprints and all") {
+    for (const std::string& rel : texsim::testing::planar_regression_scenes()) {
+        const texsim::Scene scene = texsim::load_scene(source_path(rel));
+        const texsim::Pipeline p(scene, texsim::PipelineOptions{false});
+        const int w = scene.camera.width;
+        std::vector<texsim::PixelLookups> span(static_cast<std::size_t>(w));
+        std::size_t differ = 0, looked = 0;
+        for (int y = 0; y < scene.camera.height; ++y) {
+            const int x0 = y % 5; // spans that start mid-row
+            REQUIRE(p.lookups_span(x0, y, w - x0, span.data()));
+            std::vector<texsim::PerspectiveNumerators> rows = p.start_row(x0, y);
+            for (int x = x0; x < w; ++x, p.step_row(rows)) {
+                texsim::PixelLookups one;
+                REQUIRE(p.lookups(x, y, rows, one));
+                const texsim::PixelLookups& s = span[std::size_t(x - x0)];
+                bool same = s.object == one.object && s.count == one.count;
+                for (int k = 0; same && k < one.count; ++k) {
+                    const texsim::FastSample &a = s.sample[std::size_t(k)],
+                                             &b = one.sample[std::size_t(k)];
+                    same = s.chain[std::size_t(k)] == one.chain[std::size_t(k)] &&
+                           a.color == b.color && a.fine.i == b.fine.i && a.fine.j == b.fine.j &&
+                           a.fine.level == b.fine.level && a.coarse.i == b.coarse.i &&
+                           a.coarse.j == b.coarse.j && a.two_levels == b.two_levels;
+                }
+                differ += same ? 0 : 1;
+                looked += std::size_t(one.count);
+            }
+        }
+        INFO(rel);
+        CHECK(looked > 0);
+        CHECK(differ == 0);
+    }
+}

@@ -353,21 +353,22 @@ TEXSIM_AVX512 std::uint64_t FastSampler::colour_avx512(const Numerators& n, int 
                              up_g,
                              _mm512_or_si512(border, _mm512_slli_epi64(border, 32))};
     V even[kGroups], odd[kGroups];
-    for (int g = 0; g < groups; ++g) level_blend(tables, u[g], v[g], fine[g], even[g], odd[g]);
+    const bool trilinear = filter_ == Filter::Trilinear;
+    for (int g = 0; g < groups; ++g) {
+        level_blend(tables, u[g], v[g], fine[g], even[g], odd[g]);
+        if (!trilinear) continue;
+        // The coarse level beside the fine one: the two chains are independent.
+        const __mmask8 two =
+            _mm512_cmpgt_epi64_mask(gamma[g], zero) & _mm512_cmpneq_epi64_mask(coarse[g], fine[g]);
+        if (two) {
+            V ce, co;
+            level_blend(tables, u[g], v[g], coarse[g], ce, co);
+            even[g] = _mm512_mask_mov_epi64(even[g], two, lerp(even[g], ce, gamma[g], drop_g, up_g));
+            odd[g] = _mm512_mask_mov_epi64(odd[g], two, lerp(odd[g], co, gamma[g], drop_g, up_g));
+        }
+    }
     std::uint64_t rest = 0;
     for (int g = 0; g < groups; ++g) {
-        if (filter_ == Filter::Trilinear) {
-            const __mmask8 two = _mm512_cmpgt_epi64_mask(gamma[g], zero) &
-                                 _mm512_cmpneq_epi64_mask(coarse[g], fine[g]);
-            if (two) {
-                V ce, co;
-                level_blend(tables, u[g], v[g], coarse[g], ce, co);
-                even[g] =
-                    _mm512_mask_mov_epi64(even[g], two, lerp(even[g], ce, gamma[g], drop_g, up_g));
-                odd[g] =
-                    _mm512_mask_mov_epi64(odd[g], two, lerp(odd[g], co, gamma[g], drop_g, up_g));
-            }
-        }
         // The final rounding, half up, and the colour's four bytes.
         const V round = splat(0x0000008000000080ll);
         const V e = _mm512_srli_epi64(_mm512_add_epi64(even[g], round), 8);

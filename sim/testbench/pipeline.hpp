@@ -162,6 +162,9 @@ public:
     // (false when it has them: their pixels take evaluate()).
     bool lookups(int x, int y, const std::vector<PerspectiveNumerators>& rows,
                  PixelLookups& out) const;
+    // The same for pixels x0 … x0 + count − 1 of scanline y into out[0 … count − 1], each
+    // binding's lookups made in batches (FastSampler::sample_batch); false with free forms.
+    bool lookups_span(int x0, int y, int count, PixelLookups* out) const;
     void step_row(std::vector<PerspectiveNumerators>& rows) const;
 
 private:

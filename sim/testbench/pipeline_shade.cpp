@@ -42,6 +42,54 @@ bool Pipeline::lookups(int x, int y, const std::vector<PerspectiveNumerators>& r
     return true;
 }
 
+bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out) const {
+    if (freeform_) return false;
+    std::vector<PerspectiveNumerators> rows = start_row(x0, y);
+    if (planes_.size() != 1) {
+        for (int k = 0; k < count; ++k, step_row(rows)) lookups(x0 + k, y, rows, out[k]);
+        return true;
+    }
+    // One plane: visible where its N_w > 0; each binding's lookups batched over the visible
+    // pixels, in evaluate()'s order (texture, shape, inside, outside).
+    constexpr int kBatch = FastSampler::kBatch;
+    const PlaneSetup& plane = planes_[0];
+    std::array<PerspectiveNumerators, kBatch> n;
+    std::array<int, kBatch> pixel{}, xs{};
+    std::array<FastSample, kBatch> samples;
+    for (int base = 0; base < count; base += kBatch) {
+        const int m = std::min(kBatch, count - base);
+        int seen = 0;
+        for (int k = 0; k < m; ++k) {
+            PixelLookups& o = out[base + k];
+            o.count = 0;
+            o.object = rows[plane.rows].n[2] + std::int64_t(k) * plane.persp.a[2] > 0 ? 0 : -1;
+            if (o.object == 0) pixel[std::size_t(seen++)] = k;
+        }
+        for (const std::optional<BoundTexture>* t :
+             {&plane.texture, &plane.shape, &plane.inside, &plane.outside}) {
+            if (!*t || seen == 0) continue;
+            const BoundTexture& b = **t;
+            for (int c = 0; c < seen; ++c) {
+                const int k = pixel[std::size_t(c)];
+                for (std::size_t r = 0; r < 3; ++r)
+                    n[std::size_t(c)].n[r] = rows[b.rows].n[r] + std::int64_t(k) * b.persp.a[r];
+                xs[std::size_t(c)] = x0 + base + k;
+            }
+            b.fast->sample_batch(n.data(), xs.data(), y, seen, samples.data());
+            for (int c = 0; c < seen; ++c) {
+                PixelLookups& o = out[base + pixel[std::size_t(c)]];
+                o.chain[std::size_t(o.count)] = b.chain;
+                o.sample[std::size_t(o.count)] = samples[std::size_t(c)];
+                ++o.count;
+            }
+        }
+        for (std::size_t i = 0; i < row_sets_.size(); ++i)
+            for (int r = 0; r < 3; ++r)
+                rows[i].n[std::size_t(r)] += std::int64_t(m) * row_sets_[i]->a[std::size_t(r)];
+    }
+    return true;
+}
+
 Rgba8 Pipeline::contour_color(std::uint16_t t_unrounded, std::int32_t lambda, const Rgba8& in,
                               const Rgba8& out) const {
     // As in evaluate(): T with guard bits, λ less the filter-diameter factor, saturated into

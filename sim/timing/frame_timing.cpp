@@ -35,13 +35,23 @@ public:
         const auto [x, y] = advance();
         return p_.evaluate(x, y, rows_);
     }
-    // The next pixel's lookups through the fast path (Pipeline::lookups), for a scene without
-    // free forms.
-    void next_lookups(int& x, int& y, PixelLookups& out) {
-        const auto xy = advance();
-        x = xy[0];
-        y = xy[1];
-        p_.lookups(x, y, rows_, out);
+    // The next pixel's lookups through the fast path, for a scene without free forms: the
+    // lookups of the whole span it starts (a scanline, or a tile's row) are made at once
+    // (Pipeline::lookups_span).
+    const PixelLookups& next_lookups(int& x, int& y) {
+        const auto [px, py] = order_[i_];
+        if (i_ == 0 || order_[i_ - 1][1] != py || order_[i_ - 1][0] != px - 1) {
+            std::size_t end = i_ + 1;
+            while (end < order_.size() && order_[end][1] == py &&
+                   order_[end][0] == order_[end - 1][0] + 1)
+                ++end;
+            span_.resize(end - i_);
+            p_.lookups_span(px, py, int(span_.size()), span_.data());
+            span_start_ = i_;
+        }
+        x = px;
+        y = py;
+        return span_[i_++ - span_start_];
     }
 
 private:
@@ -59,6 +69,8 @@ private:
     std::vector<std::array<int, 2>> order_;
     std::size_t i_ = 0;
     std::vector<PerspectiveNumerators> rows_;
+    std::vector<PixelLookups> span_; // next_lookups: the current span's lookups
+    std::size_t span_start_ = 0;
 };
 
 } // namespace
@@ -80,11 +92,9 @@ FrameTiming run_frame_timing(const Pipeline& p, CycleObserver* observer,
     };
     if (!retired && !p.freeform()) {
         // Only the work is needed: the fast path's lookups and footprints describe it.
-        PixelLookups lookups;
         const auto source = [&](TimedPixel& x) {
             if (walk.done()) return false;
-            walk.next_lookups(x.x, x.y, lookups);
-            memory.describe(lookups, x.work);
+            memory.describe(walk.next_lookups(x.x, x.y), x.work);
             return true;
         };
         out.stats = model.run(source, record);
