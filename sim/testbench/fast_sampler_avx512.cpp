@@ -71,8 +71,44 @@ TEXSIM_AVX512 inline V vector_texcoord(V num, V r, V k, int up, __mmask8& skip) 
     const V zero = _mm512_setzero_si512(), one = splat(1);
     const std::int64_t pos_limit = TexCoord::raw_max >> up, neg_limit = -(TexCoord::raw_min >> up);
     const __mmask8 neg = _mm512_cmplt_epi64_mask(num, zero);
-    V hi;
-    const V lo = mul_wide(_mm512_abs_epi64(num), r, hi);
+    const V magnitude = _mm512_abs_epi64(num);
+    const V lo52 = _mm512_madd52lo_epu64(zero, magnitude, r);
+    const V hi52 = _mm512_madd52hi_epu64(zero, magnitude, r);
+    // P = hi·2^52 + lo (IFMA's halves), rounded by the constant h = 2^(k−1) (h − 1 for a
+    // negative product, see below) and shifted by k, without a 128-bit add:
+    //   k ≤ 52: h sits in the low half:  q = hi·2^(52−k) + ⌊(lo + h) / 2^k⌋  (2^52 is a multiple
+    //           of 2^k); hi ≥ 2^(k+11) makes q ≥ 2^63, far past s16.8: saturated (q, possibly
+    //           wrapped, is not used).
+    //   k ≥ 53: h sits in the high half: q = ⌊(hi + 2^(k−53)) / 2^(k−52)⌋ (lo < 2^52 cannot
+    //           carry past the bits shifted out); for a negative product with lo = 0 the − 1
+    //           borrows from the high half, so such a lane takes the general path.
+    const __mmask8 high = _mm512_cmpge_epi64_mask(k, splat(53));
+    const __mmask8 in_range =
+        _mm512_cmpge_epi64_mask(k, one) & _mm512_cmple_epi64_mask(k, splat(126));
+    if (in_range == 0xFF && (neg & high & _mm512_cmpeq_epi64_mask(lo52, zero)) == 0) {
+        const V km1 = _mm512_sub_epi64(k, one);
+        const V h = _mm512_mask_sub_epi64(_mm512_sllv_epi64(one, km1), neg,
+                                          _mm512_sllv_epi64(one, km1), one);
+        const V q_low = _mm512_add_epi64(_mm512_sllv_epi64(hi52, _mm512_sub_epi64(splat(52), k)),
+                                         _mm512_srlv_epi64(_mm512_add_epi64(lo52, h), k));
+        const V k52 = _mm512_sub_epi64(k, splat(52));
+        const V q_high = _mm512_srlv_epi64(
+            _mm512_add_epi64(hi52, _mm512_sllv_epi64(one, _mm512_sub_epi64(k52, one))), k52);
+        const V q = _mm512_mask_mov_epi64(q_low, high, q_high);
+        const __mmask8 over =
+            __mmask8(~high) &
+            _mm512_test_epi64_mask(_mm512_srlv_epi64(hi52, _mm512_add_epi64(k, splat(11))),
+                                   _mm512_srlv_epi64(hi52, _mm512_add_epi64(k, splat(11))));
+        const __mmask8 sat_pos =
+            __mmask8(~neg) & (over | _mm512_cmpgt_epu64_mask(q, splat(pos_limit)));
+        const __mmask8 sat_neg = neg & (over | _mm512_cmpgt_epu64_mask(q, splat(neg_limit)));
+        V c = _mm512_sllv_epi64(_mm512_mask_sub_epi64(q, neg, zero, q), splat(up));
+        c = _mm512_mask_mov_epi64(c, sat_pos, splat(TexCoord::raw_max));
+        return _mm512_mask_mov_epi64(c, sat_neg, splat(TexCoord::raw_min));
+    }
+    // The general case: the 128-bit product, any k in 1 … 126.
+    const V hi = _mm512_srli_epi64(hi52, 12);
+    const V lo = _mm512_or_si512(lo52, _mm512_slli_epi64(hi52, 52));
     skip |= _mm512_cmplt_epi64_mask(k, one) | _mm512_cmpgt_epi64_mask(k, splat(126));
     // The rounding constant: 2^(k−1) for a positive product, 2^(k−1) − 1 for a negative one
     // (−⌊(P + 2^(k−1) − 1) / 2^k⌋ = ⌊(−P + 2^(k−1)) / 2^k⌋).
@@ -363,7 +399,8 @@ TEXSIM_AVX512 std::uint64_t FastSampler::colour_avx512(const Numerators& n, int 
         if (two) {
             V ce, co;
             level_blend(tables, u[g], v[g], coarse[g], ce, co);
-            even[g] = _mm512_mask_mov_epi64(even[g], two, lerp(even[g], ce, gamma[g], drop_g, up_g));
+            even[g] =
+                _mm512_mask_mov_epi64(even[g], two, lerp(even[g], ce, gamma[g], drop_g, up_g));
             odd[g] = _mm512_mask_mov_epi64(odd[g], two, lerp(odd[g], co, gamma[g], drop_g, up_g));
         }
     }
