@@ -85,14 +85,24 @@ std::uint64_t evaluate_rows(const Pipeline& p, Path path, int first, int step) {
 
 std::atomic<std::uint64_t> g_sink{0}; // checksums land here
 
-std::uint64_t evaluate_frame(const Pipeline& p, Path path, int threads) {
+// The multi-thread row runs several frames per start of its threads, as a renderer keeps its
+// pool: a frame of the fast path takes a few milliseconds, and starting and joining the threads
+// (and the slower thread's last rows) for each one would be measured with it. About four
+// million lookups per start.
+int frames_per_launch(double lookups_per_frame) {
+    return std::clamp(int(4e6 / std::max(1.0, lookups_per_frame)), 1, 32);
+}
+
+std::uint64_t evaluate_frame(const Pipeline& p, Path path, int threads, int frames = 1) {
     if (threads <= 1) {
         g_sink += evaluate_rows(p, path, 0, 1);
         return 0;
     }
     std::vector<std::thread> pool;
     for (int i = 0; i < threads; ++i)
-        pool.emplace_back([&p, path, i, threads] { g_sink += evaluate_rows(p, path, i, threads); });
+        pool.emplace_back([&p, path, i, threads, frames] {
+            for (int f = 0; f < frames; ++f) g_sink += evaluate_rows(p, path, i, threads);
+        });
     for (std::thread& t : pool) t.join();
     return 0;
 }
@@ -167,8 +177,10 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
                     double(oiio.size())});
     if (threads > 1)
         work.push_back({"functional, colour only, " + std::to_string(threads) + " threads",
-                        [&] { return evaluate_frame(functional, Path::Shade, threads); }, lookups,
-                        threads});
+                        [&, frames = frames_per_launch(lookups)] {
+                            return evaluate_frame(functional, Path::Shade, threads, frames);
+                        },
+                        lookups * frames_per_launch(lookups), threads});
     // The cost of each effect the scene uses: the same scene with it switched off.
     std::vector<std::unique_ptr<Pipeline>> without;
     const auto add_without = [&](const std::string& effect, bool Effects::*flag) {

@@ -21,56 +21,65 @@ std::vector<std::array<int, 2>> raster_order(int w, int h, RasterOrder order, in
 
 namespace {
 
-// Walks the Pipeline in raster order: a new row of accumulators at the start of every span
-// (a tile's row, or a scanline), forward differences along it.
+// Walks the Pipeline in raster order (the order raster_order() lists, made span by span
+// rather than stored: a frame's list would be 8 bytes a pixel), a span being a tile's row or a
+// scanline: a new row of accumulators at the start of every span, forward differences along
+// it.
 class RasterWalk {
 public:
     RasterWalk(const Pipeline& p, RasterOrder order, int tile)
-        : p_(p),
-          order_(raster_order(p.scene().camera.width, p.scene().camera.height, order, tile)) {}
-    bool done() const { return i_ >= order_.size(); }
+        : p_(p), w_(p.scene().camera.width), h_(p.scene().camera.height),
+          tile_(order == RasterOrder::Scanline ? std::max(w_, h_) : tile) {
+        span_len_ = std::min(w_, tile_);
+    }
+    bool done() const { return tile_y_ >= h_; }
     // The next pixel (not done()), returned as evaluate() makes it: a caller that initialises
     // a PixelResult with it copies nothing.
     PixelResult next() {
-        const auto [x, y] = advance();
-        return p_.evaluate(x, y, rows_);
-    }
-    // The next pixel's lookups through the fast path, for a scene without free forms: the
-    // lookups of the whole span it starts (a scanline, or a tile's row) are made at once
-    // (Pipeline::lookups_span).
-    const PixelLookups& next_lookups(int& x, int& y) {
-        const auto [px, py] = order_[i_];
-        if (i_ == 0 || order_[i_ - 1][1] != py || order_[i_ - 1][0] != px - 1) {
-            std::size_t end = i_ + 1;
-            while (end < order_.size() && order_[end][1] == py &&
-                   order_[end][0] == order_[end - 1][0] + 1)
-                ++end;
-            span_.resize(end - i_);
-            p_.lookups_span(px, py, int(span_.size()), span_.data());
-            span_start_ = i_;
-        }
-        x = px;
-        y = py;
-        return span_[i_++ - span_start_];
-    }
-
-private:
-    std::array<int, 2> advance() {
-        const auto [x, y] = order_[i_];
-        if (i_ == 0 || order_[i_ - 1][1] != y || order_[i_ - 1][0] != x - 1)
+        const int x = span_x_ + k_, y = y_;
+        if (k_ == 0)
             rows_ = p_.start_row(x, y);
         else
             p_.step_row(rows_);
-        ++i_;
-        return {x, y};
+        step();
+        return p_.evaluate(x, y, rows_);
+    }
+    // The next pixel's lookups through the fast path, for a scene without free forms: the
+    // lookups of the whole span it starts are made at once (Pipeline::lookups_span). Valid
+    // until the next call.
+    const PixelLookups& next_lookups(int& x, int& y) {
+        if (k_ == 0) {
+            lookups_.resize(std::size_t(span_len_));
+            p_.lookups_span(span_x_, y_, span_len_, lookups_.data());
+        }
+        x = span_x_ + k_;
+        y = y_;
+        const PixelLookups& l = lookups_[std::size_t(k_)];
+        step();
+        return l;
+    }
+
+private:
+    // Tiles row-major, rows inside a tile, pixels inside a row (edge tiles clipped).
+    void step() {
+        if (++k_ < span_len_) return;
+        k_ = 0;
+        if (++y_ < std::min(h_, tile_y_ + tile_)) return;
+        tile_x_ += tile_;
+        if (tile_x_ >= w_) {
+            tile_x_ = 0;
+            tile_y_ += tile_;
+        }
+        y_ = tile_y_;
+        span_x_ = tile_x_;
+        span_len_ = std::min(w_, tile_x_ + tile_) - tile_x_;
     }
 
     const Pipeline& p_;
-    std::vector<std::array<int, 2>> order_;
-    std::size_t i_ = 0;
+    int w_, h_, tile_;
+    int tile_x_ = 0, tile_y_ = 0, y_ = 0, span_x_ = 0, span_len_ = 0, k_ = 0;
     std::vector<PerspectiveNumerators> rows_;
-    std::vector<PixelLookups> span_; // next_lookups: the current span's lookups
-    std::size_t span_start_ = 0;
+    std::vector<PixelLookups> lookups_; // next_lookups: the current span's lookups
 };
 
 } // namespace
