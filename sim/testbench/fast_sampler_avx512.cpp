@@ -24,7 +24,7 @@ namespace texsim {
 #if defined(__x86_64__)
 
 #define TEXSIM_AVX512                                                                              \
-    __attribute__((target("avx512f,avx512dq,avx512cd,avx512bw,avx512vl,avx512ifma")))
+    __attribute__((target("avx512f,avx512dq,avx512cd,avx512bw,avx512vl,avx512ifma,avx512vbmi")))
 
 namespace {
 
@@ -189,22 +189,40 @@ TEXSIM_AVX512 inline V wrap(V i, Wrap mode, bool pow2, V size, V mask, __mmask8&
 // the four channels in the 16-bit lanes of each 64-bit lane, the border colour where a texel
 // is outside. Where i1 = i0 + 1 (`pair`: all but the wrapped edge) one 64-bit gather reads
 // both texels; the other lanes read them one by one.
+// vpermb indices that spread the texel in the low (`high` false) or high half of each 64-bit
+// lane into that lane's four 16-bit lanes (the odd bytes zeroed by the mask).
+constexpr std::array<std::uint8_t, 64> spread_index(bool high) {
+    std::array<std::uint8_t, 64> idx{};
+    for (int lane = 0; lane < 8; ++lane)
+        for (int c = 0; c < 4; ++c)
+            idx[std::size_t(8 * lane + 2 * c)] = std::uint8_t(8 * lane + (high ? 4 : 0) + c);
+    return idx;
+}
+alignas(64) constexpr std::array<std::uint8_t, 64> kSpreadLow = spread_index(false);
+alignas(64) constexpr std::array<std::uint8_t, 64> kSpreadHigh = spread_index(true);
+constexpr __mmask64 kEvenBytes = 0x5555555555555555ull;
+
 TEXSIM_AVX512 inline void fetch_row(V texels, V width, V i0, V i1, V j, __mmask8 out0,
                                     __mmask8 out1, __mmask8 out_j, V border2, V& t0, V& t1) {
     const __mmask8 pair =
         _mm512_cmpeq_epi64_mask(i1, _mm512_add_epi64(i0, splat(1))) & __mmask8(~(out0 | out1));
     const V row = _mm512_mul_epu32(j, width); // both ≥ 0 and below 2^31
     const V addr0 = _mm512_add_epi64(texels, _mm512_slli_epi64(_mm512_add_epi64(row, i0), 2));
-    const V q = _mm512_mask_i64gather_epi64(border2, pair & __mmask8(~out_j), addr0, nullptr, 1);
-    __m256i a = _mm512_cvtepi64_epi32(q), b = _mm512_cvtepi64_epi32(_mm512_srli_epi64(q, 32));
+    V q = _mm512_mask_i64gather_epi64(border2, pair & __mmask8(~out_j), addr0, nullptr, 1);
     const __mmask8 single = __mmask8(~pair);
     if (single) {
         const V addr1 = _mm512_add_epi64(texels, _mm512_slli_epi64(_mm512_add_epi64(row, i1), 2));
-        a = _mm512_mask_i64gather_epi32(a, single & __mmask8(~(out0 | out_j)), addr0, nullptr, 1);
-        b = _mm512_mask_i64gather_epi32(b, single & __mmask8(~(out1 | out_j)), addr1, nullptr, 1);
+        const __m256i border = _mm512_cvtepi64_epi32(border2);
+        const __m256i a = _mm512_mask_i64gather_epi32(border, single & __mmask8(~(out0 | out_j)),
+                                                      addr0, nullptr, 1);
+        const __m256i b = _mm512_mask_i64gather_epi32(border, single & __mmask8(~(out1 | out_j)),
+                                                      addr1, nullptr, 1);
+        q = _mm512_mask_mov_epi64(q, single,
+                                  _mm512_or_si512(_mm512_cvtepu32_epi64(a),
+                                                  _mm512_slli_epi64(_mm512_cvtepu32_epi64(b), 32)));
     }
-    t0 = _mm512_cvtepu8_epi16(a);
-    t1 = _mm512_cvtepu8_epi16(b);
+    t0 = _mm512_maskz_permutexvar_epi8(kEvenBytes, _mm512_load_si512(kSpreadLow.data()), q);
+    t1 = _mm512_maskz_permutexvar_epi8(kEvenBytes, _mm512_load_si512(kSpreadHigh.data()), q);
 }
 
 struct LevelTables {
@@ -410,15 +428,14 @@ TEXSIM_AVX512 std::uint64_t FastSampler::colour_avx512(const Numerators& n, int 
         const V round = splat(0x0000008000000080ll);
         const V e = _mm512_srli_epi64(_mm512_add_epi64(even[g], round), 8);
         const V o = _mm512_srli_epi64(_mm512_add_epi64(odd[g], round), 8);
-        const V byte = splat(0xFF);
-        const V colour = _mm512_or_si512(
-            _mm512_or_si512(_mm512_and_si512(e, byte),
-                            _mm512_slli_epi64(_mm512_and_si512(o, byte), 8)),
-            _mm512_or_si512(
-                _mm512_slli_epi64(_mm512_and_si512(_mm512_srli_epi64(e, 32), byte), 16),
-                _mm512_slli_epi64(_mm512_and_si512(_mm512_srli_epi64(o, 32), byte), 24)));
+        // Channels 0 | 1 << 8 in each lane's low 32 bits, 2 | 3 << 8 in its high 32 bits (the
+        // 32-bit lanes hold at most 255 after the rounding shift, but bits of the high lane
+        // shift into the low one's top byte: masked off), then each 32-bit lane's low 16 bits.
+        const V bytes = splat(0x000000FF000000FFll);
+        const V pairs = _mm512_or_si512(_mm512_and_si512(e, bytes),
+                                        _mm512_slli_epi64(_mm512_and_si512(o, bytes), 8));
         const int first = 8 * g;
-        _mm512_mask_cvtepi64_storeu_epi32(out.color + first, used[g], colour);
+        _mm256_mask_storeu_epi32(out.color + first, used[g], _mm512_cvtepi32_epi16(pairs));
         if (out.t_unrounded)
             _mm512_mask_cvtepi64_storeu_epi16(out.t_unrounded + first, used[g],
                                               _mm512_srli_epi64(odd[g], 32));
