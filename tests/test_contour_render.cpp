@@ -32,12 +32,7 @@ std::string write_edge_texture(const TempDir& dir) {
                 (unsigned char)std::min(255.0, std::round(t * 256));
         }
     const std::string path = dir.file("edge.png");
-    auto out = OIIO::ImageOutput::create(path);
-    REQUIRE(out);
-    OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
-    REQUIRE(out->open(path, spec));
-    REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, px.data()));
-    REQUIRE(out->close());
+    texsim::testing::write_rgba8_image(path, w, h, px);
     return path;
 }
 
@@ -51,8 +46,10 @@ std::string scene_json(const std::string& texture, double m, double offset) {
     s << R"({"camera": {"position": [0, 0, 0], "look_at": [0, 0, -1], "fov_y_deg": )"
       << 2 * std::atan(8.0 / kFocal) * 180 / M_PI << R"(, "resolution": [)" << kW << ", " << kH
       << R"(]}, "textures": {"edge": {"type": "image", "file": ")" << texture << R"("}},
-      "objects": [{"type": "plane", "origin": [)" << x0 << ", " << 2 * texel << R"(, -1],
-        "u_axis": [)" << 16 * texel << R"(, 0, 0], "v_axis": [0, )" << -4 * texel << R"(, 0],
+      "objects": [{"type": "plane", "origin": [)"
+      << x0 << ", " << 2 * texel << R"(, -1],
+        "u_axis": [)"
+      << 16 * texel << R"(, 0, 0], "v_axis": [0, )" << -4 * texel << R"(, 0],
         "contour": {"shape": {"ref": "edge", "wrap": "clamp_to_edge", "filter": "trilinear"},
                     "inside": {"color": [255, 255, 0, 255]},
                     "outside": {"color": [0, 0, 255, 255]}}}]})";
@@ -112,8 +109,8 @@ TEST_CASE("a contour edge stays 1-2 pixels wide from 2x to 64x magnification") {
             if (t >= 0.9f) at90 = std::min(at90, d);
         }
         const double full = last_below1 - first_above0, w1090 = at90 - at10;
-        MESSAGE("magnification " << m << ": T rises 0 -> 1 over " << full
-                                 << " px, 10%-90% over " << w1090 << " px");
+        MESSAGE("magnification " << m << ": T rises 0 -> 1 over " << full << " px, 10%-90% over "
+                                 << w1090 << " px");
         // The texture's t ramps 0 → 1 over 1.5 texels; sharpened by Ps = 1/M it ramps over 1.5
         // pixels (10–90 %: 1.2), give or take the shift-add's ≤ 6.2 % (narrower), the
         // 8-bit texels and the 1/32-pixel sampling.

@@ -4,8 +4,6 @@
 // and whole full-size frames of the planar scenes against Pipeline::evaluate.
 #include <doctest/doctest.h>
 
-#include <OpenImageIO/imageio.h>
-
 #include "test_util.hpp"
 #include "testbench/fast_sampler.hpp"
 #include "testbench/pipeline.hpp"
@@ -23,12 +21,7 @@ std::string write_noise(const TempDir& dir, int w, int h, TestRng& rng) {
     for (unsigned char& c : px) c = (unsigned char)rng.byte();
     const std::string path =
         dir.file("noise_" + std::to_string(w) + "x" + std::to_string(h) + ".png");
-    auto out = OIIO::ImageOutput::create(path);
-    REQUIRE(out);
-    OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
-    REQUIRE(out->open(path, spec));
-    REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, px.data()));
-    REQUIRE(out->close());
+    texsim::testing::write_rgba8_image(path, w, h, px);
     return path;
 }
 
@@ -260,7 +253,7 @@ TEST_CASE("fast sampler: the vector kernel covers the modes it claims, on a CPU 
     CHECK(vectorized(make("", Filter::Trilinear, Wrap::MirroredRepeat)) == cpu);
     CHECK(vectorized(make("", Filter::Trilinear, Wrap::Repeat, Wrap::Repeat, 48, 20)) == cpu);
     CHECK_FALSE(vectorized(make(R"("lod": {"distance": "exact"})")));
-    if (!cpu) MESSAGE("this CPU has no AVX-512 (with IFMA): the vector kernel was not run");
+    if (!cpu) MESSAGE("this CPU has no AVX-512 with IFMA and VBMI: the vector kernel was not run");
 }
 
 TEST_CASE("fast path: full-size frames of the planar scenes equal evaluate()") {

@@ -14,6 +14,8 @@
 
 #include <doctest/doctest.h>
 
+#include <OpenImageIO/imageio.h>
+
 #include "cli/cli.hpp"
 #include "texsim/scene.hpp"
 
@@ -44,6 +46,17 @@ public:
 private:
     std::filesystem::path path_;
 };
+
+// Writes w × h RGBA8 texels (row-major, `px` of 4·w·h bytes) to `path` through OpenImageIO.
+inline void write_rgba8_image(const std::string& path, int w, int h,
+                              const std::vector<unsigned char>& px) {
+    auto out = OIIO::ImageOutput::create(path);
+    REQUIRE(out);
+    OIIO::ImageSpec spec(w, h, 4, OIIO::TypeDesc::UINT8);
+    REQUIRE(out->open(path, spec));
+    REQUIRE(out->write_image(OIIO::TypeDesc::UINT8, px.data()));
+    REQUIRE(out->close());
+}
 
 struct CliResult {
     int code;

@@ -78,7 +78,7 @@ public:
                       const Results& out) const;
     // The binding runs colour_batch's vector kernel: trilinear or bilinear, lod.distance = z,
     // at most 16 levels (any wrap mode and size) — and `allow_vector` at construction, and the
-    // CPU's AVX-512 with IFMA.
+    // CPU's AVX-512 with IFMA and VBMI.
     bool vectorized() const { return vector_; }
     static bool cpu_has_avx512();
 

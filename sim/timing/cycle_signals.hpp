@@ -15,6 +15,18 @@ struct StageSignals {
     int x = -1, y = -1;
 };
 
+// A stage's input handshake this cycle, and the x, y of the pixel at its input FIFO's head.
+template <class Fifo, class Pool>
+void record_input(StageSignals& s, bool valid, bool ready, const Fifo& in, const Pool& pool) {
+    s.valid = valid;
+    s.ready = ready;
+    if (in.has_entry()) {
+        const auto& x = pool.at(in.front().seq);
+        s.x = x.x;
+        s.y = x.y;
+    }
+}
+
 struct CycleSignals {
     std::uint64_t cycle = 0;
     std::vector<StageSignals> stages; // in TimingModel::stage_names() order

@@ -92,15 +92,7 @@ template <bool kObserve, PipeStage::Work kWork, bool kLast, class Retire>
     const bool room = size_ - (head_leaves ? 1 : 0) < capacity_;
     const bool ready = room && t >= next_accept_;
     const bool valid = in_->can_pop(t);
-    if constexpr (kObserve) {
-        sig->valid = valid;
-        sig->ready = ready;
-        if (in_->has_entry()) {
-            const TimedPixel& x = pool.at(in_->front().seq);
-            sig->x = x.x;
-            sig->y = x.y;
-        }
-    }
+    if constexpr (kObserve) record_input(*sig, valid, ready, *in_, pool);
     bool accepted = false;
     if (valid && ready) {
         const std::uint64_t seq = in_->pop(t).seq;

@@ -60,15 +60,7 @@ template <bool kObserve>
                                                  StageSignals* sig, CycleSignals* cycle) {
     const bool valid = in_->can_pop(t);
     const bool ready = !checking_ && fragments_->can_push(t);
-    if constexpr (kObserve) {
-        sig->valid = valid;
-        sig->ready = ready;
-        if (in_->has_entry()) {
-            const TimedPixel& x = pool.at(in_->front().seq);
-            sig->x = x.x;
-            sig->y = x.y;
-        }
-    }
+    if constexpr (kObserve) record_input(*sig, valid, ready, *in_, pool);
     bool accepted = false;
     if (valid && ready) {
         seq_ = in_->pop(t).seq;
