@@ -44,11 +44,13 @@ TEXSIM_AVX512 inline V mul_wide(V a, V b, V& hi) {
     return _mm512_or_si512(lo52, _mm512_slli_epi64(hi52, 52));
 }
 
-// (a·b) >> s for a uniform 0 < s < 64, when the result fits 64 bits.
+// (a·b) >> s for a, b < 2^52 and a uniform 0 < s ≤ 52, when the result fits 64 bits: from
+// IFMA's halves, hi·2^(52−s) + ⌊lo / 2^s⌋ (2^52 is a multiple of 2^s).
 TEXSIM_AVX512 inline V mul_shift(V a, V b, int s) {
-    V hi;
-    const V lo = mul_wide(a, b, hi);
-    return _mm512_or_si512(_mm512_srlv_epi64(lo, splat(s)), _mm512_sllv_epi64(hi, splat(64 - s)));
+    const V zero = _mm512_setzero_si512();
+    const V lo52 = _mm512_madd52lo_epu64(zero, a, b), hi52 = _mm512_madd52hi_epu64(zero, a, b);
+    return _mm512_add_epi64(_mm512_sllv_epi64(hi52, splat(52 - s)),
+                            _mm512_srlv_epi64(lo52, splat(s)));
 }
 
 // The 128-bit (lo, hi) shifted right by k per lane (0 ≤ k < 128): the low word of the result,
@@ -91,10 +93,13 @@ TEXSIM_AVX512 inline V vector_texcoord(V num, V r, V k, int up, __mmask8& skip) 
                                           _mm512_sllv_epi64(one, km1), one);
         const V q_low = _mm512_add_epi64(_mm512_sllv_epi64(hi52, _mm512_sub_epi64(splat(52), k)),
                                          _mm512_srlv_epi64(_mm512_add_epi64(lo52, h), k));
-        const V k52 = _mm512_sub_epi64(k, splat(52));
-        const V q_high = _mm512_srlv_epi64(
-            _mm512_add_epi64(hi52, _mm512_sllv_epi64(one, _mm512_sub_epi64(k52, one))), k52);
-        const V q = _mm512_mask_mov_epi64(q_low, high, q_high);
+        V q = q_low;
+        if (high) { // (k ≤ 52 in every lane is the usual case)
+            const V k52 = _mm512_sub_epi64(k, splat(52));
+            const V q_high = _mm512_srlv_epi64(
+                _mm512_add_epi64(hi52, _mm512_sllv_epi64(one, _mm512_sub_epi64(k52, one))), k52);
+            q = _mm512_mask_mov_epi64(q_low, high, q_high);
+        }
         const __mmask8 over =
             __mmask8(~high) &
             _mm512_test_epi64_mask(_mm512_srlv_epi64(hi52, _mm512_add_epi64(k, splat(11))),
@@ -325,8 +330,9 @@ TEXSIM_AVX512 std::uint64_t FastSampler::colour_avx512(const Numerators& n, int 
         const V msb = _mm512_sub_epi64(splat(63), _mm512_lzcnt_epi64(w_safe));
         const V drop = _mm512_sub_epi64(_mm512_add_epi64(msb, one), splat(R));
         const __mmask8 down = _mm512_cmpge_epi64_mask(drop, zero);
-        const V wn = _mm512_mask_mov_epi64(_mm512_sllv_epi64(w_safe, _mm512_sub_epi64(zero, drop)),
-                                           down, _mm512_srlv_epi64(w_safe, drop));
+        // Normalise W to R bits: shifted left unless some lane's W is longer than R bits.
+        V wn = _mm512_sllv_epi64(w_safe, _mm512_sub_epi64(zero, drop));
+        if (down) wn = _mm512_mask_mov_epi64(wn, down, _mm512_srlv_epi64(w_safe, drop));
         const V index_bits = seed_below_ >= 0 ? _mm512_srlv_epi64(wn, splat(seed_below_))
                                               : _mm512_sllv_epi64(wn, splat(-seed_below_));
         V r = _mm512_i64gather_epi64(_mm512_and_si512(index_bits, splat(std::int64_t(seed_mask_))),
