@@ -82,6 +82,12 @@ public:
     static PerspectiveNumerators evaluate(const PerspectiveSetup& s, int x, int y);
     // Forward difference one pixel along the scanline (x → x + 1): bit-identical to evaluate.
     static void step_x(const PerspectiveSetup& s, PerspectiveNumerators& n);
+    // k forward differences at once (x → x + k): N + k·A, the same integers as k step_x calls.
+    static PerspectiveNumerators ahead(const PerspectiveSetup& s, PerspectiveNumerators n,
+                                       std::int64_t k) {
+        for (std::size_t r = 0; r < 3; ++r) n.n[r] += k * s.a[r];
+        return n;
+    }
 
     PerspectiveOut divide(const PerspectiveSetup& s, const PerspectiveNumerators& n) const;
 

@@ -180,6 +180,11 @@ std::vector<PerspectiveNumerators> Pipeline::start_row(int x0, int y) const {
     return n;
 }
 
+void Pipeline::step_row(std::vector<PerspectiveNumerators>& rows, int k) const {
+    for (std::size_t i = 0; i < row_sets_.size(); ++i)
+        rows[i] = PerspectiveUnit::ahead(*row_sets_[i], rows[i], k);
+}
+
 void Pipeline::step_row(std::vector<PerspectiveNumerators>& rows) const {
     for (std::size_t i = 0; i < row_sets_.size(); ++i)
         PerspectiveUnit::step_x(*row_sets_[i], rows[i]);

@@ -166,6 +166,8 @@ public:
     // binding's lookups made in batches (FastSampler::sample_batch); false with free forms.
     bool lookups_span(int x0, int y, int count, PixelLookups* out) const;
     void step_row(std::vector<PerspectiveNumerators>& rows) const;
+    // k steps of step_row at once.
+    void step_row(std::vector<PerspectiveNumerators>& rows, int k) const;
 
 private:
     int visible_object(const std::vector<PerspectiveNumerators>& rows) const; // −1: none

@@ -71,8 +71,7 @@ bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out) const {
             const BoundTexture& b = **t;
             for (int c = 0; c < seen; ++c) {
                 const int k = pixel[std::size_t(c)];
-                for (std::size_t r = 0; r < 3; ++r)
-                    n[std::size_t(c)].n[r] = rows[b.rows].n[r] + std::int64_t(k) * b.persp.a[r];
+                n[std::size_t(c)] = PerspectiveUnit::ahead(b.persp, rows[b.rows], k);
                 xs[std::size_t(c)] = x0 + base + k;
             }
             b.fast->sample_batch(n.data(), xs.data(), y, seen, samples.data());
@@ -83,9 +82,7 @@ bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out) const {
                 ++o.count;
             }
         }
-        for (std::size_t i = 0; i < row_sets_.size(); ++i)
-            for (int r = 0; r < 3; ++r)
-                rows[i].n[std::size_t(r)] += std::int64_t(m) * row_sets_[i]->a[std::size_t(r)];
+        step_row(rows, m);
     }
     return true;
 }
@@ -126,11 +123,6 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
     // affine along the row), and the lookups write the colours in place.
     const bool direct = one_plane && planes_[0].texture && !planes_[0].shape;
     std::array<int, kBatch> columns{};
-    const auto advance = [&](int m) {
-        for (std::size_t i = 0; i < sets; ++i)
-            for (int r = 0; r < 3; ++r)
-                rows[i].n[std::size_t(r)] += std::int64_t(m) * row_sets_[i]->a[std::size_t(r)];
-    };
     for (int base = 0; base < count; base += kBatch) {
         const int m = std::min(kBatch, count - base);
         if (direct) {
@@ -143,12 +135,12 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
                 n.step = t.persp.a;
                 for (int k = 0; k < m; ++k) columns[std::size_t(k)] = x0 + base + k;
                 t.fast->colour_batch(n, columns.data(), y, m, {out + base});
-                advance(m);
+                step_row(rows, m);
                 continue;
             }
             if (w <= 0 && w + std::int64_t(m - 1) * a <= 0) { // the whole batch is background
                 std::fill(out + base, out + base + m, scene_.background);
-                advance(m);
+                step_row(rows, m);
                 continue;
             }
         }
@@ -235,7 +227,7 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
                             : in;
             }
         }
-        advance(m);
+        step_row(rows, m);
     }
 }
 

@@ -44,7 +44,9 @@ std::uint32_t hash32(std::uint32_t h) {
     return h;
 }
 
-std::uint8_t& characteristic(Characteristics& c, ModTarget t) {
+// The field a modulation targets, in the bit-exact characteristics or their golden.
+template <class C>
+auto& characteristic(C& c, ModTarget t) {
     switch (t) {
     case ModTarget::Ambient:
         return c.ambient;
@@ -54,19 +56,6 @@ std::uint8_t& characteristic(Characteristics& c, ModTarget t) {
         return c.specular;
     default:
         return c.color[3]; // transparency
-    }
-}
-
-double& characteristic(CharacteristicsGolden& c, ModTarget t) {
-    switch (t) {
-    case ModTarget::Ambient:
-        return c.ambient;
-    case ModTarget::Diffuse:
-        return c.diffuse;
-    case ModTarget::Specular:
-        return c.specular;
-    default:
-        return c.color[3];
     }
 }
 

@@ -77,29 +77,29 @@ void TextureMemory::add_level(std::size_t texture, int level, const std::array<s
     }
 }
 
-void TextureMemory::add_lookup(const MipChain* chain, const SampleResult& s, PixelWork& w) const {
+// One lookup: its fine level, and the coarse one when blended. `Level` is the units'
+// LevelAddress or the fast path's FastFootprint (both give level, i, j).
+template <class Level>
+void TextureMemory::add_lookup(const MipChain* chain, const Level& fine, const Level& coarse,
+                               bool two_levels, PixelWork& w) const {
     const std::size_t texture = std::size_t(chain - pipeline_.textures().data());
-    const LevelAddress &f = s.addr.fine, &c = s.addr.coarse;
-    add_level(texture, f.level, f.i, f.j, f.level, w);
+    add_level(texture, fine.level, fine.i, fine.j, fine.level, w);
     w.filter_passes += 1;
-    if (s.addr.two_levels) {
-        add_level(texture, c.level, c.i, c.j, f.level, w);
+    if (two_levels) {
+        add_level(texture, coarse.level, coarse.i, coarse.j, fine.level, w);
         w.filter_passes += 1;
     }
+}
+
+void TextureMemory::add_lookup(const MipChain* chain, const SampleResult& s, PixelWork& w) const {
+    add_lookup(chain, s.addr.fine, s.addr.coarse, s.addr.two_levels, w);
 }
 
 void TextureMemory::describe(const PixelLookups& px, PixelWork& w) const {
     w.clear();
     for (int k = 0; k < px.count; ++k) {
-        const std::size_t texture =
-            std::size_t(px.chain[std::size_t(k)] - pipeline_.textures().data());
         const FastSample& s = px.sample[std::size_t(k)];
-        add_level(texture, s.fine.level, s.fine.i, s.fine.j, s.fine.level, w);
-        w.filter_passes += 1;
-        if (s.two_levels) {
-            add_level(texture, s.coarse.level, s.coarse.i, s.coarse.j, s.fine.level, w);
-            w.filter_passes += 1;
-        }
+        add_lookup(px.chain[std::size_t(k)], s.fine, s.coarse, s.two_levels, w);
         if (k == 0) w.level = s.fine.level;
     }
 }

@@ -46,6 +46,9 @@ private:
         std::vector<std::uint64_t> level_base; // per level, in this layout
     };
     void add_lookup(const MipChain* chain, const SampleResult& s, PixelWork& w) const;
+    template <class Level>
+    void add_lookup(const MipChain* chain, const Level& fine, const Level& coarse, bool two_levels,
+                    PixelWork& w) const;
     // The four texels of a level's footprint (i, j < 0: a border texel, not fetched).
     void add_level(std::size_t texture, int level, const std::array<std::int32_t, 2>& i,
                    const std::array<std::int32_t, 2>& j, int pair_fine, PixelWork& w) const;
