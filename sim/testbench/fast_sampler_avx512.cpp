@@ -34,16 +34,6 @@ TEXSIM_AVX512 inline V splat(std::int64_t x) {
     return _mm512_set1_epi64(x);
 }
 
-// The unsigned 128-bit product of a and b < 2^52 per lane (IFMA: the low and high 52 bits of
-// the 104-bit product): returns the low word, sets `hi`. The operands here stay below 2^52:
-// Wn < 2^40, r < 2^42, |N| < 2^47 (persp.coef_bits ≤ 48).
-TEXSIM_AVX512 inline V mul_wide(V a, V b, V& hi) {
-    const V zero = _mm512_setzero_si512();
-    const V lo52 = _mm512_madd52lo_epu64(zero, a, b), hi52 = _mm512_madd52hi_epu64(zero, a, b);
-    hi = _mm512_srli_epi64(hi52, 12);
-    return _mm512_or_si512(lo52, _mm512_slli_epi64(hi52, 52));
-}
-
 // (a·b) >> s for a, b < 2^52 and a uniform 0 < s ≤ 52, when the result fits 64 bits: from
 // IFMA's halves, hi·2^(52−s) + ⌊lo / 2^s⌋ (2^52 is a multiple of 2^s).
 TEXSIM_AVX512 inline V mul_shift(V a, V b, int s) {
