@@ -66,3 +66,61 @@ TEST_CASE("fast contour: the layer blend over every weight and channel pair") {
     }
     CHECK(differ == 0);
 }
+
+TEST_CASE("fast contour: a batch equals ContourUnit per pixel, vector kernel and scalar") {
+    // color_batch takes the shape lookup's λ and takes lod.footprint's factor off itself; the
+    // reference does what Pipeline::evaluate does: λ − factor saturated into Lambda, then
+    // ContourUnit::compute. Batch lengths that are not multiples of the kernel's eight lanes.
+    TestRng rng;
+    std::size_t differ = 0, batches = 0;
+    for (int frac : {8, 11, 12, 16}) {
+        for (int guard : {0, 4, 8}) {
+            for (int footprint : {0, 1}) {
+                texsim::HardwareConfig cfg;
+                cfg.contour_frac_bits = frac;
+                cfg.trilinear_guard_bits = guard;
+                const texsim::Lambda levels = texsim::Lambda::from_int(footprint);
+                const texsim::ContourUnit unit(cfg);
+                for (bool vector : {true, false}) {
+                    const texsim::FastContour fast(cfg, std::int32_t(levels.raw()), vector);
+                    for (int n : {1, 7, 8, 9, 63, 64}) {
+                        std::vector<std::uint16_t> t(std::size_t(n) + 8);
+                        std::vector<std::int32_t> lambda(t.size());
+                        std::vector<texsim::Rgba8> in(t.size()), out(t.size()), got(t.size());
+                        for (std::size_t k = 0; k < t.size(); ++k) {
+                            t[k] = std::uint16_t((rng.below(256 << guard) << (8 - guard)) & 0xFFFF);
+                            // Dense near 0, and over all of Lambda (its saturation at −16 after the factor).
+                            lambda[k] = rng.below(3) == 0 ? rng.below(8192) - 4096
+                                                          : rng.below(1024) - 768;
+                            for (std::size_t c = 0; c < 4; ++c) {
+                                in[k][c] = std::uint8_t(rng.byte());
+                                out[k][c] = std::uint8_t(rng.byte());
+                            }
+                        }
+                        const texsim::Rgba8 untouched{1, 2, 3, 4};
+                        std::fill(got.begin(), got.end(), untouched);
+                        fast.color_batch(t.data(), lambda.data(), in.data(), out.data(), n,
+                                         got.data());
+                        for (std::size_t k = 0; k < t.size(); ++k) {
+                            if (k >= std::size_t(n)) {
+                                differ += got[k] == untouched ? 0 : 1; // nothing past n
+                                continue;
+                            }
+                            const texsim::Lambda log2_ps =
+                                texsim::Lambda::from_raw(lambda[k]) - levels;
+                            const texsim::ContourOut ref = unit.compute(
+                                texsim::Blend::from_raw(t[k]), log2_ps, in[k], out[k]);
+                            if (got[k] != ref.color && differ++ < 3)
+                                MESSAGE("frac " << frac << " guard " << guard << " vector "
+                                                << vector << " t " << t[k] << " lambda "
+                                                << lambda[k]);
+                        }
+                        ++batches;
+                    }
+                }
+            }
+        }
+    }
+    CHECK(batches == 4 * 3 * 2 * 2 * 6);
+    CHECK(differ == 0);
+}

@@ -116,7 +116,7 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
     }
     if (has_contour_) {
         contour_.emplace(scene_.hardware);
-        fast_contour_.emplace(scene_.hardware);
+        fast_contour_.emplace(scene_.hardware, std::int32_t(footprint_levels_.raw()));
     }
     // Row sets, after planes_ stops moving.
     for (PlaneSetup& p : planes_) {

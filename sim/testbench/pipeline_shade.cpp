@@ -42,7 +42,8 @@ bool Pipeline::lookups(int x, int y, const std::vector<PerspectiveNumerators>& r
     return true;
 }
 
-bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out) const {
+bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out,
+                            FastSampler::Outputs outputs) const {
     if (freeform_) return false;
     std::vector<PerspectiveNumerators> rows = start_row(x0, y);
     if (planes_.size() != 1) {
@@ -74,7 +75,7 @@ bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out) const {
                 n[std::size_t(c)] = PerspectiveUnit::ahead(b.persp, rows[b.rows], k);
                 xs[std::size_t(c)] = x0 + base + k;
             }
-            b.fast->sample_batch(n.data(), xs.data(), y, seen, samples.data());
+            b.fast->sample_batch(n.data(), xs.data(), y, seen, samples.data(), outputs);
             for (int c = 0; c < seen; ++c) {
                 PixelLookups& o = out[base + pixel[std::size_t(c)]];
                 o.chain[std::size_t(o.count)] = b.chain;
@@ -89,12 +90,8 @@ bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out) const {
 
 Rgba8 Pipeline::contour_color(std::uint16_t t_unrounded, std::int32_t lambda, const Rgba8& in,
                               const Rgba8& out) const {
-    // As in evaluate(): T with guard bits, λ less the filter-diameter factor, saturated into
-    // Lambda's s5.8 as the conversion there does.
-    const std::int64_t log2_ps =
-        std::clamp<std::int64_t>(std::int64_t(lambda) - std::int64_t(footprint_levels_.raw()),
-                                 Lambda::raw_min, Lambda::raw_max);
-    return fast_contour_->color(t_unrounded, std::int32_t(log2_ps), in, out);
+    // As in evaluate(): T with guard bits, λ less the filter-diameter factor.
+    return fast_contour_->color(t_unrounded, fast_contour_->log2_footprint(lambda), in, out);
 }
 
 void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
@@ -215,17 +212,24 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
             }
             const ContourBinding& cb = *scene_.objects[p].contour;
             const bool contour = scene_.effects.contour;
-            if (plane.inside) lookups(*plane.inside, {inside.data()});
-            if (plane.outside && contour) lookups(*plane.outside, {outside.data()});
-            if (contour) lookups(*plane.shape, {shape.data(), shape_t.data(), shape_lambda.data()});
-            for (int c = 0; c < seen; ++c) {
-                const std::size_t i = std::size_t(c);
-                const Rgba8 in = plane.inside ? inside[i] : cb.inside.color;
-                out[base + pixel[i]] =
-                    contour ? contour_color(shape_t[i], shape_lambda[i], in,
-                                            plane.outside ? outside[i] : cb.outside.color)
-                            : in;
+            if (plane.inside)
+                lookups(*plane.inside, {inside.data()});
+            else
+                std::fill_n(inside.begin(), seen, cb.inside.color);
+            Rgba8* colors = inside.data();
+            if (contour) {
+                if (plane.outside)
+                    lookups(*plane.outside, {outside.data()});
+                else
+                    std::fill_n(outside.begin(), seen, cb.outside.color);
+                lookups(*plane.shape, {shape.data(), shape_t.data(), shape_lambda.data()});
+                colors = all ? out + base : shape.data(); // the shape's own colour is not used
+                fast_contour_->color_batch(shape_t.data(), shape_lambda.data(), inside.data(),
+                                           outside.data(), seen, colors);
             }
+            if (colors != out + base)
+                for (int c = 0; c < seen; ++c)
+                    out[base + pixel[std::size_t(c)]] = colors[std::size_t(c)];
         }
         step_row(rows, m);
     }
