@@ -282,35 +282,52 @@ TEST_CASE("fast path: full-size frames of the planar scenes equal evaluate()") {
 }
 
 TEST_CASE("fast path: a span's lookups equal each pixel's, footprints and all") {
+    // Outputs::All against every field of the per-pixel lookups; Outputs::Footprints (the
+    // timing model's source) against λ, the footprints and two_levels.
+    using Outputs = texsim::FastSampler::Outputs;
     for (const std::string& rel : texsim::testing::planar_regression_scenes()) {
         const texsim::Scene scene = texsim::load_scene(source_path(rel));
         const texsim::Pipeline p(scene, texsim::PipelineOptions{false});
         const int w = scene.camera.width;
-        std::vector<texsim::PixelLookups> span(static_cast<std::size_t>(w));
-        std::size_t differ = 0, looked = 0;
+        std::vector<texsim::PixelLookups> span(static_cast<std::size_t>(w)), footprints(span);
+        std::size_t differ = 0, differ_footprints = 0, looked = 0;
+        const auto same_footprints = [](const texsim::FastSample& a, const texsim::FastSample& b) {
+            return a.lambda == b.lambda && a.fine.level == b.fine.level && a.fine.i == b.fine.i &&
+                   a.fine.j == b.fine.j && a.two_levels == b.two_levels &&
+                   (!a.two_levels || (a.coarse.level == b.coarse.level &&
+                                      a.coarse.i == b.coarse.i && a.coarse.j == b.coarse.j));
+        };
         for (int y = 0; y < scene.camera.height; ++y) {
             const int x0 = y % 5; // spans that start mid-row
             REQUIRE(p.lookups_span(x0, y, w - x0, span.data()));
+            REQUIRE(p.lookups_span(x0, y, w - x0, footprints.data(), Outputs::Footprints));
             std::vector<texsim::PerspectiveNumerators> rows = p.start_row(x0, y);
             for (int x = x0; x < w; ++x, p.step_row(rows)) {
                 texsim::PixelLookups one;
                 REQUIRE(p.lookups(x, y, rows, one));
                 const texsim::PixelLookups& s = span[std::size_t(x - x0)];
+                const texsim::PixelLookups& f = footprints[std::size_t(x - x0)];
                 bool same = s.object == one.object && s.count == one.count;
+                bool same_f = f.object == one.object && f.count == one.count;
                 for (int k = 0; same && k < one.count; ++k) {
                     const texsim::FastSample &a = s.sample[std::size_t(k)],
                                              &b = one.sample[std::size_t(k)];
                     same = s.chain[std::size_t(k)] == one.chain[std::size_t(k)] &&
-                           a.color == b.color && a.fine.i == b.fine.i && a.fine.j == b.fine.j &&
-                           a.fine.level == b.fine.level && a.coarse.i == b.coarse.i &&
-                           a.coarse.j == b.coarse.j && a.two_levels == b.two_levels;
+                           a.color == b.color && a.t_unrounded == b.t_unrounded &&
+                           same_footprints(a, b) && a.coarse.i == b.coarse.i &&
+                           a.coarse.j == b.coarse.j && a.coarse.level == b.coarse.level;
                 }
+                for (int k = 0; same_f && k < one.count; ++k)
+                    same_f = f.chain[std::size_t(k)] == one.chain[std::size_t(k)] &&
+                             same_footprints(f.sample[std::size_t(k)], one.sample[std::size_t(k)]);
                 differ += same ? 0 : 1;
+                differ_footprints += same_f ? 0 : 1;
                 looked += std::size_t(one.count);
             }
         }
         INFO(rel);
         CHECK(looked > 0);
         CHECK(differ == 0);
+        CHECK(differ_footprints == 0);
     }
 }

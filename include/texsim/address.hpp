@@ -99,16 +99,50 @@ constexpr int paper_fine_local(std::int64_t fiu, int du = 0) {
 constexpr int paper_coarse_local(std::int64_t ciu, int du = 0) {
     return int((ciu - du / 2) & 3) + ((du / 2) & 3);
 }
+// The layouts' pieces (inline: the timing model's memory description computes them per texel).
+namespace layout {
+// Texel index inside a 4×4 block: the nibble v1 u1 v0 u0.
+constexpr std::uint32_t nibble(int i, int j) {
+    return std::uint32_t(((j >> 1 & 1) << 3) | ((i >> 1 & 1) << 2) | ((j & 1) << 1) | (i & 1));
+}
+// Morton (Z) order of a block inside its 8×8-block superblock: v2 u2 v1 u1 v0 u0.
+constexpr std::uint32_t morton3(int bx, int by) {
+    std::uint32_t m = 0;
+    for (int b = 0; b < 3; ++b)
+        m |= std::uint32_t(((bx >> b & 1) << (2 * b)) | ((by >> b & 1) << (2 * b + 1)));
+    return m;
+}
+constexpr int kSuperblockTexels = 32;              // 8 blocks of 4 texels
+constexpr std::uint32_t kPairBlockTexels = 64 + 16; // a mip-pair block: 64 fine, 16 coarse
+} // namespace layout
+
 // Tiled-layout byte offset of texel (i, j) inside a level of width w (in texels).
-std::uint32_t tiled_offset(int i, int j, int width);
+constexpr std::uint32_t tiled_offset(int i, int j, int width) {
+    const std::uint32_t supers_per_row =
+        std::uint32_t(width + layout::kSuperblockTexels - 1) / layout::kSuperblockTexels;
+    const std::uint32_t super = std::uint32_t(j >> 5) * supers_per_row + std::uint32_t(i >> 5);
+    const std::uint32_t block = layout::morton3((i >> 2) & 7, (j >> 2) & 7);
+    return ((super * 64 + block) * 16 + layout::nibble(i, j)) * 4;
+}
 // Row-major byte offset of texel (i, j) inside a level of width w.
-std::uint32_t row_major_offset(int i, int j, int width);
+constexpr std::uint32_t row_major_offset(int i, int j, int width) {
+    return (std::uint32_t(j) * std::uint32_t(width) + std::uint32_t(i)) * 4;
+}
 // Mip-pair byte offset inside pair region L (add pair_base[L]): `fine_width` is level L's
 // width; a fine texel (i, j) of level L, or (coarse) a texel (i, j) of level L+1. The region
 // is ⌈w_L/8⌉ × ⌈h_L/8⌉ blocks, row-major, of 80 texels: the 64 fine texels of the 8×8 region
 // at index (v2 u2 v1 u1 v0 u0) — four nibble-split 4×4 blocks — then its 16 coarse texels at
 // 64 + (v1 u1 v0 u0). So fu, fv, cu, cv (the locals) and one block number form each address.
-std::uint32_t mip_pair_offset(int i, int j, bool coarse, int fine_width);
+constexpr std::uint32_t mip_pair_offset(int i, int j, bool coarse, int fine_width) {
+    const std::uint32_t blocks_per_row = std::uint32_t(fine_width + 7) / 8;
+    const int shift = coarse ? 2 : 3; // a coarse texel covers 2×2 fine ones: same block
+    const std::uint32_t block =
+        std::uint32_t(j >> shift) * blocks_per_row + std::uint32_t(i >> shift);
+    const std::uint32_t in_block =
+        coarse ? 64 + layout::nibble(i, j)
+               : std::uint32_t(((j >> 2 & 1) << 5) | ((i >> 2 & 1) << 4)) | layout::nibble(i, j);
+    return (block * layout::kPairBlockTexels + in_block) * 4;
+}
 
 // Golden address (double): s = u·2^−L − 0.5 in double from the same u, floor and frac; wraps
 // by a separate floating-point formulation. α, β unquantised (0 for NEAREST).

@@ -253,10 +253,16 @@ FastSampler::Lod FastSampler::lod(const Divided& d, int x, int y) const {
     return o;
 }
 
-void FastSampler::filter(const Divided& d, const Lod& lod, FastSample& s) const {
+void FastSampler::footprints(const Divided& d, const Lod& lod, FastSample& s) const {
     s.lambda = lod.lambda;
     footprint(d.u, d.v, lod.fine, s.fine);
-    Blended unrounded;
+    if (filter_ != Filter::Trilinear) return;
+    footprint(d.u, d.v, lod.coarse, s.coarse);
+    s.two_levels = lod.gamma > 0 && s.coarse.level != s.fine.level;
+}
+
+void FastSampler::filter(const Divided& d, const Lod& lod, FastSample& s) const {
+    footprints(d, lod, s);
     if (filter_ == Filter::Nearest) {
         const Level& l = levels_[s.fine.level];
         const std::int32_t i = s.fine.i[0], j = s.fine.j[0];
@@ -265,17 +271,13 @@ void FastSampler::filter(const Divided& d, const Lod& lod, FastSample& s) const 
         s.t_unrounded = std::uint16_t(s.color[3] << 8);
         return;
     }
-    unrounded = blend_level(s.fine);
-    if (filter_ == Filter::Trilinear) {
-        footprint(d.u, d.v, lod.coarse, s.coarse);
-        s.two_levels = lod.gamma > 0 && s.coarse.level != s.fine.level;
-        if (s.two_levels) {
-            const Blended c = blend_level(s.coarse);
-            const int drop = 16 - guard_, up = 8 - guard_;
-            const std::uint64_t g = lod.gamma;
-            unrounded = {lerp_lanes(unrounded.even, c.even, g, drop, up),
-                         lerp_lanes(unrounded.odd, c.odd, g, drop, up)};
-        }
+    Blended unrounded = blend_level(s.fine);
+    if (s.two_levels) {
+        const Blended c = blend_level(s.coarse);
+        const int drop = 16 - guard_, up = 8 - guard_;
+        const std::uint64_t g = lod.gamma;
+        unrounded = {lerp_lanes(unrounded.even, c.even, g, drop, up),
+                     lerp_lanes(unrounded.odd, c.odd, g, drop, up)};
     }
     // The final rounding, half up: channels 0, 2 in `even`, 1, 3 in `odd`.
     const std::uint64_t e = (unrounded.even + 0x0000008000000080ull) >> 8;
@@ -315,7 +317,7 @@ FastSample FastSampler::sample(const PerspectiveNumerators& n, int x, int y) con
 }
 
 void FastSampler::sample_batch(const PerspectiveNumerators* n, const int* x, int y, int count,
-                               FastSample* out) const {
+                               FastSample* out, Outputs outputs) const {
     // Stage by stage over the batch: each pixel's divide, LOD and blend are one long chain of
     // dependent multiplies and loads, and separate pixels' chains overlap only when they sit
     // side by side in the instruction stream.
@@ -323,7 +325,10 @@ void FastSampler::sample_batch(const PerspectiveNumerators* n, const int* x, int
     Lod l[kBatch];
     for (int k = 0; k < count; ++k) d[k] = divide(n[k]);
     for (int k = 0; k < count; ++k) l[k] = lod(d[k], x[k], y);
-    for (int k = 0; k < count; ++k) filter(d[k], l[k], out[k]);
+    if (outputs == Outputs::Footprints)
+        for (int k = 0; k < count; ++k) footprints(d[k], l[k], out[k]);
+    else
+        for (int k = 0; k < count; ++k) filter(d[k], l[k], out[k]);
 }
 
 } // namespace texsim

@@ -52,10 +52,13 @@ public:
     // The lookup at pixel (x, y) whose perspective accumulators (this binding's rows) are `n`.
     FastSample sample(const PerspectiveNumerators& n, int x, int y) const;
     // The same for `count` pixels (n[k], x[k]) of scanline y: out[k] = sample(n[k], x[k], y),
-    // computed stage by stage over the batch (count ≤ kBatch).
+    // computed stage by stage over the batch (count ≤ kBatch). With Outputs::Footprints only
+    // λ, the footprints and two_levels are written (what the timing model's memory description
+    // reads), not the colour or T.
     static constexpr int kBatch = 64;
+    enum class Outputs { All, Footprints };
     void sample_batch(const PerspectiveNumerators* n, const int* x, int y, int count,
-                      FastSample* out) const;
+                      FastSample* out, Outputs outputs = Outputs::All) const;
     // A batch's numerators: three arrays (N_u, N_v, N_w per pixel), or with `affine` pixel k's
     // N = start + k·step (k forward differences along the scanline).
     struct Numerators {
@@ -104,6 +107,7 @@ private:
     Divided divide(const PerspectiveNumerators& n) const;
     Lod lod(const Divided& d, int x, int y) const;
     void filter(const Divided& d, const Lod& lod, FastSample& s) const;
+    void footprints(const Divided& d, const Lod& lod, FastSample& s) const; // filter()'s part
     std::int64_t log2_mantissa(std::uint64_t mant) const; // raw s8.16, mant raw u0.40 normalised
     std::int64_t texcoord(__int128 prod, int frac) const; // raw s16.8, rounded and saturated
     // Writes in place: a footprint built on the stack and copied is read back in wider words

@@ -156,7 +156,8 @@ public:
     // evaluate(x, y, rows).color (tests/test_composed.cpp).
     Rgba8 shade(int x, int y, const std::vector<PerspectiveNumerators>& rows) const;
     // The fast path over a span of scanline y: out[k] = shade(x0 + k, y, …) for 0 ≤ k < count,
-    // with each binding's lookups made in batches (FastSampler::sample_batch).
+    // with each binding's lookups made in batches (FastSampler::colour_batch) and the contour
+    // stage on a batch at once (FastContour::color_batch).
     void shade_span(int x0, int y, int count, Rgba8* out) const;
     // The lookups of pixel (x, y) through the fast path, for a scene without free forms
     // (false when it has them: their pixels take evaluate()).
@@ -164,7 +165,9 @@ public:
                  PixelLookups& out) const;
     // The same for pixels x0 … x0 + count − 1 of scanline y into out[0 … count − 1], each
     // binding's lookups made in batches (FastSampler::sample_batch); false with free forms.
-    bool lookups_span(int x0, int y, int count, PixelLookups* out) const;
+    // With FastSampler::Outputs::Footprints the samples need hold only λ and the footprints.
+    bool lookups_span(int x0, int y, int count, PixelLookups* out,
+                      FastSampler::Outputs outputs = FastSampler::Outputs::All) const;
     void step_row(std::vector<PerspectiveNumerators>& rows) const;
     // k steps of step_row at once.
     void step_row(std::vector<PerspectiveNumerators>& rows, int k) const;

@@ -50,7 +50,8 @@ public:
     const PixelLookups& next_lookups(int& x, int& y) {
         if (k_ == 0) {
             lookups_.resize(std::size_t(span_len_));
-            p_.lookups_span(span_x_, y_, span_len_, lookups_.data());
+            p_.lookups_span(span_x_, y_, span_len_, lookups_.data(),
+                            FastSampler::Outputs::Footprints);
         }
         x = span_x_ + k_;
         y = y_;

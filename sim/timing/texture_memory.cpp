@@ -16,7 +16,10 @@ std::uint64_t align_up(std::uint64_t v) {
 } // namespace
 
 TextureMemory::TextureMemory(const Pipeline& p, Layout layout, int line_bytes)
-    : pipeline_(p), layout_(layout), line_bytes_(line_bytes) {
+    : pipeline_(p), layout_(layout), line_bytes_(line_bytes),
+      add_level_(layout == Layout::RowMajor ? &TextureMemory::add_level<Layout::RowMajor>
+                 : layout == Layout::Tiled  ? &TextureMemory::add_level<Layout::Tiled>
+                                            : &TextureMemory::add_level<Layout::MipPair>) {
     std::uint64_t next = 0;
     for (const MipChain& chain : p.textures()) {
         const AddressSetup setup = make_address_setup(chain, TextureBinding{});
@@ -47,32 +50,39 @@ TextureMemory::TextureMemory(const Pipeline& p, Layout layout, int line_bytes)
     total_bytes_ = next;
 }
 
+template <Layout L>
+std::uint64_t TextureMemory::address(const TextureRange& r, int level, int i, int j,
+                                     int pair_fine) {
+    const int w = r.size[std::size_t(level)][0];
+    if constexpr (L == Layout::RowMajor)
+        return r.base + r.level_base[std::size_t(level)] + row_major_offset(i, j, w);
+    if constexpr (L == Layout::Tiled)
+        return r.base + r.level_base[std::size_t(level)] + tiled_offset(i, j, w);
+    const bool coarse = pair_fine != level;
+    const int fine_w = r.size[std::size_t(pair_fine)][0];
+    return r.base + r.level_base[std::size_t(pair_fine)] + mip_pair_offset(i, j, coarse, fine_w);
+}
+
 std::uint64_t TextureMemory::texel_address(std::size_t texture, int level, int i, int j,
                                            int pair_fine) const {
     const TextureRange& r = textures_[texture];
-    const int w = r.size[std::size_t(level)][0];
     switch (layout_) {
-    case Layout::RowMajor:
-        return r.base + r.level_base[std::size_t(level)] + row_major_offset(i, j, w);
-    case Layout::Tiled:
-        return r.base + r.level_base[std::size_t(level)] + tiled_offset(i, j, w);
-    case Layout::MipPair: {
-        const bool coarse = pair_fine != level;
-        const int fine_w = r.size[std::size_t(pair_fine)][0];
-        return r.base + r.level_base[std::size_t(pair_fine)] +
-               mip_pair_offset(i, j, coarse, fine_w);
-    }
+    case Layout::RowMajor: return address<Layout::RowMajor>(r, level, i, j, pair_fine);
+    case Layout::Tiled: return address<Layout::Tiled>(r, level, i, j, pair_fine);
+    case Layout::MipPair: return address<Layout::MipPair>(r, level, i, j, pair_fine);
     }
     return 0;
 }
 
+template <Layout L>
 void TextureMemory::add_level(std::size_t texture, int level, const std::array<std::int32_t, 2>& i,
                               const std::array<std::int32_t, 2>& j, int pair_fine,
                               PixelWork& w) const {
+    const TextureRange& r = textures_[texture];
     for (int k = 0; k < 4; ++k) {
         const std::int32_t ti = i[std::size_t(k & 1)], tj = j[std::size_t(k >> 1)];
         if (ti < 0 || tj < 0) continue; // the border colour: no texel fetched
-        const std::uint64_t addr = texel_address(texture, level, ti, tj, pair_fine);
+        const std::uint64_t addr = address<L>(r, level, ti, tj, pair_fine);
         w.lines.add_distinct(addr / std::uint64_t(line_bytes_));
     }
 }
@@ -83,10 +93,10 @@ template <class Level>
 void TextureMemory::add_lookup(const MipChain* chain, const Level& fine, const Level& coarse,
                                bool two_levels, PixelWork& w) const {
     const std::size_t texture = std::size_t(chain - pipeline_.textures().data());
-    add_level(texture, fine.level, fine.i, fine.j, fine.level, w);
+    (this->*add_level_)(texture, fine.level, fine.i, fine.j, fine.level, w);
     w.filter_passes += 1;
     if (two_levels) {
-        add_level(texture, coarse.level, coarse.i, coarse.j, fine.level, w);
+        (this->*add_level_)(texture, coarse.level, coarse.i, coarse.j, fine.level, w);
         w.filter_passes += 1;
     }
 }

@@ -49,13 +49,21 @@ private:
     template <class Level>
     void add_lookup(const MipChain* chain, const Level& fine, const Level& coarse, bool two_levels,
                     PixelWork& w) const;
-    // The four texels of a level's footprint (i, j < 0: a border texel, not fetched).
+    template <Layout L>
+    static std::uint64_t address(const TextureRange& r, int level, int i, int j, int pair_fine);
+    // The four texels of a level's footprint (i, j < 0: a border texel, not fetched), for
+    // layout L; the layout's instance is bound at construction (add_level_).
+    template <Layout L>
     void add_level(std::size_t texture, int level, const std::array<std::int32_t, 2>& i,
                    const std::array<std::int32_t, 2>& j, int pair_fine, PixelWork& w) const;
+    using AddLevel = void (TextureMemory::*)(std::size_t, int, const std::array<std::int32_t, 2>&,
+                                             const std::array<std::int32_t, 2>&, int,
+                                             PixelWork&) const;
 
     const Pipeline& pipeline_;
     Layout layout_;
     int line_bytes_;
+    AddLevel add_level_;
     std::vector<TextureRange> textures_;
     std::uint64_t total_bytes_ = 0;
 };

@@ -34,21 +34,9 @@ std::int32_t wrap_clamp_border(std::int64_t i, int size) {
     return i < 0 || i >= size ? -1 : std::int32_t(i);
 }
 
-// Texel index inside a 4×4 block: the nibble v1 u1 v0 u0.
-constexpr std::uint32_t nibble(int i, int j) {
-    return std::uint32_t(((j >> 1 & 1) << 3) | ((i >> 1 & 1) << 2) | ((j & 1) << 1) | (i & 1));
-}
-// Morton (Z) order of a block inside its 8×8-block superblock: v2 u2 v1 u1 v0 u0.
-constexpr std::uint32_t morton3(int bx, int by) {
-    std::uint32_t m = 0;
-    for (int b = 0; b < 3; ++b)
-        m |= std::uint32_t(((bx >> b & 1) << (2 * b)) | ((by >> b & 1) << (2 * b + 1)));
-    return m;
-}
-
-constexpr int kSuperblockTexels = 32; // 8 blocks of 4 texels
+using layout::kPairBlockTexels;
+using layout::kSuperblockTexels;
 constexpr std::uint32_t kSuperblockBytes = 32 * 32 * 4;
-constexpr std::uint32_t kPairBlockTexels = 64 + 16;
 
 std::uint32_t tiled_level_bytes(int w, int h) {
     const std::uint32_t sx = std::uint32_t(w + kSuperblockTexels - 1) / kSuperblockTexels;
@@ -100,29 +88,6 @@ WrapFn wrap_function(Wrap w) {
 
 std::int32_t wrap_index(Wrap w, std::int64_t i, int size) {
     return wrap_function(w)(i, size);
-}
-
-std::uint32_t tiled_offset(int i, int j, int width) {
-    const std::uint32_t supers_per_row =
-        std::uint32_t(width + kSuperblockTexels - 1) / kSuperblockTexels;
-    const std::uint32_t super = std::uint32_t(j >> 5) * supers_per_row + std::uint32_t(i >> 5);
-    const std::uint32_t block = morton3((i >> 2) & 7, (j >> 2) & 7);
-    return ((super * 64 + block) * 16 + nibble(i, j)) * 4;
-}
-
-std::uint32_t row_major_offset(int i, int j, int width) {
-    return (std::uint32_t(j) * std::uint32_t(width) + std::uint32_t(i)) * 4;
-}
-
-std::uint32_t mip_pair_offset(int i, int j, bool coarse, int fine_width) {
-    const std::uint32_t blocks_per_row = std::uint32_t(fine_width + 7) / 8;
-    const int shift = coarse ? 2 : 3; // a coarse texel covers 2×2 fine ones: same block
-    const std::uint32_t block =
-        std::uint32_t(j >> shift) * blocks_per_row + std::uint32_t(i >> shift);
-    const std::uint32_t in_block =
-        coarse ? 64 + nibble(i, j)
-               : std::uint32_t(((j >> 2 & 1) << 5) | ((i >> 2 & 1) << 4)) | nibble(i, j);
-    return (block * kPairBlockTexels + in_block) * 4;
 }
 
 AddressSetup make_address_setup(const MipChain& chain, const TextureBinding& b) {
