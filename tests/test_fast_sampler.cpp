@@ -187,6 +187,27 @@ Coverage check_case(const Case& c, int samples) {
             for (int i = 0; i < m; ++i)
                 batch_differ +=
                     staged[std::size_t(i)].color == expect[std::size_t(i)].color ? 0 : 1;
+            // Footprints alone (the timing model's source), through the vector kernel where the
+            // binding has it and the staged scalar copy: every footprint field, λ, two_levels.
+            for (const texsim::FastSampler* f : {&fast, &scalar}) {
+                std::vector<texsim::FastSample> fp(batch.size());
+                f->sample_batch(batch.data(), xs.data(), y, m, fp.data(),
+                                texsim::FastSampler::Outputs::Footprints);
+                for (int i = 0; i < m; ++i) {
+                    const texsim::FastSample &e = expect[std::size_t(i)], &g = fp[std::size_t(i)];
+                    const auto same_level = [](const texsim::FastFootprint& a,
+                                               const texsim::FastFootprint& b) {
+                        return a.level == b.level && a.i == b.i && a.j == b.j &&
+                               a.alpha == b.alpha && a.beta == b.beta;
+                    };
+                    const bool same = g.lambda == e.lambda && same_level(g.fine, e.fine) &&
+                                      same_level(g.coarse, e.coarse) &&
+                                      g.two_levels == e.two_levels;
+                    if (!same && batch_differ < 3)
+                        MESSAGE("footprints, vector " << f->vectorized() << ", lane " << i);
+                    batch_differ += same ? 0 : 1;
+                }
+            }
             batch.clear();
             xs.clear();
             expect.clear();

@@ -305,7 +305,7 @@ void FastSampler::colour_batch(const Numerators& n, const int* x, int y, int cou
         for (int k = 0; k < count; ++k) scalar(k);
         return;
     }
-    for (std::uint64_t rest = colour_avx512(n, count, out); rest != 0; rest &= rest - 1)
+    for (std::uint64_t rest = kernel_avx512(n, count, out); rest != 0; rest &= rest - 1)
         scalar(std::countr_zero(rest));
 }
 
@@ -321,6 +321,25 @@ void FastSampler::sample_batch(const PerspectiveNumerators* n, const int* x, int
     // Stage by stage over the batch: each pixel's divide, LOD and blend are one long chain of
     // dependent multiplies and loads, and separate pixels' chains overlap only when they sit
     // side by side in the instruction stream.
+    if (outputs == Outputs::Footprints && vector_) {
+        std::int64_t u[kBatch], v[kBatch], w[kBatch];
+        for (int k = 0; k < count; ++k) {
+            u[k] = n[k].n[0];
+            v[k] = n[k].n[1];
+            w[k] = n[k].n[2];
+        }
+        Numerators arrays;
+        arrays.u = u;
+        arrays.v = v;
+        arrays.w = w;
+        for (std::uint64_t rest = kernel_avx512(arrays, count, {}, out); rest != 0;
+             rest &= rest - 1) {
+            const int k = std::countr_zero(rest);
+            const Divided d = divide(n[k]);
+            footprints(d, lod(d, x[k], y), out[k]);
+        }
+        return;
+    }
     Divided d[kBatch];
     Lod l[kBatch];
     for (int k = 0; k < count; ++k) d[k] = divide(n[k]);

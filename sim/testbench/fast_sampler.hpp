@@ -54,7 +54,7 @@ public:
     // The same for `count` pixels (n[k], x[k]) of scanline y: out[k] = sample(n[k], x[k], y),
     // computed stage by stage over the batch (count ≤ kBatch). With Outputs::Footprints only
     // λ, the footprints and two_levels are written (what the timing model's memory description
-    // reads), not the colour or T.
+    // reads), not the colour or T, by the vector kernel where the binding has it.
     static constexpr int kBatch = 64;
     enum class Outputs { All, Footprints };
     void sample_batch(const PerspectiveNumerators* n, const int* x, int y, int count,
@@ -96,9 +96,11 @@ private:
         std::uint64_t w_mant = 0;  // raw u0.40, 0 behind the eye
         std::int32_t w_exp = 0;
     };
-    // The vector kernel (fast_sampler_avx512.cpp) on count ≤ kBatch pixels: bit k of the result
-    // is set for each pixel it did not finish, for the scalar path.
-    std::uint64_t colour_avx512(const Numerators& n, int count, const Results& out) const;
+    // The vector kernel (fast_sampler_avx512.cpp) on count ≤ kBatch pixels: the colours into
+    // `out`, or with `footprints` what Outputs::Footprints asks into footprints[k] instead. Bit
+    // k of the result is set for each pixel it did not finish, for the scalar path.
+    std::uint64_t kernel_avx512(const Numerators& n, int count, const Results& out,
+                                FastSample* footprints = nullptr) const;
     struct Lod {
         std::int32_t lambda = 0; // raw s5.8
         int fine = 0, coarse = 0;

@@ -9,6 +9,8 @@
 // 1 … 126 — is reported in the returned mask and redone by the scalar path.
 #include "testbench/fast_sampler.hpp"
 
+#include <bit>
+
 #if defined(__x86_64__)
 // GCC 12's AVX-512 intrinsics pass _mm512_undefined_epi32() as the unused source of their
 // unmasked forms, which -Wuninitialized reports at every call (not our variables).
@@ -228,52 +230,92 @@ struct LevelTables {
     V border2;              // the border colour in both halves of each lane
 };
 
-// One level's address and bilinear blend per lane (FastSampler::footprint, blend_level): the
-// unrounded channels 0, 2 in `even`, 1, 3 in `odd` (32-bit lanes).
-TEXSIM_AVX512 inline void level_blend(const LevelTables& t, V u, V v, V level, V& even, V& odd) {
-    const V one = splat(1), lanes32 = splat(0x0000FFFF0000FFFFll);
+// One level's bilinear footprint per lane (FastSampler::footprint): the wrapped indices (0 in
+// a border lane, whose `out` bit is set), the weights α, β (raw u0.8), and the level's texel
+// base and width for the fetch.
+struct LevelFootprint {
+    V i0, i1, j0, j1, a, b, texels, width;
+    __mmask8 out_i0, out_i1, out_j0, out_j1;
+};
+
+TEXSIM_AVX512 inline LevelFootprint level_address(const LevelTables& t, V u, V v, V level) {
+    const V one = splat(1);
     const V fb = _mm512_add_epi64(level, splat(8));
     const V half = _mm512_sllv_epi64(one, _mm512_sub_epi64(fb, one));
     const V su = _mm512_sub_epi64(u, half), sv = _mm512_sub_epi64(v, half);
     const V i0 = _mm512_srav_epi64(su, fb), j0 = _mm512_srav_epi64(sv, fb);
     const V frac_mask = _mm512_sub_epi64(_mm512_sllv_epi64(one, fb), one);
     const V dropb = _mm512_sub_epi64(fb, splat(t.subtexel));
-    const V a = _mm512_sllv_epi64(_mm512_srlv_epi64(_mm512_and_si512(su, frac_mask), dropb),
-                                  splat(8 - t.subtexel));
-    const V b = _mm512_sllv_epi64(_mm512_srlv_epi64(_mm512_and_si512(sv, frac_mask), dropb),
-                                  splat(8 - t.subtexel));
+    LevelFootprint f;
+    f.a = _mm512_sllv_epi64(_mm512_srlv_epi64(_mm512_and_si512(su, frac_mask), dropb),
+                            splat(8 - t.subtexel));
+    f.b = _mm512_sllv_epi64(_mm512_srlv_epi64(_mm512_and_si512(sv, frac_mask), dropb),
+                            splat(8 - t.subtexel));
     // Only the tables the wrap modes read (the modes are the binding's, the same every call).
-    const V width = table16(t.width, level);
+    f.width = table16(t.width, level);
     const bool mask_s_used = t.wrap_s == Wrap::Repeat && t.pow2_s;
     const bool mask_t_used = t.wrap_t == Wrap::Repeat && t.pow2_t;
-    const V height = mask_t_used ? width : table16(t.height, level);
-    const V mask_s = mask_s_used ? table16(t.mask_s, level) : width;
-    const V mask_t = mask_t_used ? table16(t.mask_t, level) : width;
-    __mmask8 os0, os1, ot0, ot1;
-    const V i_0 = wrap(i0, t.wrap_s, t.pow2_s, width, mask_s, os0);
-    const V i_1 = wrap(_mm512_add_epi64(i0, one), t.wrap_s, t.pow2_s, width, mask_s, os1);
-    const V j_0 = wrap(j0, t.wrap_t, t.pow2_t, height, mask_t, ot0);
-    const V j_1 = wrap(_mm512_add_epi64(j0, one), t.wrap_t, t.pow2_t, height, mask_t, ot1);
-    const V texels = table16(t.texels, level);
+    const V height = mask_t_used ? f.width : table16(t.height, level);
+    const V mask_s = mask_s_used ? table16(t.mask_s, level) : f.width;
+    const V mask_t = mask_t_used ? table16(t.mask_t, level) : f.width;
+    f.i0 = wrap(i0, t.wrap_s, t.pow2_s, f.width, mask_s, f.out_i0);
+    f.i1 = wrap(_mm512_add_epi64(i0, one), t.wrap_s, t.pow2_s, f.width, mask_s, f.out_i1);
+    f.j0 = wrap(j0, t.wrap_t, t.pow2_t, height, mask_t, f.out_j0);
+    f.j1 = wrap(_mm512_add_epi64(j0, one), t.wrap_t, t.pow2_t, height, mask_t, f.out_j1);
+    f.texels = table16(t.texels, level);
+    return f;
+}
+
+// One level's address and bilinear blend per lane (FastSampler::footprint, blend_level): the
+// unrounded channels 0, 2 in `even`, 1, 3 in `odd` (32-bit lanes).
+TEXSIM_AVX512 inline void level_blend(const LevelTables& t, V u, V v, V level, V& even, V& odd) {
+    const V lanes32 = splat(0x0000FFFF0000FFFFll);
+    const LevelFootprint f = level_address(t, u, v, level);
     V t0, t1, t2, t3;
-    fetch_row(texels, width, i_0, i_1, j_0, os0, os1, ot0, t.border2, t0, t1);
-    fetch_row(texels, width, i_0, i_1, j_1, os0, os1, ot1, t.border2, t2, t3);
+    fetch_row(f.texels, f.width, f.i0, f.i1, f.j0, f.out_i0, f.out_i1, f.out_j0, t.border2, t0, t1);
+    fetch_row(f.texels, f.width, f.i0, f.i1, f.j1, f.out_i0, f.out_i1, f.out_j1, t.border2, t2, t3);
     // TrilinearUnit::bilinear: the row lerps exact in u8.8 (16-bit lanes), then β.
     // The weights in every 16-bit lane: each product is below 2^16.
-    const V a2 = _mm512_or_si512(a, _mm512_slli_epi64(a, 16));
+    const V a2 = _mm512_or_si512(f.a, _mm512_slli_epi64(f.a, 16));
     const V a16 = _mm512_or_si512(a2, _mm512_slli_epi64(a2, 32));
     const V na16 = _mm512_sub_epi16(_mm512_set1_epi16(256), a16);
     const V bottom = _mm512_add_epi16(_mm512_mullo_epi16(t0, na16), _mm512_mullo_epi16(t1, a16));
     const V top = _mm512_add_epi16(_mm512_mullo_epi16(t2, na16), _mm512_mullo_epi16(t3, a16));
-    even = lerp(_mm512_and_si512(bottom, lanes32), _mm512_and_si512(top, lanes32), b, t.drop, t.up);
+    even =
+        lerp(_mm512_and_si512(bottom, lanes32), _mm512_and_si512(top, lanes32), f.b, t.drop, t.up);
     odd = lerp(_mm512_and_si512(_mm512_srli_epi64(bottom, 16), lanes32),
-               _mm512_and_si512(_mm512_srli_epi64(top, 16), lanes32), b, t.drop, t.up);
+               _mm512_and_si512(_mm512_srli_epi64(top, 16), lanes32), f.b, t.drop, t.up);
+}
+
+// A level's footprints into lanes `used` of out[0 … 7] (FastSample::fine or ::coarse):
+// −1 for a border texel, as FastSampler::footprint gives it.
+TEXSIM_AVX512 inline void store_footprints(const LevelFootprint& f, V level, __mmask8 used,
+                                           FastFootprint FastSample::*which, FastSample* out) {
+    const V border = splat(-1);
+    alignas(64) std::int64_t i0[8], i1[8], j0[8], j1[8], a[8], b[8], l[8];
+    _mm512_store_si512(i0, _mm512_mask_mov_epi64(f.i0, f.out_i0, border));
+    _mm512_store_si512(i1, _mm512_mask_mov_epi64(f.i1, f.out_i1, border));
+    _mm512_store_si512(j0, _mm512_mask_mov_epi64(f.j0, f.out_j0, border));
+    _mm512_store_si512(j1, _mm512_mask_mov_epi64(f.j1, f.out_j1, border));
+    _mm512_store_si512(a, f.a);
+    _mm512_store_si512(b, f.b);
+    _mm512_store_si512(l, level);
+    for (unsigned m = used; m != 0; m &= m - 1) {
+        const int k = std::countr_zero(m);
+        FastFootprint& fp = out[k].*which;
+        fp.level = std::uint8_t(l[k]);
+        fp.i = {std::int32_t(i0[k]), std::int32_t(i1[k])};
+        fp.j = {std::int32_t(j0[k]), std::int32_t(j1[k])};
+        fp.alpha = std::uint8_t(a[k]);
+        fp.beta = std::uint8_t(b[k]);
+    }
 }
 
 } // namespace
 
-TEXSIM_AVX512 std::uint64_t FastSampler::colour_avx512(const Numerators& n, int count,
-                                                       const Results& out) const {
+TEXSIM_AVX512 std::uint64_t FastSampler::kernel_avx512(const Numerators& n, int count,
+                                                       const Results& out,
+                                                       FastSample* footprints) const {
     // Stage by stage over the batch's groups of eight: within a group every step waits on the
     // one before (a gather on an index, a multiply on a gather), so the groups' steps sit side
     // by side to overlap.
@@ -402,8 +444,34 @@ TEXSIM_AVX512 std::uint64_t FastSampler::colour_avx512(const Numerators& n, int 
                              drop_g,
                              up_g,
                              _mm512_or_si512(border, _mm512_slli_epi64(border, 32))};
-    V even[kGroups], odd[kGroups];
     const bool trilinear = filter_ == Filter::Trilinear;
+    if (footprints) {
+        // FastSampler::footprints: λ, both levels' footprints (the coarse one of every
+        // trilinear lookup, as the scalar path computes it) and two_levels; no fetch or blend.
+        std::uint64_t rest = 0;
+        for (int g = 0; g < groups; ++g) {
+            FastSample* group = footprints + 8 * g;
+            store_footprints(level_address(tables, u[g], v[g], fine[g]), fine[g], used[g],
+                             &FastSample::fine, group);
+            alignas(64) std::int64_t lambda[8];
+            _mm512_store_si512(lambda, lr[g]);
+            __mmask8 two = 0;
+            if (trilinear) {
+                store_footprints(level_address(tables, u[g], v[g], coarse[g]), coarse[g], used[g],
+                                 &FastSample::coarse, group);
+                two = _mm512_cmpgt_epi64_mask(gamma[g], zero) &
+                      _mm512_cmpneq_epi64_mask(coarse[g], fine[g]);
+            }
+            for (unsigned m = used[g]; m != 0; m &= m - 1) {
+                const int k = std::countr_zero(m);
+                group[k].lambda = std::int32_t(lambda[k]);
+                group[k].two_levels = (two >> k & 1) != 0;
+            }
+            rest |= std::uint64_t(skip[g] & used[g]) << (8 * g);
+        }
+        return rest;
+    }
+    V even[kGroups], odd[kGroups];
     for (int g = 0; g < groups; ++g) {
         level_blend(tables, u[g], v[g], fine[g], even[g], odd[g]);
         if (!trilinear) continue;
@@ -443,7 +511,8 @@ TEXSIM_AVX512 std::uint64_t FastSampler::colour_avx512(const Numerators& n, int 
 
 #else
 
-std::uint64_t FastSampler::colour_avx512(const Numerators&, int count, const Results&) const {
+std::uint64_t FastSampler::kernel_avx512(const Numerators&, int count, const Results&,
+                                         FastSample*) const {
     // No vector kernel on this architecture: every pixel takes the scalar path.
     return count >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << count) - 1;
 }
