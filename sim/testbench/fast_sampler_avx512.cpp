@@ -27,6 +27,9 @@ namespace texsim {
 
 #define TEXSIM_AVX512                                                                              \
     __attribute__((target("avx512f,avx512dq,avx512cd,avx512bw,avx512vl,avx512ifma,avx512vbmi")))
+// The per-level helpers, forced inline into the kernel: left to the compiler they stay calls
+// (and a split of them changed the kernel's speed by 10 % either way on this machine).
+#define TEXSIM_AVX512_INLINE TEXSIM_AVX512 __attribute__((always_inline)) inline
 
 namespace {
 
@@ -238,7 +241,7 @@ struct LevelFootprint {
     __mmask8 out_i0, out_i1, out_j0, out_j1;
 };
 
-TEXSIM_AVX512 inline LevelFootprint level_address(const LevelTables& t, V u, V v, V level) {
+TEXSIM_AVX512_INLINE LevelFootprint level_address(const LevelTables& t, V u, V v, V level) {
     const V one = splat(1);
     const V fb = _mm512_add_epi64(level, splat(8));
     const V half = _mm512_sllv_epi64(one, _mm512_sub_epi64(fb, one));
@@ -268,7 +271,7 @@ TEXSIM_AVX512 inline LevelFootprint level_address(const LevelTables& t, V u, V v
 
 // One level's address and bilinear blend per lane (FastSampler::footprint, blend_level): the
 // unrounded channels 0, 2 in `even`, 1, 3 in `odd` (32-bit lanes).
-TEXSIM_AVX512 inline void level_blend(const LevelTables& t, V u, V v, V level, V& even, V& odd) {
+TEXSIM_AVX512_INLINE void level_blend(const LevelTables& t, V u, V v, V level, V& even, V& odd) {
     const V lanes32 = splat(0x0000FFFF0000FFFFll);
     const LevelFootprint f = level_address(t, u, v, level);
     V t0, t1, t2, t3;
