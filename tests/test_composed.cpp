@@ -184,7 +184,8 @@ TEST_CASE("the functional fast path gives evaluate()'s colour on every pixel") {
         const texsim::Pipeline p(scene, texsim::PipelineOptions{false});
         std::size_t differ = 0, span_differ = 0, textured = 0;
         const int w = scene.camera.width;
-        std::vector<texsim::Rgba8> span(static_cast<std::size_t>(w)), tail(static_cast<std::size_t>(w));
+        std::vector<texsim::Rgba8> span(static_cast<std::size_t>(w)),
+            tail(static_cast<std::size_t>(w));
         for (int y = 0; y < scene.camera.height; ++y) {
             std::vector<texsim::PerspectiveNumerators> rows = p.start_row(0, y);
             p.shade_span(0, y, w, span.data());

@@ -89,9 +89,10 @@ TEST_CASE("fast contour: a batch equals ContourUnit per pixel, vector kernel and
                         std::vector<texsim::Rgba8> in(t.size()), out(t.size()), got(t.size());
                         for (std::size_t k = 0; k < t.size(); ++k) {
                             t[k] = std::uint16_t((rng.below(256 << guard) << (8 - guard)) & 0xFFFF);
-                            // Dense near 0, and over all of Lambda (its saturation at −16 after the factor).
-                            lambda[k] = rng.below(3) == 0 ? rng.below(8192) - 4096
-                                                          : rng.below(1024) - 768;
+                            // Dense near 0, and over all of Lambda (its saturation at −16 after the
+                            // factor).
+                            lambda[k] =
+                                rng.below(3) == 0 ? rng.below(8192) - 4096 : rng.below(1024) - 768;
                             for (std::size_t c = 0; c < 4; ++c) {
                                 in[k][c] = std::uint8_t(rng.byte());
                                 out[k][c] = std::uint8_t(rng.byte());
@@ -108,8 +109,8 @@ TEST_CASE("fast contour: a batch equals ContourUnit per pixel, vector kernel and
                             }
                             const texsim::Lambda log2_ps =
                                 texsim::Lambda::from_raw(lambda[k]) - levels;
-                            const texsim::ContourOut ref = unit.compute(
-                                texsim::Blend::from_raw(t[k]), log2_ps, in[k], out[k]);
+                            const texsim::ContourOut ref =
+                                unit.compute(texsim::Blend::from_raw(t[k]), log2_ps, in[k], out[k]);
                             if (got[k] != ref.color && differ++ < 3)
                                 MESSAGE("frac " << frac << " guard " << guard << " vector "
                                                 << vector << " t " << t[k] << " lambda "

@@ -23,7 +23,6 @@ namespace {
 
 constexpr double kLsb = 1.0 / 256; // of s5.8
 
-
 struct Scene1 {
     Camera cam;
     Object plane;

@@ -30,7 +30,6 @@ struct Case {
     int tw, th;
 };
 
-
 std::vector<Case> cases(int w, int h) {
     return {
         // Floor, camera 1.5 above it looking slightly down: the horizon is in view.

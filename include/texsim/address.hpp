@@ -112,7 +112,7 @@ constexpr std::uint32_t morton3(int bx, int by) {
         m |= std::uint32_t(((bx >> b & 1) << (2 * b)) | ((by >> b & 1) << (2 * b + 1)));
     return m;
 }
-constexpr int kSuperblockTexels = 32;              // 8 blocks of 4 texels
+constexpr int kSuperblockTexels = 32;               // 8 blocks of 4 texels
 constexpr std::uint32_t kPairBlockTexels = 64 + 16; // a mip-pair block: 64 fine, 16 coarse
 } // namespace layout
 

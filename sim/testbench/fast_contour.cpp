@@ -2,18 +2,9 @@
 
 #include <algorithm>
 
+#include "testbench/avx512.hpp"
 #include "testbench/fast_sampler.hpp"
 #include "texsim/lod.hpp"
-
-#if defined(__x86_64__)
-// GCC 12's AVX-512 intrinsics pass _mm512_undefined_epi32() as the unused source of their
-// unmasked forms, which -Wuninitialized reports at every call (not our variables).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <immintrin.h>
-#endif
 
 namespace texsim {
 
@@ -34,8 +25,7 @@ constexpr std::int64_t kLambdaMax = std::int64_t(Lambda::raw_max);
 FastContour::FastContour(const HardwareConfig& cfg, std::int32_t footprint_levels,
                          bool allow_vector)
     : frac_bits_(int(cfg.contour_frac_bits)), guard_bits_(int(cfg.trilinear_guard_bits)),
-      footprint_levels_(footprint_levels),
-      vector_(allow_vector && FastSampler::cpu_has_avx512()) {}
+      footprint_levels_(footprint_levels), vector_(allow_vector && FastSampler::cpu_has_avx512()) {}
 
 std::int64_t FastContour::sharpen(std::uint16_t t, std::int32_t lambda) const {
     // ContourUnit::sharpen in raw integers; the comments name the Fixed formats it uses.
@@ -80,8 +70,7 @@ std::int32_t FastContour::log2_footprint(std::int32_t lookup_lambda) const {
 }
 
 void FastContour::color_batch(const std::uint16_t* t, const std::int32_t* lookup_lambda,
-                              const Rgba8* inside, const Rgba8* outside, int n,
-                              Rgba8* dst) const {
+                              const Rgba8* inside, const Rgba8* outside, int n, Rgba8* dst) const {
     const int done = vector_ ? color_avx512(t, lookup_lambda, inside, outside, n, dst) : 0;
     for (int k = done; k < n; ++k)
         dst[k] = color(t[k], log2_footprint(lookup_lambda[k]), inside[k], outside[k]);
@@ -113,9 +102,8 @@ TEXSIM_AVX512 inline V clamp(V x, std::int64_t lo, std::int64_t hi) {
 // The scalar sharpen() and color() lane for lane: eight pixels in the 64-bit lanes for the
 // sharpening, their 32 channels in two registers of 32-bit lanes for the blend.
 TEXSIM_AVX512 int FastContour::color_avx512(const std::uint16_t* t,
-                                            const std::int32_t* lookup_lambda,
-                                            const Rgba8* inside, const Rgba8* outside, int n,
-                                            Rgba8* dst) const {
+                                            const std::int32_t* lookup_lambda, const Rgba8* inside,
+                                            const Rgba8* outside, int n, Rgba8* dst) const {
     const int drop_t = 8 - guard_bits_, k16 = 16 - frac_bits_, k24 = 24 - frac_bits_;
     // Pixel p's weight into the four 32-bit lanes of its channels (p = 0 … 3 of a register).
     const V spread = _mm512_set_epi32(3, 3, 3, 3, 2, 2, 2, 2, 1, 1, 1, 1, 0, 0, 0, 0);
@@ -123,15 +111,13 @@ TEXSIM_AVX512 int FastContour::color_avx512(const std::uint16_t* t,
     const int groups = n / 8;
     for (int g = 0; g < groups; ++g) {
         const int first = 8 * g;
-        V tf = _mm512_cvtepu16_epi64(
-            _mm_loadu_si128(reinterpret_cast<const __m128i*>(t + first)));
-        if (drop_t > 0)
-            tf = _mm512_sllv_epi64(_mm512_srlv_epi64(tf, splat(drop_t)), splat(drop_t));
-        const V lambda = clamp(
-            _mm512_sub_epi64(_mm512_cvtepi32_epi64(_mm256_loadu_si256(
-                                 reinterpret_cast<const __m256i*>(lookup_lambda + first))),
-                             splat(footprint_levels_)),
-            kLambdaMin, kLambdaMax);
+        V tf = _mm512_cvtepu16_epi64(_mm_loadu_si128(reinterpret_cast<const __m128i*>(t + first)));
+        if (drop_t > 0) tf = _mm512_sllv_epi64(_mm512_srlv_epi64(tf, splat(drop_t)), splat(drop_t));
+        const V lambda =
+            clamp(_mm512_sub_epi64(_mm512_cvtepi32_epi64(_mm256_loadu_si256(
+                                       reinterpret_cast<const __m256i*>(lookup_lambda + first))),
+                                   splat(footprint_levels_)),
+                  kLambdaMin, kLambdaMax);
         V d = _mm512_sub_epi64(tf, splat(kOne >> 1));
         V r = tf;
         if (k16 > 0) {
@@ -156,16 +142,16 @@ TEXSIM_AVX512 int FastContour::color_avx512(const std::uint16_t* t,
         const V w32 = _mm512_castsi256_si512(_mm512_cvtepi64_epi32(w64));
         for (int half = 0; half < 2; ++half) {
             const int p = first + 4 * half;
-            const V w = _mm512_permutexvar_epi32(
-                half ? _mm512_add_epi32(spread, four) : spread, w32);
+            const V w =
+                _mm512_permutexvar_epi32(half ? _mm512_add_epi32(spread, four) : spread, w32);
             const V a = _mm512_cvtepu8_epi32(
                 _mm_loadu_si128(reinterpret_cast<const __m128i*>(outside + p)));
-            const V b = _mm512_cvtepu8_epi32(
-                _mm_loadu_si128(reinterpret_cast<const __m128i*>(inside + p)));
-            V step = _mm512_srai_epi32(
-                _mm512_add_epi32(_mm512_mullo_epi32(w, _mm512_sub_epi32(b, a)),
-                                 _mm512_set1_epi32(128)),
-                8);
+            const V b =
+                _mm512_cvtepu8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(inside + p)));
+            V step =
+                _mm512_srai_epi32(_mm512_add_epi32(_mm512_mullo_epi32(w, _mm512_sub_epi32(b, a)),
+                                                   _mm512_set1_epi32(128)),
+                                  8);
             step = _mm512_min_epi32(_mm512_max_epi32(step, _mm512_set1_epi32(-512)),
                                     _mm512_set1_epi32(511));
             const V c = _mm512_min_epi32(
@@ -179,8 +165,8 @@ TEXSIM_AVX512 int FastContour::color_avx512(const std::uint16_t* t,
 
 #else
 
-int FastContour::color_avx512(const std::uint16_t*, const std::int32_t*, const Rgba8*,
-                              const Rgba8*, int, Rgba8*) const {
+int FastContour::color_avx512(const std::uint16_t*, const std::int32_t*, const Rgba8*, const Rgba8*,
+                              int, Rgba8*) const {
     return 0; // no vector kernel on this architecture
 }
 

@@ -27,13 +27,13 @@ public:
     std::int32_t log2_footprint(std::int32_t lookup_lambda) const;
     // n pixels at once: dst[k] = color(t[k], log2_footprint(lookup_lambda[k]), inside[k],
     // outside[k]); eight at a time in AVX-512 when allowed and available.
-    void color_batch(const std::uint16_t* t, const std::int32_t* lookup_lambda,
-                     const Rgba8* inside, const Rgba8* outside, int n, Rgba8* dst) const;
+    void color_batch(const std::uint16_t* t, const std::int32_t* lookup_lambda, const Rgba8* inside,
+                     const Rgba8* outside, int n, Rgba8* dst) const;
 
 private:
     // The vector kernel on the first n − n % 8 pixels (n ≥ 0); returns how many it did.
-    int color_avx512(const std::uint16_t* t, const std::int32_t* lookup_lambda,
-                     const Rgba8* inside, const Rgba8* outside, int n, Rgba8* dst) const;
+    int color_avx512(const std::uint16_t* t, const std::int32_t* lookup_lambda, const Rgba8* inside,
+                     const Rgba8* outside, int n, Rgba8* dst) const;
 
     int frac_bits_, guard_bits_;
     std::int32_t footprint_levels_;

@@ -11,15 +11,7 @@
 
 #include <bit>
 
-#if defined(__x86_64__)
-// GCC 12's AVX-512 intrinsics pass _mm512_undefined_epi32() as the unused source of their
-// unmasked forms, which -Wuninitialized reports at every call (not our variables).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wuninitialized"
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#include <immintrin.h>
-#endif
+#include "testbench/avx512.hpp"
 
 namespace texsim {
 

@@ -67,9 +67,12 @@ std::uint64_t TextureMemory::texel_address(std::size_t texture, int level, int i
                                            int pair_fine) const {
     const TextureRange& r = textures_[texture];
     switch (layout_) {
-    case Layout::RowMajor: return address<Layout::RowMajor>(r, level, i, j, pair_fine);
-    case Layout::Tiled: return address<Layout::Tiled>(r, level, i, j, pair_fine);
-    case Layout::MipPair: return address<Layout::MipPair>(r, level, i, j, pair_fine);
+    case Layout::RowMajor:
+        return address<Layout::RowMajor>(r, level, i, j, pair_fine);
+    case Layout::Tiled:
+        return address<Layout::Tiled>(r, level, i, j, pair_fine);
+    case Layout::MipPair:
+        return address<Layout::MipPair>(r, level, i, j, pair_fine);
     }
     return 0;
 }
