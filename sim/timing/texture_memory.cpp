@@ -16,7 +16,7 @@ std::uint64_t align_up(std::uint64_t v) {
 } // namespace
 
 TextureMemory::TextureMemory(const Pipeline& p, Layout layout, int line_bytes)
-    : pipeline_(p), layout_(layout), line_bytes_(line_bytes),
+    : pipeline_(p), line_bytes_(line_bytes),
       add_level_(layout == Layout::RowMajor ? &TextureMemory::add_level<Layout::RowMajor>
                  : layout == Layout::Tiled  ? &TextureMemory::add_level<Layout::Tiled>
                                             : &TextureMemory::add_level<Layout::MipPair>) {
@@ -61,20 +61,6 @@ std::uint64_t TextureMemory::address(const TextureRange& r, int level, int i, in
     const bool coarse = pair_fine != level;
     const int fine_w = r.size[std::size_t(pair_fine)][0];
     return r.base + r.level_base[std::size_t(pair_fine)] + mip_pair_offset(i, j, coarse, fine_w);
-}
-
-std::uint64_t TextureMemory::texel_address(std::size_t texture, int level, int i, int j,
-                                           int pair_fine) const {
-    const TextureRange& r = textures_[texture];
-    switch (layout_) {
-    case Layout::RowMajor:
-        return address<Layout::RowMajor>(r, level, i, j, pair_fine);
-    case Layout::Tiled:
-        return address<Layout::Tiled>(r, level, i, j, pair_fine);
-    case Layout::MipPair:
-        return address<Layout::MipPair>(r, level, i, j, pair_fine);
-    }
-    return 0;
 }
 
 template <Layout L>

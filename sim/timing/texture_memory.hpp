@@ -25,9 +25,6 @@ class TextureMemory {
 public:
     TextureMemory(const Pipeline& p, Layout layout, int line_bytes);
 
-    // Byte address of texel (i, j) of `level` of texture `texture`; `pair_fine` is the fine
-    // level of the trilinear pair the texel belongs to (mip_pair), or `level` itself.
-    std::uint64_t texel_address(std::size_t texture, int level, int i, int j, int pair_fine) const;
     // The pixel's lines and filter passes, from every lookup it made, into `w` (cleared first).
     void describe(const PixelResult& px, PixelWork& w) const;
     // The same from the fast path's lookups (Pipeline::lookups): the same lines and passes.
@@ -49,6 +46,8 @@ private:
     template <class Level>
     void add_lookup(const MipChain* chain, const Level& fine, const Level& coarse, bool two_levels,
                     PixelWork& w) const;
+    // Byte address of texel (i, j) of `level` of texture range r in layout L; `pair_fine` is
+    // the fine level of the trilinear pair the texel belongs to (mip_pair), or `level` itself.
     template <Layout L>
     static std::uint64_t address(const TextureRange& r, int level, int i, int j, int pair_fine);
     // The four texels of a level's footprint (i, j < 0: a border texel, not fetched), for
@@ -61,7 +60,6 @@ private:
                                              PixelWork&) const;
 
     const Pipeline& pipeline_;
-    Layout layout_;
     int line_bytes_;
     AddLevel add_level_;
     std::vector<TextureRange> textures_;
