@@ -10,6 +10,7 @@ packages=(
   libopenexr-dev libimath-dev
   libembree-dev libtbb-dev
   libglm-dev nlohmann-json3-dev libcli11-dev doctest-dev
+  libhwy-dev                          # Google Highway: the stages' SIMD lanes, runtime dispatch
   gtkwave                             # opens the timing model's VCD waveforms; vcd2fst checks them
 )
 

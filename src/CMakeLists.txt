@@ -5,5 +5,5 @@ add_library(texsim_model STATIC ${TEXSIM_MODEL_SOURCES})
 target_include_directories(texsim_model PUBLIC ${PROJECT_SOURCE_DIR}/include
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(texsim_model PUBLIC TEXSIM_VERSION="${PROJECT_VERSION}")
-target_link_libraries(texsim_model PUBLIC nlohmann_json::nlohmann_json glm::glm
+target_link_libraries(texsim_model PUBLIC nlohmann_json::nlohmann_json glm::glm texsim_highway
                                    OpenImageIO::OpenImageIO)

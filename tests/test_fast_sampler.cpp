@@ -1,12 +1,16 @@
-// The functional fast path (testbench/fast_sampler.*, fast_sampler_avx512.cpp) against the
-// bit-exact units it stands for: random numerators over every knob that changes the datapath,
-// every filter and wrap mode, the scalar and the vector kernel, arrays and forward differences;
-// and whole full-size frames of the planar scenes against Pipeline::evaluate.
+// The functional fast path (testbench/fast_sampler.*) against the bit-exact units: the two run
+// the same lane code, so these tests check the composition (batches, padding, the fetch, which
+// level is blended, forward differences) and that every SIMD target gives the same bits: random
+// numerators over every knob that changes the datapath, every filter and wrap mode, on every
+// target this CPU and binary have and the portable one; and whole full-size frames of the
+// planar scenes against Pipeline::evaluate.
 #include <doctest/doctest.h>
 
 #include "test_util.hpp"
 #include "testbench/fast_sampler.hpp"
 #include "testbench/pipeline.hpp"
+#include "texsim/error.hpp"
+#include "texsim/simd.hpp"
 
 using texsim::testing::source_path;
 using texsim::testing::TempDir;
@@ -110,6 +114,47 @@ struct Coverage {
     }
 };
 
+// A pixel's lookup through the units, as Pipeline::evaluate runs them.
+texsim::FastSample unit_sample(const Units& units, const texsim::BoundTexture& t,
+                               const texsim::PerspectiveNumerators& n, int x, int y,
+                               texsim::PerspectiveOut& po, texsim::AddressOut& ao) {
+    po = units.persp.divide(t.persp, n);
+    const texsim::LodOut lo = units.lod.compute(t.lod, {po.w_mant, po.w_exp, x, y});
+    ao = units.address.compute(t.address, po.u, po.v, lo);
+    const texsim::TrilinearOut tri = t.filter(units.trilinear, t, ao, lo.gamma, nullptr);
+    texsim::FastSample s;
+    s.color = tri.color;
+    s.t_unrounded = std::uint16_t(tri.unrounded[3].raw());
+    s.lambda = std::int32_t(lo.lambda.raw());
+    const auto footprint = [](const texsim::LevelAddress& a) {
+        texsim::FastFootprint f;
+        f.level = a.level;
+        f.i = a.i;
+        f.j = a.j;
+        f.alpha = std::uint8_t(a.alpha.raw());
+        f.beta = std::uint8_t(a.beta.raw());
+        return f;
+    };
+    s.fine = footprint(ao.fine);
+    if (t.binding.filter == texsim::Filter::Trilinear) s.coarse = footprint(ao.coarse);
+    s.two_levels = ao.two_levels;
+    return s;
+}
+
+bool same_footprint(const texsim::FastFootprint& a, const texsim::FastFootprint& b) {
+    return a.level == b.level && a.i == b.i && a.j == b.j && a.alpha == b.alpha && a.beta == b.beta;
+}
+
+bool same_sample(const texsim::FastSample& a, const texsim::FastSample& b) {
+    return a.color == b.color && a.t_unrounded == b.t_unrounded && a.lambda == b.lambda &&
+           same_footprint(a.fine, b.fine) && same_footprint(a.coarse, b.coarse) &&
+           a.two_levels == b.two_levels;
+}
+
+// Random lookups of a case through the units on the CPU's best target (the expectation), then
+// on every target this CPU and binary have, the portable one included: the units again, and the
+// fast path's single lookups, colour batches (arrays and forward differences) and footprint
+// batches, each lookup compared in every field.
 Coverage check_case(const Case& c, int samples) {
     TempDir dir;
     TestRng rng;
@@ -118,103 +163,127 @@ Coverage check_case(const Case& c, int samples) {
     const texsim::BoundTexture& t = *p.planes()[0].texture;
     const texsim::HardwareConfig& cfg = scene.hardware;
     const Units units(cfg);
-    const texsim::FastSampler scalar(t, units.persp, units.lod, cfg, false);
-    const texsim::FastSampler& fast = *t.fast; // vector kernel where the CPU and modes allow
+    const texsim::FastSampler& fast = *t.fast;
     INFO("knobs {" << c.knobs << "} filter " << std::string(texsim::to_string(c.filter)) << " wrap "
                    << std::string(texsim::to_string(c.wrap_s)) << "/"
                    << std::string(texsim::to_string(c.wrap_t)) << " " << c.tex_w << "x" << c.tex_h
                    << c.extra);
     const int w = scene.camera.width, h = scene.camera.height, coef = int(cfg.persp_coef_bits);
-    std::size_t differ = 0, batch_differ = 0, behind = 0, saturated = 0, two_levels = 0;
-    constexpr int kBatch = texsim::FastSampler::kBatch;
-    std::vector<texsim::PerspectiveNumerators> batch;
+    std::size_t behind = 0, saturated = 0, two_levels = 0;
+    std::vector<texsim::PerspectiveNumerators> n;
     std::vector<int> xs;
     std::vector<texsim::FastSample> expect;
     const int y = rng.below(h);
+    texsim::force_simd_target("");
     for (int k = 0; k < samples; ++k) {
-        const texsim::PerspectiveNumerators n = numerators(t.persp, rng, w, h, coef);
-        const int x = rng.below(w);
-        const texsim::PerspectiveOut po = units.persp.divide(t.persp, n);
-        const texsim::LodOut lo = units.lod.compute(t.lod, {po.w_mant, po.w_exp, x, y});
-        const texsim::AddressOut ao = units.address.compute(t.address, po.u, po.v, lo);
-        const texsim::TrilinearOut tri = t.filter(units.trilinear, t, ao, lo.gamma, nullptr);
-        const texsim::FastSample s = scalar.sample(n, x, y);
+        n.push_back(numerators(t.persp, rng, w, h, coef));
+        xs.push_back(rng.below(w));
+        texsim::PerspectiveOut po;
+        texsim::AddressOut ao;
+        expect.push_back(unit_sample(units, t, n.back(), xs.back(), y, po, ao));
         behind += po.valid() ? 0 : 1;
         saturated += po.flags & (texsim::kSaturatedU | texsim::kSaturatedV) ? 1 : 0;
         two_levels += ao.two_levels ? 1 : 0;
-        bool same = s.color == tri.color && s.t_unrounded == tri.unrounded[3].raw() &&
-                    s.lambda == lo.lambda.raw() && s.fine.level == ao.fine.level &&
-                    s.fine.i == ao.fine.i && s.fine.j == ao.fine.j &&
-                    s.fine.alpha == ao.fine.alpha.raw() && s.fine.beta == ao.fine.beta.raw();
-        if (c.filter == texsim::Filter::Trilinear)
-            same = same && s.two_levels == ao.two_levels && s.coarse.level == ao.coarse.level &&
-                   s.coarse.i == ao.coarse.i && s.coarse.j == ao.coarse.j &&
-                   s.coarse.alpha == ao.coarse.alpha.raw() && s.coarse.beta == ao.coarse.beta.raw();
-        if (!same && differ++ < 3)
-            MESSAGE("pixel " << x << " N " << n.n[0] << " " << n.n[1] << " " << n.n[2]);
-        batch.push_back(n);
-        xs.push_back(x);
-        expect.push_back(s);
-        if (int(batch.size()) == kBatch || k + 1 == samples) {
-            // The batch paths: the vector kernel (or the scalar one), from arrays.
-            const int m = int(batch.size());
-            std::vector<std::int64_t> u(batch.size()), v(batch.size()), wv(batch.size());
-            for (int i = 0; i < m; ++i) {
-                u[std::size_t(i)] = batch[std::size_t(i)].n[0];
-                v[std::size_t(i)] = batch[std::size_t(i)].n[1];
-                wv[std::size_t(i)] = batch[std::size_t(i)].n[2];
+    }
+    constexpr int kBatch = texsim::FastSampler::kBatch;
+    for (const std::string& target : texsim::simd_targets()) {
+        texsim::force_simd_target(target);
+        INFO("SIMD target " << target);
+        std::size_t units_differ = 0, single_differ = 0, batch_differ = 0, footprint_differ = 0;
+        for (int k = 0; k < samples; ++k) {
+            texsim::PerspectiveOut po;
+            texsim::AddressOut ao;
+            const texsim::FastSample& e = expect[std::size_t(k)];
+            units_differ +=
+                same_sample(unit_sample(units, t, n[std::size_t(k)], xs[std::size_t(k)], y, po, ao),
+                            e)
+                    ? 0
+                    : 1;
+            const bool same = same_sample(fast.sample(n[std::size_t(k)], xs[std::size_t(k)], y), e);
+            if (!same && single_differ < 3) {
+                const texsim::FastSample g = fast.sample(n[std::size_t(k)], xs[std::size_t(k)], y);
+                const auto show = [](const texsim::FastSample& q) {
+                    std::ostringstream o;
+                    o << "colour " << int(q.color[0]) << "," << int(q.color[1]) << ","
+                      << int(q.color[2]) << "," << int(q.color[3]) << " T " << q.t_unrounded
+                      << " lambda " << q.lambda << " fine L" << int(q.fine.level) << " i "
+                      << q.fine.i[0] << "," << q.fine.i[1] << " j " << q.fine.j[0] << ","
+                      << q.fine.j[1] << " a " << int(q.fine.alpha) << " b " << int(q.fine.beta)
+                      << " coarse L" << int(q.coarse.level) << " two " << q.two_levels;
+                    return o.str();
+                };
+                MESSAGE("pixel " << xs[std::size_t(k)] << " N " << n[std::size_t(k)].n[0] << " "
+                                 << n[std::size_t(k)].n[1] << " " << n[std::size_t(k)].n[2]
+                                 << "\n  units " << show(e) << "\n  fast  " << show(g));
+            }
+            single_differ += same ? 0 : 1;
+        }
+        for (int first = 0; first < samples; first += kBatch) {
+            const int m = std::min(kBatch, samples - first);
+            const std::size_t f = std::size_t(first);
+            std::vector<std::int64_t> u(static_cast<std::size_t>(m)), v(u), wv(u);
+            for (std::size_t i = 0; i < std::size_t(m); ++i) {
+                u[i] = n[f + i].n[0];
+                v[i] = n[f + i].n[1];
+                wv[i] = n[f + i].n[2];
             }
             texsim::FastSampler::Numerators arrays;
             arrays.u = u.data();
             arrays.v = v.data();
             arrays.w = wv.data();
-            std::vector<texsim::Rgba8> colour(batch.size());
-            std::vector<std::uint16_t> tu(batch.size());
-            std::vector<std::int32_t> lambda(batch.size());
-            for (const texsim::FastSampler* f : {&fast, &scalar}) {
-                f->colour_batch(arrays, xs.data(), y, m, {colour.data(), tu.data(), lambda.data()});
-                for (int i = 0; i < m; ++i) {
-                    const texsim::FastSample& e = expect[std::size_t(i)];
-                    batch_differ += colour[std::size_t(i)] == e.color &&
-                                            tu[std::size_t(i)] == e.t_unrounded &&
-                                            lambda[std::size_t(i)] == e.lambda
+            std::vector<texsim::Rgba8> colour(static_cast<std::size_t>(m));
+            std::vector<std::uint16_t> tu(static_cast<std::size_t>(m));
+            std::vector<std::int32_t> lambda(static_cast<std::size_t>(m));
+            fast.colour_batch(arrays, xs.data() + f, y, m,
+                              {colour.data(), tu.data(), lambda.data()});
+            for (std::size_t i = 0; i < std::size_t(m); ++i)
+                batch_differ += colour[i] == expect[f + i].color &&
+                                        tu[i] == expect[f + i].t_unrounded &&
+                                        lambda[i] == expect[f + i].lambda
+                                    ? 0
+                                    : 1;
+            std::vector<texsim::FastSample> all(static_cast<std::size_t>(m)),
+                footprints(static_cast<std::size_t>(m));
+            fast.sample_batch(n.data() + f, xs.data() + f, y, m, all.data());
+            fast.sample_batch(n.data() + f, xs.data() + f, y, m, footprints.data(),
+                              texsim::FastSampler::Outputs::Footprints);
+            for (std::size_t i = 0; i < std::size_t(m); ++i) {
+                const texsim::FastSample &e = expect[f + i], &g = footprints[i];
+                batch_differ += same_sample(all[i], e) ? 0 : 1;
+                footprint_differ += g.lambda == e.lambda && same_footprint(g.fine, e.fine) &&
+                                            same_footprint(g.coarse, e.coarse) &&
+                                            g.two_levels == e.two_levels
                                         ? 0
                                         : 1;
-                }
             }
-            std::vector<texsim::FastSample> staged(batch.size());
-            scalar.sample_batch(batch.data(), xs.data(), y, m, staged.data());
-            for (int i = 0; i < m; ++i)
-                batch_differ +=
-                    staged[std::size_t(i)].color == expect[std::size_t(i)].color ? 0 : 1;
-            // Footprints alone (the timing model's source), through the vector kernel where the
-            // binding has it and the staged scalar copy: every footprint field, λ, two_levels.
-            for (const texsim::FastSampler* f : {&fast, &scalar}) {
-                std::vector<texsim::FastSample> fp(batch.size());
-                f->sample_batch(batch.data(), xs.data(), y, m, fp.data(),
-                                texsim::FastSampler::Outputs::Footprints);
-                for (int i = 0; i < m; ++i) {
-                    const texsim::FastSample &e = expect[std::size_t(i)], &g = fp[std::size_t(i)];
-                    const auto same_level = [](const texsim::FastFootprint& a,
-                                               const texsim::FastFootprint& b) {
-                        return a.level == b.level && a.i == b.i && a.j == b.j &&
-                               a.alpha == b.alpha && a.beta == b.beta;
-                    };
-                    const bool same = g.lambda == e.lambda && same_level(g.fine, e.fine) &&
-                                      same_level(g.coarse, e.coarse) &&
-                                      g.two_levels == e.two_levels;
-                    if (!same && batch_differ < 3)
-                        MESSAGE("footprints, vector " << f->vectorized() << ", lane " << i);
-                    batch_differ += same ? 0 : 1;
-                }
-            }
-            batch.clear();
-            xs.clear();
-            expect.clear();
         }
+        // Forward differences: the plane's own numerators along a scanline from a random start.
+        const int x0 = rng.below(w);
+        const int span = std::min(kBatch, w - x0);
+        texsim::FastSampler::Numerators affine;
+        affine.affine = true;
+        const texsim::PerspectiveNumerators start =
+            texsim::PerspectiveUnit::evaluate(t.persp, x0, y);
+        affine.start = start.n;
+        affine.step = t.persp.a;
+        std::vector<int> cols(static_cast<std::size_t>(span));
+        for (int i = 0; i < span; ++i) cols[std::size_t(i)] = x0 + i;
+        std::vector<texsim::Rgba8> colour(static_cast<std::size_t>(span));
+        fast.colour_batch(affine, cols.data(), y, span, {colour.data()});
+        texsim::PerspectiveNumerators step = start;
+        for (int i = 0; i < span; ++i, texsim::PerspectiveUnit::step_x(t.persp, step)) {
+            texsim::PerspectiveOut po;
+            texsim::AddressOut ao;
+            batch_differ +=
+                colour[std::size_t(i)] == unit_sample(units, t, step, x0 + i, y, po, ao).color ? 0
+                                                                                               : 1;
+        }
+        CHECK(units_differ == 0);
+        CHECK(single_differ == 0);
+        CHECK(batch_differ == 0);
+        CHECK(footprint_differ == 0);
     }
-    CHECK(differ == 0);
-    CHECK(batch_differ == 0);
+    texsim::force_simd_target("");
     return {behind, saturated, two_levels, std::size_t(samples)};
 }
 
@@ -258,23 +327,18 @@ TEST_CASE("fast sampler: every filter and wrap mode, square, oblong and odd size
     all.check();
 }
 
-TEST_CASE("fast sampler: the vector kernel covers the modes it claims, on a CPU that has it") {
-    TempDir dir;
-    TestRng rng;
-    using texsim::Filter;
-    using texsim::Wrap;
-    const auto vectorized = [&](const Case& c) {
-        const texsim::Pipeline p(scene_for(dir, c, rng), texsim::PipelineOptions{false});
-        return p.planes()[0].texture->fast->vectorized();
-    };
-    const bool cpu = texsim::FastSampler::cpu_has_avx512();
-    CHECK(vectorized(make("")) == cpu);
-    CHECK(vectorized(make("", Filter::Bilinear, Wrap::ClampToBorder, Wrap::ClampToEdge)) == cpu);
-    CHECK_FALSE(vectorized(make("", Filter::Nearest)));
-    CHECK(vectorized(make("", Filter::Trilinear, Wrap::MirroredRepeat)) == cpu);
-    CHECK(vectorized(make("", Filter::Trilinear, Wrap::Repeat, Wrap::Repeat, 48, 20)) == cpu);
-    CHECK_FALSE(vectorized(make(R"("lod": {"distance": "exact"})")));
-    if (!cpu) MESSAGE("this CPU has no AVX-512 with IFMA and VBMI: the vector kernel was not run");
+TEST_CASE("SIMD targets: the portable one and the CPU's own are run, and can be forced") {
+    const std::vector<std::string> targets = texsim::simd_targets();
+    REQUIRE(!targets.empty());
+    CHECK(targets.back() == "EMU128"); // the portable target is always there, and last
+    for (const std::string& t : targets) {
+        texsim::force_simd_target(t);
+        CHECK(texsim::simd_target() == t);
+    }
+    texsim::force_simd_target("");
+    CHECK(texsim::simd_target() == targets.front());
+    CHECK_THROWS_AS(texsim::force_simd_target("no-such-target"), texsim::InputError);
+    CHECK(texsim::simd_target() == targets.front());
 }
 
 TEST_CASE("fast path: full-size frames of the planar scenes equal evaluate()") {

@@ -71,6 +71,21 @@ struct AddressSetup {
     // 4×4 (80 texels, 320 bytes); byte offset of each pair's region (one per level).
     std::vector<std::uint32_t> pair_base;
     std::uint32_t pair_bytes = 0;
+    // The lane code's per-level tables (footprint-inl.h gathers them by level): width, height,
+    // and size − 1 where that axis wraps by a mask (a repeat of a power-of-two size), else −1.
+    std::vector<std::int64_t> level_width, level_height, mask_s, mask_t;
+};
+
+// What the address lane code (src/address/footprint-inl.h) reads, for the unit here and the
+// fast path's batches.
+struct FootprintConstants {
+    const std::int64_t *width = nullptr, *height = nullptr; // per level
+    const std::int64_t *mask_s = nullptr, *mask_t = nullptr;
+    bool masked_s = false, masked_t = false; // every level's axis wraps by its mask
+    Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
+    bool nearest = false;
+    int subtexel_bits = 0; // address.subtexel_bits
+    int last_level = 0;
 };
 AddressSetup make_address_setup(const MipChain& chain, const TextureBinding& b);
 WrapFn wrap_function(Wrap w);
@@ -78,6 +93,8 @@ WrapFn wrap_function(Wrap w);
 class AddressUnit {
 public:
     explicit AddressUnit(const HardwareConfig& cfg);
+    // The lane code's constants for setup `s` (they point into it).
+    FootprintConstants constants(const AddressSetup& s) const;
     // NEAREST and BILINEAR: lod.fine only; TRILINEAR: lod.fine and lod.coarse (two_levels
     // when γ > 0 and the levels differ; `coarse` is computed in either case).
     AddressOut compute(const AddressSetup& s, TexCoord u, TexCoord v, const LodOut& lod) const;

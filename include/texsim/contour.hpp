@@ -61,6 +61,11 @@ public:
     // Per channel: outside + round_half_up(w·(inside − outside)) with w = weight(t), so
     // T = 0 → outside, T = 1 → inside exactly, and every channel between the two.
     static Rgba8 blend_layers(ContourT t, const Rgba8& inside, const Rgba8& outside);
+    // compute()'s colour for `count` ≤ kBatch pixels at once: dst[k] from the shape's blended T
+    // t[k] (Blend raw), log2 Ps log2_ps[k] (Lambda raw) and the layers' colours.
+    static constexpr int kBatch = 64;
+    void colour_batch(const std::uint16_t* t, const std::int32_t* log2_ps, const Rgba8* inside,
+                      const Rgba8* outside, int count, Rgba8* dst) const;
 
     int frac_bits() const { return frac_bits_; }
     int guard_bits() const { return guard_bits_; }

@@ -63,9 +63,25 @@ struct LodIn {
     int x = 0, y = 0; // pixel, for the exact-D term
 };
 
+// What the LOD reads of a binding's setup and of the unit's knobs, for the lane code
+// (src/lod/lod-inl.h) that every path runs: the unit here and the fast path's batches.
+struct LodConstants {
+    const std::int64_t* log2_table = nullptr; // LodUnit::log2_table()
+    int log2_table_bits = 0, log2_frac_bits = 0, lambda_frac_bits = 0;
+    bool interpolate = false, exact_distance = false;
+    // K_plane, bias and the clamps, raw with Log2Value::frac_bits fraction bits.
+    std::int64_t k_plane = 0, bias = 0, min_lod = 0, max_lod = 0;
+    std::uint64_t inv_focal2 = 0; // LodSetup::inv_focal2 raw (u0.40)
+    int width = 1, height = 1;    // screen, for the exact-D term
+    bool trilinear = true;        // two levels (else Vulkan's nearest level)
+    int last_level = 0;           // levels − 1
+};
+
 class LodUnit {
 public:
     explicit LodUnit(const HardwareConfig& cfg);
+    // The LOD's constants for binding `s` (they point into this unit's log2 table).
+    LodConstants constants(const LodSetup& s) const;
     LodOut compute(const LodSetup& s, const LodIn& in) const;
     // log2 of a normalised mantissa m ∈ [0.5, 1) by table and interpolation: −1 … 0.
     Log2Value log2_mantissa(WMantissa m) const;

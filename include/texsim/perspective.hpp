@@ -72,6 +72,20 @@ struct PerspectiveNumerators {
 PerspectiveSetup make_perspective_setup(const View& view, const Object& plane, int tex_width,
                                         int tex_height, const HardwareConfig& cfg);
 
+// What the divide reads of a plane's rows and of the unit's knobs, for the lane code
+// (src/perspective/divide-inl.h) that every path runs: the unit here, one pixel at a time, and
+// the batches of the fast path.
+struct DivideConstants {
+    int recip_frac_bits = 0; // R: persp.recip_frac_bits
+    int seed_below = 0;      // R − 1 − persp.seed_index_bits: the seed index's lowest bit
+    std::uint64_t seed_mask = 0;
+    int newton_steps = 0;
+    int uv_frac_bits = 0;
+    const std::int64_t* seeds = nullptr; // 2^seed_index_bits entries, raw with R fraction bits
+    std::array<int, 3> exp{};            // PerspectiveSetup::exp
+    int scale_exp = 0;
+};
+
 class PerspectiveUnit {
 public:
     // Builds the seed table from the configuration.
@@ -92,10 +106,13 @@ public:
     PerspectiveOut divide(const PerspectiveSetup& s, const PerspectiveNumerators& n) const;
 
     const std::vector<std::uint64_t>& seed_table() const { return seeds_; }
+    // The divide's constants for plane `s` (they point into this unit's seed table).
+    DivideConstants constants(const PerspectiveSetup& s) const;
 
 private:
     int seed_index_bits_, seed_bits_, newton_steps_, recip_frac_bits_, uv_frac_bits_;
-    std::vector<std::uint64_t> seeds_; // raw u2.seed_bits
+    std::vector<std::uint64_t> seeds_;      // raw u2.seed_bits
+    std::vector<std::int64_t> seeds_recip_; // the same with recip_frac_bits fraction bits
 };
 
 // Golden model (double). Stage-local: the same quantised numerators divided exactly.

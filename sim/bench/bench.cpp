@@ -17,6 +17,7 @@
 #include "testbench/testbench.hpp"
 #include "texsim/error.hpp"
 #include "texsim/scene.hpp"
+#include "texsim/simd.hpp"
 #include "timing/frame_timing.hpp"
 
 namespace texsim::bench {
@@ -232,7 +233,8 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
     const double one_thread_wall = median(work[0].wall_rates);
     out << "texsim bench " << o.scene << ": " << scene.camera.width << "x" << scene.camera.height
         << ", " << std::size_t(lookups) << " texture lookups per frame, " << o.rounds
-        << " rounds of " << work.size() << " measurements, medians\n\n";
+        << " rounds of " << work.size() << " measurements, medians; SIMD target " << simd_target()
+        << " (of " << simd_target_list() << ")\n\n";
     out << pad("measurement", 40) << lpad("lookups/s", 12) << lpad("wall", 12)
         << lpad("vs OIIO", 10) << "  notes\n";
     for (const Work& wk : work) {

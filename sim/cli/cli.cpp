@@ -5,6 +5,7 @@
 
 #include "cli/commands.hpp"
 #include "texsim/error.hpp"
+#include "texsim/simd.hpp"
 
 namespace texsim::cli {
 
@@ -14,6 +15,12 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
                  "texsim"};
     app.require_subcommand(1);
     app.set_version_flag("--version", std::string("texsim ") + TEXSIM_VERSION);
+    std::string simd;
+    app.add_option("--simd", simd,
+                   "Run the stages' lane code on this SIMD target (AVX3 or avx512, AVX2, SSE4, "
+                   "EMU128; `texsim info` lists this CPU's); default: the best the CPU has, or "
+                   "the environment's TEXSIM_SIMD. The outputs are the same bits on every "
+                   "target");
     std::vector<Command> commands;
     add_render_commands(app, commands);
     add_info_command(app, commands);
@@ -36,6 +43,13 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     } catch (const CLI::ParseError& e) {
         err << "texsim: " << e.what() << "\n";
         err << "Run with --help for more information.\n";
+        return 2;
+    }
+    try {
+        apply_simd_environment();
+        if (!simd.empty()) force_simd_target(simd);
+    } catch (const InputError& e) {
+        err << "texsim: error: " << e.what() << "\n";
         return 2;
     }
     for (const Command& c : commands) {

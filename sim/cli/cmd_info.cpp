@@ -8,6 +8,7 @@
 #include "testbench/pipeline.hpp"
 #include "texsim/config.hpp"
 #include "texsim/scene.hpp"
+#include "texsim/simd.hpp"
 #include "texsim/volume.hpp"
 #include "timing/stage_timing.hpp"
 
@@ -148,6 +149,8 @@ void print_pipeline(std::ostream& out, const Pipeline& p) {
         out << "\n";
     }
     out << "goldens stage-local and end-to-end for the stages above\n";
+    out << "SIMD target " << simd_target() << " (this CPU and binary: " << simd_target_list()
+        << "; force with --simd or TEXSIM_SIMD)\n";
 }
 
 } // namespace

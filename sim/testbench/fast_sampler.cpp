@@ -1,289 +1,277 @@
-#include "testbench/fast_sampler.hpp"
+// FastSampler: the stages' lane code composed over a batch, compiled once per Highway target
+// (foreach_target) and chosen at run time (texsim/simd.hpp).
+// clang-format off: foreach_target.h re-includes this file once per target, so it comes first.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "testbench/fast_sampler.cpp"
+#include "hwy/foreach_target.h" // IWYU pragma: keep
+#include "hwy/highway.h"
+// clang-format on
 
+#include "address/footprint-inl.h"
+#include "lod/lod-inl.h"
+#include "perspective/divide-inl.h"
+#include "testbench/fast_sampler.hpp"
+#include "trilinear/blend-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace texsim::HWY_NAMESPACE {
+namespace {
+
+constexpr int kBatch = FastSampler::kBatch;
+constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(std::int64_t);
+constexpr std::size_t kPadded = std::size_t(kBatch) + kMaxLanes;
+
+// One row of a level's footprint: texels (i0, j) and (i1, j) spread for the blend, the border
+// colour where a texel is outside. Where i1 = i0 + 1 (all but the wrapped edge) one 64-bit
+// gather reads both; the other lanes read i1 by a second gather.
+struct RowTexels {
+    VU t0, t1;
+};
+
+HWY_INLINE RowTexels fetch_row(const FastSampler::Constants& c, VI base, VI width, VI i0, VI i1,
+                               VI j, VU border) {
+    const DI di;
+    const DU du;
+    const VI zero = hn::Zero(di);
+    const auto out0 = hn::Or(hn::Lt(i0, zero), hn::Lt(j, zero));
+    const auto out1 = hn::Or(hn::Lt(i1, zero), hn::Lt(j, zero));
+    const VI row =
+        hn::BitCast(di, mul32(hn::BitCast(du, hn::Max(j, zero)), hn::BitCast(du, width)));
+    const VI first = hn::Add(base, row);
+    const VI index0 = hn::Add(first, hn::Max(i0, zero));
+    // Byte offsets of 4-byte texels; the packed texels end with a spare one, so the 8 bytes at
+    // the last texel are in the buffer.
+    const auto* texels = reinterpret_cast<const std::int64_t*>(c.texels);
+    const VU pair = hn::BitCast(du, hn::GatherOffset(di, texels, hn::ShiftLeft<2>(index0)));
+    const VU low32 = hn::Set(du, 0xFFFFFFFFull);
+    RowTexels r;
+    r.t0 = hn::IfThenElse(hn::RebindMask(du, out0), border, hn::And(pair, low32));
+    VU second = hn::ShiftRight<32>(pair);
+    // (A border i0 was read at index 0 instead: its pair is not (i0, i0 + 1).)
+    const auto adjacent = hn::AndNot(out0, hn::Eq(i1, hn::Add(i0, hn::Set(di, 1))));
+    if (!hn::AllTrue(di, hn::Or(adjacent, out1))) {
+        const VI index1 = hn::Add(first, hn::Max(i1, zero));
+        const VU single = hn::BitCast(du, hn::GatherOffset(di, texels, hn::ShiftLeft<2>(index1)));
+        second = hn::IfThenElse(hn::RebindMask(du, adjacent), second, hn::And(single, low32));
+    }
+    r.t1 = hn::IfThenElse(hn::RebindMask(du, out1), border, second);
+    r.t0 = spread_texel(r.t0);
+    r.t1 = spread_texel(r.t1);
+    return r;
+}
+
+// The texel (i0, j0) of a footprint as it is (NEAREST), or the border colour.
+HWY_INLINE VU fetch_texel(const FastSampler::Constants& c, const FootprintLanes& f, VU border) {
+    const DI di;
+    const DU du;
+    const VI zero = hn::Zero(di);
+    const auto outside = hn::Or(hn::Lt(f.i0, zero), hn::Lt(f.j0, zero));
+    const VI row =
+        hn::BitCast(di, mul32(hn::BitCast(du, hn::Max(f.j0, zero)), hn::BitCast(du, f.width)));
+    const VI index =
+        hn::Add(hn::Add(hn::GatherIndex(di, c.level_base, f.level), row), hn::Max(f.i0, zero));
+    const auto* texels = reinterpret_cast<const std::int64_t*>(c.texels);
+    const VU t = hn::And(hn::BitCast(du, hn::GatherOffset(di, texels, hn::ShiftLeft<2>(index))),
+                         hn::Set(du, 0xFFFFFFFFull));
+    return hn::IfThenElse(hn::RebindMask(du, outside), border, t);
+}
+
+// One level's fetch and bilinear blend.
+HWY_INLINE BlendLanes level_blend(const FastSampler::Constants& c, const FootprintLanes& f,
+                                  VU border) {
+    const DI di;
+    const DU du;
+    const VI base = hn::GatherIndex(di, c.level_base, f.level);
+    const RowTexels bottom = fetch_row(c, base, f.width, f.i0, f.i1, f.j0, border);
+    const RowTexels top = fetch_row(c, base, f.width, f.i0, f.i1, f.j1, border);
+    return bilinear_lanes(bottom.t0, bottom.t1, top.t0, top.t1, hn::BitCast(du, f.alpha),
+                          hn::BitCast(du, f.beta), c.guard_bits);
+}
+
+// A footprint's lanes into FastFootprint records.
+void store_footprints(const FootprintLanes& f, std::size_t first, std::size_t used,
+                      FastFootprint FastSample::*which, FastSample* out) {
+    const DI di;
+    HWY_ALIGN std::int64_t level[kMaxLanes], i0[kMaxLanes], i1[kMaxLanes], j0[kMaxLanes],
+        j1[kMaxLanes], a[kMaxLanes], b[kMaxLanes];
+    hn::Store(f.level, di, level);
+    hn::Store(f.i0, di, i0);
+    hn::Store(f.i1, di, i1);
+    hn::Store(f.j0, di, j0);
+    hn::Store(f.j1, di, j1);
+    hn::Store(f.alpha, di, a);
+    hn::Store(f.beta, di, b);
+    for (std::size_t k = 0; k < used; ++k) {
+        FastFootprint& fp = out[first + k].*which;
+        fp.level = std::uint8_t(level[k]);
+        fp.i = {std::int32_t(i0[k]), std::int32_t(i1[k])};
+        fp.j = {std::int32_t(j0[k]), std::int32_t(j1[k])};
+        fp.alpha = std::uint8_t(a[k]);
+        fp.beta = std::uint8_t(b[k]);
+    }
+}
+
+} // namespace
+
+// Stage by stage over the batch: within one group of lanes every step waits on the one before
+// (a gather on an index, a multiply on a gather), so the groups' steps sit side by side to
+// overlap.
+void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b) {
+    const DI di;
+    const DU du;
+    const std::size_t lanes = hn::Lanes(di);
+    const std::size_t count = std::size_t(b.count);
+    const std::size_t groups = (count + lanes - 1) / lanes;
+    // The inputs, padded to whole groups (a pad lane is behind the eye: W = 0).
+    HWY_ALIGN std::int64_t nu[kPadded] = {}, nv[kPadded] = {}, nw[kPadded] = {}, xs[kPadded] = {};
+    for (std::size_t k = 0; k < count; ++k) {
+        nu[k] = b.u[k];
+        nv[k] = b.v[k];
+        nw[k] = b.w[k];
+        xs[k] = b.x[k];
+    }
+    // Perspective, then LOD, into per-stage arrays.
+    HWY_ALIGN std::int64_t u[kPadded], v[kPadded], lambda[kPadded], fine[kPadded], coarse[kPadded],
+        gamma[kPadded];
+    for (std::size_t g = 0; g < groups; ++g) {
+        const std::size_t at = g * lanes;
+        const DividedLanes d = divide_lanes(c.divide, hn::Load(di, nu + at), hn::Load(di, nv + at),
+                                            hn::Load(di, nw + at));
+        hn::Store(d.u, di, u + at);
+        hn::Store(d.v, di, v + at);
+        const LodLanes l = lod_lanes(c.lod, d.w_mant, d.w_exp, hn::Load(di, xs + at), b.y);
+        hn::Store(l.lambda, di, lambda + at);
+        hn::Store(l.fine, di, fine + at);
+        hn::Store(l.coarse, di, coarse + at);
+        hn::Store(l.gamma, di, gamma + at);
+    }
+    // Address, fetch and blend: the fine level of every group, the coarse one where it is
+    // blended (γ > 0 and another level); the footprints when asked for.
+    const bool trilinear = c.filter == Filter::Trilinear;
+    const bool blend_wanted = b.color || b.t_unrounded;
+    const VI zero = hn::Zero(di);
+    const VU border = hn::Set(du, c.border);
+    HWY_ALIGN std::uint64_t colour[kPadded], t_unrounded[kPadded];
+    for (std::size_t g = 0; g < groups; ++g) {
+        const std::size_t at = g * lanes, used = std::min(lanes, count - at);
+        const VI uu = hn::Load(di, u + at), vv = hn::Load(di, v + at);
+        const FootprintLanes f = footprint_lanes(c.footprint, uu, vv, hn::Load(di, fine + at));
+        FootprintLanes fc = f;
+        auto two_levels = hn::Lt(zero, zero);
+        const VI gam = hn::Load(di, gamma + at);
+        if (trilinear) {
+            fc = footprint_lanes(c.footprint, uu, vv, hn::Load(di, coarse + at));
+            two_levels = hn::And(hn::Gt(gam, zero), hn::Ne(fc.level, f.level));
+        }
+        if (b.footprints) {
+            store_footprints(f, at, used, &FastSample::fine, b.footprints);
+            HWY_ALIGN std::int64_t two[kMaxLanes] = {};
+            if (trilinear) {
+                store_footprints(fc, at, used, &FastSample::coarse, b.footprints);
+                hn::Store(hn::VecFromMask(di, two_levels), di, two);
+            }
+            for (std::size_t k = 0; k < used; ++k) {
+                b.footprints[at + k].lambda = std::int32_t(lambda[at + k]);
+                b.footprints[at + k].two_levels = two[k] != 0;
+            }
+        }
+        if (!blend_wanted) continue;
+        if (c.filter == Filter::Nearest) {
+            const VU t = fetch_texel(c, f, border);
+            hn::Store(t, du, colour + at);
+            hn::Store(hn::ShiftLeft<Blend::frac_bits>(hn::ShiftRight<24>(t)), du, t_unrounded + at);
+            continue;
+        }
+        BlendLanes blend = level_blend(c, f, border);
+        if (!hn::AllFalse(di, two_levels)) {
+            const BlendLanes mixed =
+                lerp_levels(blend, level_blend(c, fc, border), hn::BitCast(du, gam), c.guard_bits);
+            const auto two_u = hn::RebindMask(du, two_levels);
+            blend.even = hn::IfThenElse(two_u, mixed.even, blend.even);
+            blend.odd = hn::IfThenElse(two_u, mixed.odd, blend.odd);
+        }
+        hn::Store(round_colour(blend), du, colour + at);
+        hn::Store(unrounded_t(blend), du, t_unrounded + at);
+    }
+    if (!blend_wanted) {
+        for (std::size_t k = 0; k < count; ++k)
+            if (b.lambda) b.lambda[k] = std::int32_t(lambda[k]);
+        return;
+    }
+    for (std::size_t k = 0; k < count; ++k) {
+        if (b.color) b.color[k] = std::uint32_t(colour[k]);
+        if (b.t_unrounded) b.t_unrounded[k] = std::uint16_t(t_unrounded[k]);
+        if (b.lambda) b.lambda[k] = std::int32_t(lambda[k]);
+    }
+}
+
+} // namespace texsim::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 #include <algorithm>
-#include <bit>
 
 #include "testbench/pipeline.hpp"
-#include "texsim/address.hpp"
 
 namespace texsim {
 
+HWY_EXPORT(sample_kernel);
+
 namespace {
 
-constexpr int kLogFrac = Log2Value::frac_bits;  // 16: the LOD's internal λ
-constexpr int kLambdaFrac = Lambda::frac_bits;  // 8
-constexpr int kMantFrac = WMantissa::frac_bits; // 40
-constexpr int kInvF2Frac = 40;                  // LodSetup::inv_focal2
+Rgba8 unpack(std::uint32_t c) {
+    return {std::uint8_t(c), std::uint8_t(c >> 8), std::uint8_t(c >> 16), std::uint8_t(c >> 24)};
+}
 
 bool power_of_two(int n) {
     return n > 0 && (n & (n - 1)) == 0;
 }
 
-// ⌊x / 2^k + 1/2⌋ for 0 < k < 63 and |x| < 2^62 (round half up, as detail::drop_bits).
-std::int64_t round_shift(std::int64_t x, int k) {
-    return (x + (std::int64_t(1) << (k - 1))) >> k;
-}
-
 } // namespace
 
 FastSampler::FastSampler(const BoundTexture& t, const PerspectiveUnit& persp, const LodUnit& lod,
-                         const HardwareConfig& cfg, bool allow_vector)
-    : recip_frac_(int(cfg.persp_recip_frac_bits)),
-      seed_below_(int(cfg.persp_recip_frac_bits) - 1 - int(cfg.persp_seed_index_bits)),
-      newton_steps_(int(cfg.persp_newton_steps)), uv_frac_(int(cfg.persp_uv_frac_bits)),
-      seed_mask_((std::uint64_t(1) << cfg.persp_seed_index_bits) - 1), exp_(t.persp.exp),
-      scale_exp_(t.persp.scale_exp), log2_table_(lod.log2_table().data()),
-      log2_table_bits_(int(cfg.lod_log2_table_bits)), log2_frac_(int(cfg.lod_log2_frac_bits)),
-      lambda_frac_(int(cfg.lod_lambda_frac_bits)), interpolate_(cfg.lod_log2_interpolate != 0),
-      exact_distance_(cfg.lod_distance == 1), filter_(t.binding.filter),
-      wrap_mode_s_(t.address.wrap_s), wrap_mode_t_(t.address.wrap_t),
-      subtexel_(int(cfg.address_subtexel_bits)), guard_(int(cfg.trilinear_guard_bits)),
-      border_(t.binding.border) {
-    // The seed table in the Newton steps' fraction bits (PerspectiveUnit::divide shifts it so).
-    const int seed_bits = int(cfg.persp_seed_bits);
-    for (std::uint64_t s : persp.seed_table())
-        seeds_.push_back(recip_frac_ >= seed_bits ? s << (recip_frac_ - seed_bits)
-                                                  : s >> (seed_bits - recip_frac_));
-    const std::vector<std::int64_t>& table = lod.log2_table(); // 0 … 2^log2_frac_bits
-    for (std::size_t k = 0; k + 1 < table.size(); ++k)
-        log2_pairs_.push_back(table[k] | table[k + 1] << 32);
-    k_plane_ = std::int64_t(t.lod.k_plane.raw());
-    bias_ = std::int64_t(t.lod.bias.raw()) << (kLogFrac - kLambdaFrac);
-    lo_ = std::int64_t(t.lod.min_lod.raw()) << (kLogFrac - kLambdaFrac);
-    hi_ = std::int64_t(t.lod.max_lod.raw()) << (kLogFrac - kLambdaFrac);
-    inv_focal2_ = std::uint64_t(t.lod.inv_focal2.raw());
-    screen_w_ = t.lod.width;
-    screen_h_ = t.lod.height;
-    last_level_ = t.lod.levels - 1;
+                         const AddressUnit& address, const HardwareConfig& cfg) {
+    auto tables = std::make_shared<Tables>();
+    Constants& c = tables->constants;
+    c.divide = persp.constants(t.persp);
+    const std::size_t seeds = std::size_t(c.divide.seed_mask) + 1;
+    tables->seeds.assign(c.divide.seeds, c.divide.seeds + seeds);
+    c.divide.seeds = tables->seeds.data();
+    c.lod = lod.constants(t.lod);
+    tables->log2_table = lod.log2_table();
+    c.lod.log2_table = tables->log2_table.data();
+    c.footprint = address.constants(t.address);
+    c.filter = t.binding.filter;
+    c.guard_bits = int(cfg.trilinear_guard_bits);
+    const Rgba8& b = t.binding.border;
+    c.border = std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 |
+               std::uint32_t(b[3]) << 24;
+    bool masked_s = true, masked_t = true;
     for (const MipLevel& l : t.chain->levels) {
-        Level f;
-        f.texels = l.texels.data();
-        f.width = l.width;
-        f.height = l.height;
-        if (wrap_mode_s_ == Wrap::Repeat && power_of_two(l.width)) f.mask_s = l.width - 1;
-        if (wrap_mode_t_ == Wrap::Repeat && power_of_two(l.height)) f.mask_t = l.height - 1;
-        levels_.push_back(f);
+        tables->level_base.push_back(std::int64_t(tables->texels.size()));
+        for (const Rgba8& x : l.texels)
+            tables->texels.push_back(std::uint32_t(x[0]) | std::uint32_t(x[1]) << 8 |
+                                     std::uint32_t(x[2]) << 16 | std::uint32_t(x[3]) << 24);
+        tables->width.push_back(l.width);
+        tables->height.push_back(l.height);
+        const bool s = c.footprint.wrap_s == Wrap::Repeat && power_of_two(l.width);
+        const bool tt = c.footprint.wrap_t == Wrap::Repeat && power_of_two(l.height);
+        tables->mask_s.push_back(s ? l.width - 1 : -1);
+        tables->mask_t.push_back(tt ? l.height - 1 : -1);
+        masked_s = masked_s && s;
+        masked_t = masked_t && tt;
     }
-    pow2_s_ =
-        std::all_of(levels_.begin(), levels_.end(), [](const Level& l) { return l.mask_s >= 0; });
-    pow2_t_ =
-        std::all_of(levels_.begin(), levels_.end(), [](const Level& l) { return l.mask_t >= 0; });
-    vector_ = allow_vector && cpu_has_avx512() && filter_ != Filter::Nearest && !exact_distance_ &&
-              levels_.size() <= 16;
-    for (std::size_t k = 0; k < 16; ++k) {
-        const Level& l = levels_[std::min(k, levels_.size() - 1)];
-        v_texels_[k] = std::int64_t(reinterpret_cast<std::uintptr_t>(l.texels));
-        v_width_[k] = l.width;
-        v_height_[k] = l.height;
-        v_mask_s_[k] = l.mask_s;
-        v_mask_t_[k] = l.mask_t;
-    }
-}
-
-bool FastSampler::cpu_has_avx512() {
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-           __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512bw") &&
-           __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512ifma") &&
-           __builtin_cpu_supports("avx512vbmi");
-#else
-    return false;
-#endif
-}
-
-std::int64_t FastSampler::texcoord(__int128 prod, int frac) const {
-    // PerspectiveUnit's to_texcoord: one rounding (half up) to uv_frac bits, then s16.8
-    // saturation. |prod| < 2^106, so the common case fits a 128-bit add and shift.
-    const int k = frac - uv_frac_;
-    i128 r;
-    if (k > 0 && k < 120)
-        r = (prod + (i128(1) << (k - 1))) >> k;
-    else
-        r = detail::convert(prod, frac, 120, uv_frac_, true, Quant::RoundHalfUp,
-                            Overflow::Saturate);
-    const int up = TexCoord::frac_bits - uv_frac_;
-    if (r > (i128(TexCoord::raw_max) >> up)) return TexCoord::raw_max;
-    if (r < (i128(TexCoord::raw_min) >> up)) return TexCoord::raw_min;
-    return std::int64_t(r) << up;
-}
-
-FastSampler::Divided FastSampler::divide(const PerspectiveNumerators& n) const {
-    Divided d;
-    const std::int64_t w = n.n[2];
-    if (w <= 0) return d; // behind the eye: u = v = 0, no W (the units' kBehindEye outputs)
-    const int R = recip_frac_;
-    const int msb = 63 - std::countl_zero(std::uint64_t(w));
-    const int drop = msb + 1 - R;
-    const std::int64_t wn = drop >= 0 ? w >> drop : w << -drop; // Wn ∈ [0.5, 1), R bits
-    const std::uint64_t index =
-        std::uint64_t(seed_below_ >= 0 ? wn >> seed_below_ : wn << -seed_below_) & seed_mask_;
-    // Every value below stays under 2^42 (PerspectiveUnit::divide: the seeds are ≤ 2 and Newton
-    // approaches 1/Wn from below), so each product is one 64 × 64 → 128-bit multiply.
-    std::int64_t r = std::int64_t(seeds_[index]);
-    const std::int64_t two = std::int64_t(2) << R;
-    for (int i = 0; i < newton_steps_; ++i) {
-        const std::int64_t t = std::int64_t((i128(wn) * r) >> R);
-        r = std::int64_t((i128(r) * (two - t)) >> R);
-    }
-    d.w_mant = std::uint64_t(wn) << (kMantFrac - R);
-    d.w_exp = msb + 1 - exp_[2] - scale_exp_;
-    const int shift_common = R + msb + 1 - exp_[2];
-    d.u = texcoord(i128(n.n[0]) * r, shift_common + exp_[0]);
-    d.v = texcoord(i128(n.n[1]) * r, shift_common + exp_[1]);
-    return d;
-}
-
-std::int64_t FastSampler::log2_mantissa(std::uint64_t mant) const {
-    // LodUnit::log2_mantissa for a normalised mantissa (bit 39 set): log2(1 + f) − 1.
-    constexpr int kFBits = kMantFrac - 1;
-    const std::int64_t f = std::int64_t(mant) - (std::int64_t(1) << kFBits);
-    const int rem_bits = kFBits - log2_table_bits_;
-    const std::int64_t index = f >> rem_bits;
-    std::int64_t l = log2_table_[index];
-    if (interpolate_) {
-        const std::int64_t rem = f & ((std::int64_t(1) << rem_bits) - 1);
-        l += round_shift((log2_table_[index + 1] - log2_table_[index]) * rem, rem_bits);
-    }
-    return (l - (std::int64_t(1) << log2_frac_)) * (std::int64_t(1) << (kLogFrac - log2_frac_));
-}
-
-std::int32_t FastSampler::wrap_s(std::int64_t i, const Level& l) const {
-    if (l.mask_s >= 0) return std::int32_t(i & l.mask_s);
-    return wrap_index(wrap_mode_s_, i, l.width);
-}
-
-std::int32_t FastSampler::wrap_t(std::int64_t i, const Level& l) const {
-    if (l.mask_t >= 0) return std::int32_t(i & l.mask_t);
-    return wrap_index(wrap_mode_t_, i, l.height);
-}
-
-void FastSampler::footprint(std::int64_t u, std::int64_t v, int level, FastFootprint& f) const {
-    // AddressUnit::level without the split and the addresses.
-    level = std::clamp(level, 0, int(levels_.size()) - 1);
-    const Level& l = levels_[std::size_t(level)];
-    const bool nearest = filter_ == Filter::Nearest;
-    const int frac_bits = TexCoord::frac_bits + level;
-    const std::int64_t frac_mask = (std::int64_t(1) << frac_bits) - 1;
-    const int drop_bits = frac_bits - subtexel_;
-    const std::int64_t half = nearest ? 0 : std::int64_t(1) << (frac_bits - 1);
-    f.level = std::uint8_t(level);
-    const std::int64_t su = u - half, sv = v - half;
-    const std::int64_t i0 = su >> frac_bits, j0 = sv >> frac_bits;
-    if (nearest) {
-        f.i = {wrap_s(i0, l), wrap_s(i0, l)};
-        f.j = {wrap_t(j0, l), wrap_t(j0, l)};
-        return;
-    }
-    f.alpha = std::uint8_t(((su & frac_mask) >> drop_bits) << (8 - subtexel_));
-    f.beta = std::uint8_t(((sv & frac_mask) >> drop_bits) << (8 - subtexel_));
-    f.i = {wrap_s(i0, l), wrap_s(i0 + 1, l)};
-    f.j = {wrap_t(j0, l), wrap_t(j0 + 1, l)};
-}
-
-namespace {
-
-// The four 8-bit channels of a texel in the 16-bit lanes of a word (R in the lowest).
-std::uint64_t spread(const Rgba8& t) {
-    std::uint64_t x = std::uint64_t(t[0]) | std::uint64_t(t[1]) << 16 | std::uint64_t(t[2]) << 32 |
-                      std::uint64_t(t[3]) << 48;
-    return x;
-}
-
-constexpr std::uint64_t kLanes32 = 0x0000FFFF0000FFFFull; // the low half of each 32-bit lane
-
-// a + w·(b − a) with the drop to the guard bits (TrilinearUnit::lerp), on two channels in the
-// 32-bit lanes of a word: a·(256 − w) + b·w is the same integer, below 2^24 in every lane, so
-// no lane carries into the next, and every term is non-negative.
-std::uint64_t lerp_lanes(std::uint64_t a, std::uint64_t b, std::uint64_t w, int drop, int up) {
-    return (((a * (256 - w) + b * w) >> drop) & kLanes32) << up;
-}
-
-} // namespace
-
-FastSampler::Blended FastSampler::blend_level(const FastFootprint& f) const {
-    const Level& l = levels_[f.level];
-    const auto texel = [&](int k) {
-        const std::int32_t i = f.i[std::size_t(k & 1)], j = f.j[std::size_t(k >> 1)];
-        if (i < 0 || j < 0) return spread(border_);
-        return spread(l.texels[std::size_t(j) * std::size_t(l.width) + std::size_t(i)]);
-    };
-    const std::uint64_t a = f.alpha, b = f.beta;
-    // TrilinearUnit::bilinear: the two row lerps are exact in u8.8 (below 2^16 per lane).
-    const std::uint64_t bottom = texel(0) * (256 - a) + texel(1) * a;
-    const std::uint64_t top = texel(2) * (256 - a) + texel(3) * a;
-    const int drop = 16 - guard_, up = 8 - guard_;
-    return {lerp_lanes(bottom & kLanes32, top & kLanes32, b, drop, up),
-            lerp_lanes(bottom >> 16 & kLanes32, top >> 16 & kLanes32, b, drop, up)};
-}
-
-FastSampler::Lod FastSampler::lod(const Divided& d, int x, int y) const {
-    // LodUnit::compute: no W behind the eye, λ = 0 and level 0.
-    Lod o;
-    std::int64_t lr = 0;
-    if (d.w_mant != 0) {
-        constexpr std::int64_t kOne = std::int64_t(1) << kLogFrac;
-        const std::int64_t log2_w = log2_mantissa(d.w_mant) + d.w_exp * kOne;
-        std::int64_t lam = k_plane_ - 2 * log2_w;
-        if (exact_distance_) {
-            const std::int64_t dx = 2 * std::int64_t(x) + 1 - screen_w_;
-            const std::int64_t dy = 2 * std::int64_t(y) + 1 - screen_h_;
-            const u128 t = (u128(1) << (kInvF2Frac + 2)) +
-                           u128(std::uint64_t(dx * dx + dy * dy)) * inv_focal2_;
-            const int msb =
-                127 - (std::uint64_t(t >> 64) ? std::countl_zero(std::uint64_t(t >> 64))
-                                              : 64 + std::countl_zero(std::uint64_t(t)));
-            const int exponent = msb + 1 - (kInvF2Frac + 2);
-            lam += log2_mantissa(std::uint64_t(t >> (msb + 1 - kMantFrac))) + exponent * kOne;
-        }
-        lam = std::clamp(lam + bias_, lo_, hi_);
-        const int k = kLogFrac - lambda_frac_;
-        lr = std::clamp<std::int64_t>(round_shift(lam, k) << (kLambdaFrac - lambda_frac_),
-                                      Lambda::raw_min, Lambda::raw_max);
-        constexpr std::int64_t kLevel = std::int64_t(1) << kLambdaFrac;
-        if (filter_ == Filter::Trilinear) {
-            o.fine = int(std::clamp<std::int64_t>(lr >> kLambdaFrac, 0, last_level_));
-            o.coarse = std::min(o.fine + 1, last_level_);
-            if (lr >= 0 && o.coarse != o.fine) o.gamma = std::uint32_t(lr & (kLevel - 1));
-        } else {
-            o.fine = o.coarse =
-                int(std::clamp<std::int64_t>((lr + kLevel / 2 - 1) >> kLambdaFrac, 0, last_level_));
-        }
-    }
-    o.lambda = std::int32_t(lr);
-    return o;
-}
-
-void FastSampler::footprints(const Divided& d, const Lod& lod, FastSample& s) const {
-    s.lambda = lod.lambda;
-    footprint(d.u, d.v, lod.fine, s.fine);
-    if (filter_ != Filter::Trilinear) return;
-    footprint(d.u, d.v, lod.coarse, s.coarse);
-    s.two_levels = lod.gamma > 0 && s.coarse.level != s.fine.level;
-}
-
-void FastSampler::filter(const Divided& d, const Lod& lod, FastSample& s) const {
-    footprints(d, lod, s);
-    if (filter_ == Filter::Nearest) {
-        const Level& l = levels_[s.fine.level];
-        const std::int32_t i = s.fine.i[0], j = s.fine.j[0];
-        s.color = i < 0 || j < 0 ? border_
-                                 : l.texels[std::size_t(j) * std::size_t(l.width) + std::size_t(i)];
-        s.t_unrounded = std::uint16_t(s.color[3] << 8);
-        return;
-    }
-    Blended unrounded = blend_level(s.fine);
-    if (s.two_levels) {
-        const Blended c = blend_level(s.coarse);
-        const int drop = 16 - guard_, up = 8 - guard_;
-        const std::uint64_t g = lod.gamma;
-        unrounded = {lerp_lanes(unrounded.even, c.even, g, drop, up),
-                     lerp_lanes(unrounded.odd, c.odd, g, drop, up)};
-    }
-    // The final rounding, half up: channels 0, 2 in `even`, 1, 3 in `odd`.
-    const std::uint64_t e = (unrounded.even + 0x0000008000000080ull) >> 8;
-    const std::uint64_t o = (unrounded.odd + 0x0000008000000080ull) >> 8;
-    s.color = {std::uint8_t(e), std::uint8_t(o), std::uint8_t(e >> 32), std::uint8_t(o >> 32)};
-    s.t_unrounded = std::uint16_t(unrounded.odd >> 32);
+    tables->texels.push_back(0); // the spare texel that the paired 8-byte fetch may read
+    c.texels = tables->texels.data();
+    c.level_base = tables->level_base.data();
+    c.footprint.width = tables->width.data();
+    c.footprint.height = tables->height.data();
+    c.footprint.mask_s = tables->mask_s.data();
+    c.footprint.mask_t = tables->mask_t.data();
+    c.footprint.masked_s = masked_s;
+    c.footprint.masked_t = masked_t;
+    c.footprint.last_level = int(t.chain->levels.size()) - 1;
+    tables_ = std::move(tables);
 }
 
 PerspectiveNumerators FastSampler::Numerators::at(int k) const {
@@ -295,59 +283,64 @@ PerspectiveNumerators FastSampler::Numerators::at(int k) const {
 
 void FastSampler::colour_batch(const Numerators& n, const int* x, int y, int count,
                                const Results& out) const {
-    const auto scalar = [&](int k) {
-        const FastSample s = sample(n.at(k), x[k], y);
-        out.color[k] = s.color;
-        if (out.t_unrounded) out.t_unrounded[k] = s.t_unrounded;
-        if (out.lambda) out.lambda[k] = s.lambda;
-    };
-    if (!vector_) {
-        for (int k = 0; k < count; ++k) scalar(k);
-        return;
+    std::int64_t u[kBatch], v[kBatch], w[kBatch];
+    for (int k = 0; k < count; ++k) {
+        const PerspectiveNumerators p = n.at(k);
+        u[k] = p.n[0];
+        v[k] = p.n[1];
+        w[k] = p.n[2];
     }
-    for (std::uint64_t rest = kernel_avx512(n, count, out); rest != 0; rest &= rest - 1)
-        scalar(std::countr_zero(rest));
+    std::uint32_t colour[kBatch];
+    Batch b;
+    b.u = u;
+    b.v = v;
+    b.w = w;
+    b.x = x;
+    b.y = y;
+    b.count = count;
+    b.color = colour;
+    b.t_unrounded = out.t_unrounded;
+    b.lambda = out.lambda;
+    HWY_DYNAMIC_DISPATCH(sample_kernel)(tables_->constants, b);
+    for (int k = 0; k < count; ++k) out.color[k] = unpack(colour[k]);
 }
 
 FastSample FastSampler::sample(const PerspectiveNumerators& n, int x, int y) const {
-    const Divided d = divide(n);
     FastSample s;
-    filter(d, lod(d, x, y), s);
+    sample_batch(&n, &x, y, 1, &s);
     return s;
 }
 
 void FastSampler::sample_batch(const PerspectiveNumerators* n, const int* x, int y, int count,
                                FastSample* out, Outputs outputs) const {
-    // Stage by stage over the batch: each pixel's divide, LOD and blend are one long chain of
-    // dependent multiplies and loads, and separate pixels' chains overlap only when they sit
-    // side by side in the instruction stream.
-    if (outputs == Outputs::Footprints && vector_) {
-        std::int64_t u[kBatch], v[kBatch], w[kBatch];
-        for (int k = 0; k < count; ++k) {
-            u[k] = n[k].n[0];
-            v[k] = n[k].n[1];
-            w[k] = n[k].n[2];
-        }
-        Numerators arrays;
-        arrays.u = u;
-        arrays.v = v;
-        arrays.w = w;
-        for (std::uint64_t rest = kernel_avx512(arrays, count, {}, out); rest != 0;
-             rest &= rest - 1) {
-            const int k = std::countr_zero(rest);
-            const Divided d = divide(n[k]);
-            footprints(d, lod(d, x[k], y), out[k]);
-        }
-        return;
+    std::int64_t u[kBatch], v[kBatch], w[kBatch];
+    for (int k = 0; k < count; ++k) {
+        u[k] = n[k].n[0];
+        v[k] = n[k].n[1];
+        w[k] = n[k].n[2];
     }
-    Divided d[kBatch];
-    Lod l[kBatch];
-    for (int k = 0; k < count; ++k) d[k] = divide(n[k]);
-    for (int k = 0; k < count; ++k) l[k] = lod(d[k], x[k], y);
-    if (outputs == Outputs::Footprints)
-        for (int k = 0; k < count; ++k) footprints(d[k], l[k], out[k]);
-    else
-        for (int k = 0; k < count; ++k) filter(d[k], l[k], out[k]);
+    Batch b;
+    b.u = u;
+    b.v = v;
+    b.w = w;
+    b.x = x;
+    b.y = y;
+    b.count = count;
+    // The footprints in every case; the colour and T too for Outputs::All.
+    b.footprints = out;
+    std::uint32_t colour[kBatch];
+    std::uint16_t t[kBatch];
+    if (outputs == Outputs::All) {
+        b.color = colour;
+        b.t_unrounded = t;
+    }
+    HWY_DYNAMIC_DISPATCH(sample_kernel)(tables_->constants, b);
+    if (outputs == Outputs::Footprints) return;
+    for (int k = 0; k < count; ++k) {
+        out[k].color = unpack(colour[k]);
+        out[k].t_unrounded = t[k];
+    }
 }
 
 } // namespace texsim
+#endif // HWY_ONCE

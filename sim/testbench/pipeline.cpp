@@ -85,7 +85,7 @@ BoundTexture Pipeline::bind(const Object& plane, const TextureBinding& b) {
     t.address = make_address_setup(*t.chain, b);
     t.lod = make_lod_setup(view_, plane, l0.width, l0.height, levels, b, scene_.hardware);
     t.filter = filter_function(b.filter);
-    t.fast.emplace(t, persp_, lod_, scene_.hardware);
+    t.fast.emplace(t, persp_, lod_, address_, scene_.hardware);
     return t;
 }
 
@@ -114,10 +114,7 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
         }
         planes_.push_back(std::move(p));
     }
-    if (has_contour_) {
-        contour_.emplace(scene_.hardware);
-        fast_contour_.emplace(scene_.hardware, std::int32_t(footprint_levels_.raw()));
-    }
+    if (has_contour_) contour_.emplace(scene_.hardware);
     // Row sets, after planes_ stops moving.
     for (PlaneSetup& p : planes_) {
         if (p.free_form) continue;
@@ -303,11 +300,11 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
             // the paper's filter-diameter factor 2 (lod.footprint = paper), so that an edge
             // stays 1.5 pixels wide rather than 3.
             const Blend t = c.shape.tri.unrounded[3];
-            const Lambda log2_ps = c.shape.lod.lambda - footprint_levels_;
-            c.out = contour_->compute(t, log2_ps, in, out);
+            const Lambda ps = log2_ps(c.shape.lod.lambda);
+            c.out = contour_->compute(t, ps, in, out);
             px.color = c.out.color;
             if (options_.goldens) {
-                const double td = t.to_double() / 256.0, ld = log2_ps.to_double();
+                const double td = t.to_double() / 256.0, ld = ps.to_double();
                 c.t_local = contour_golden_shift_add(td, ld);
                 c.t_exact = contour_golden_exact(td, ld);
                 c.t_e2e = contour_golden_exact(c.shape.color_e2e[3] / 256.0,

@@ -20,7 +20,6 @@
 #include <string>
 #include <vector>
 
-#include "testbench/fast_contour.hpp"
 #include "testbench/fast_sampler.hpp"
 #include "testbench/freeform_result.hpp"
 #include "testbench/volume_path.hpp"
@@ -192,12 +191,14 @@ private:
     LodUnit lod_;
     AddressUnit address_;
     TrilinearUnit trilinear_;
-    std::optional<ContourUnit> contour_;      // only when has_contour_
-    std::optional<FastContour> fast_contour_; // its colour path (shade())
+    std::optional<ContourUnit> contour_; // only when has_contour_
     bool has_contour_ = false;
     PipelineOptions options_;
     std::unique_ptr<FreeformPath> freeform_;
     Lambda footprint_levels_; // log2 of lod.footprint's factor: 1 for paper, 0 for vulkan
+    // The contour stage's log2 Ps from the shape lookup's λ: λ without the filter-diameter
+    // factor (saturated into Lambda), so that an edge stays 1.5 pixels wide rather than 3.
+    Lambda log2_ps(Lambda lambda) const { return lambda - footprint_levels_; }
 };
 
 // Texels of one level's footprint, border colour where the address says so.

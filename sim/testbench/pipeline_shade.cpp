@@ -91,7 +91,9 @@ bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out,
 Rgba8 Pipeline::contour_color(std::uint16_t t_unrounded, std::int32_t lambda, const Rgba8& in,
                               const Rgba8& out) const {
     // As in evaluate(): T with guard bits, λ less the filter-diameter factor.
-    return fast_contour_->color(t_unrounded, fast_contour_->log2_footprint(lambda), in, out);
+    return contour_
+        ->compute(Blend::from_raw(t_unrounded), log2_ps(Lambda::from_raw(lambda)), in, out)
+        .color;
 }
 
 void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
@@ -224,8 +226,11 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
                     std::fill_n(outside.begin(), seen, cb.outside.color);
                 lookups(*plane.shape, {shape.data(), shape_t.data(), shape_lambda.data()});
                 colors = all ? out + base : shape.data(); // the shape's own colour is not used
-                fast_contour_->color_batch(shape_t.data(), shape_lambda.data(), inside.data(),
-                                           outside.data(), seen, colors);
+                for (int c = 0; c < seen; ++c)
+                    shape_lambda[std::size_t(c)] =
+                        std::int32_t(log2_ps(Lambda::from_raw(shape_lambda[std::size_t(c)])).raw());
+                contour_->colour_batch(shape_t.data(), shape_lambda.data(), inside.data(),
+                                       outside.data(), seen, colors);
             }
             if (colors != out + base)
                 for (int c = 0; c < seen; ++c)

@@ -1,22 +1,91 @@
-// Contour texture stage, bit-exact model (SPEC §4.5; docs/stage_contour.md). Integer
-// arithmetic only: every value is a texsim::Fixed, and there is no float or double here.
+// Contour texture stage, bit-exact model (SPEC §4.5; docs/stage_contour.md). The arithmetic is
+// the lane code of contour-inl.h, run here on one pixel or on a batch.
+// clang-format off: foreach_target.h re-includes this file once per target, so it comes first.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "contour/contour.cpp"
+#include "hwy/foreach_target.h" // IWYU pragma: keep
+#include "hwy/highway.h"
+// clang-format on
 
-#include "texsim/contour.hpp"
+#include "contour/contour-inl.h"
 
+HWY_BEFORE_NAMESPACE();
+namespace texsim::HWY_NAMESPACE {
+namespace {
+
+VU packed(const Rgba8& c) {
+    return hn::Set(DU(), std::uint64_t(c[0]) | std::uint64_t(c[1]) << 8 |
+                             std::uint64_t(c[2]) << 16 | std::uint64_t(c[3]) << 24);
+}
+
+Rgba8 unpacked(std::uint64_t c) {
+    return {std::uint8_t(c), std::uint8_t(c >> 8), std::uint8_t(c >> 16), std::uint8_t(c >> 24)};
+}
+
+} // namespace
+
+void sharpen_one(int frac_bits, int guard_bits, Blend t, Lambda lambda, ContourOut& out) {
+    const DI di;
+    const ContourLanes c = sharpen_lanes(frac_bits, guard_bits, hn::Set(di, std::int64_t(t.raw())),
+                                         hn::Set(di, std::int64_t(lambda.raw())));
+    out.t = ContourT::from_raw(hn::GetLane(c.t));
+    out.t8 = std::uint8_t(hn::GetLane(c.t8));
+    out.delta = ContourDelta::from_raw(hn::GetLane(c.delta));
+    out.shift = std::uint8_t(hn::GetLane(c.shift));
+    out.gamma = ContourGamma::from_raw(hn::GetLane(c.gamma));
+    out.magnified = hn::GetLane(hn::VecFromMask(di, c.magnified)) != 0;
+}
+
+std::int64_t weight_one(ContourT t) {
+    return hn::GetLane(contour_weight(hn::Set(DI(), std::int64_t(t.raw()))));
+}
+
+void blend_one(ContourT t, const Rgba8& inside, const Rgba8& outside, Rgba8& out) {
+    out = unpacked(hn::GetLane(
+        blend_layers_lanes(hn::Set(DI(), std::int64_t(t.raw())), packed(inside), packed(outside))));
+}
+
+// dst[k] = the colour of pixel k (count ≤ ContourUnit::kBatch).
+void colour_batch(int frac_bits, int guard_bits, const std::uint16_t* t, const std::int32_t* lambda,
+                  const Rgba8* inside, const Rgba8* outside, int count, Rgba8* dst) {
+    const DI di;
+    const DU du;
+    constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(std::int64_t);
+    constexpr std::size_t kPadded = std::size_t(ContourUnit::kBatch) + kMaxLanes;
+    HWY_ALIGN std::int64_t ts[kPadded] = {}, ls[kPadded] = {};
+    HWY_ALIGN std::uint64_t in[kPadded] = {}, out[kPadded] = {}, colour[kPadded];
+    for (int k = 0; k < count; ++k) {
+        ts[k] = t[k];
+        ls[k] = lambda[k];
+        in[k] = hn::GetLane(packed(inside[k]));
+        out[k] = hn::GetLane(packed(outside[k]));
+    }
+    const std::size_t lanes = hn::Lanes(di);
+    for (std::size_t at = 0; at < std::size_t(count); at += lanes) {
+        const ContourLanes c =
+            sharpen_lanes(frac_bits, guard_bits, hn::Load(di, ts + at), hn::Load(di, ls + at));
+        hn::Store(blend_layers_lanes(c.t, hn::Load(du, in + at), hn::Load(du, out + at)), du,
+                  colour + at);
+    }
+    for (int k = 0; k < count; ++k) dst[k] = unpacked(colour[k]);
+}
+
+} // namespace texsim::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
 namespace texsim {
 
+HWY_EXPORT(sharpen_one);
+HWY_EXPORT(weight_one);
+HWY_EXPORT(blend_one);
+HWY_EXPORT(colour_batch);
+
 namespace {
-
-using Half = UFixed<1, 0>;       // the constant 0.5
-using ShiftCount = UFixed<5, 5>; // n = ⌊−λ⌋: 0 … 16 (λ ≥ −16 in s5.8)
-using LayerStep = SFixed<10, 10, Quant::RoundHalfUp, Overflow::Saturate>; // −255 … +255
-using LayerOut = UFixed<8, 8, Quant::Trunc, Overflow::Saturate>;          // 0 … 255
-using Weight8 = UFixed<8, 0, Quant::Trunc, Overflow::Saturate>;           // 0 … 255/256
-
-constexpr Half kHalf = Half::from_raw(1);
 
 int checked(std::int64_t v, std::int64_t lo, std::int64_t hi, const char* name) {
     if (v < lo || v > hi)
@@ -34,62 +103,29 @@ ContourUnit::ContourUnit(const HardwareConfig& cfg)
 
 ContourOut ContourUnit::sharpen(Blend t, Lambda lambda) const {
     ContourOut out;
-    // t = Blend/256 (only the binary point moves), its 8 + G meaningful fraction bits.
-    const ContourFrac tf = ContourFrac(t.shr<8>()).keep_frac(8 + guard_bits_);
-    // d = t − 0.5, exact in s1.16, then rounded half up to contour.frac_bits (a no-op when
-    // frac_bits ≥ 8 + G, as at the defaults 12 = 8 + 4).
-    const ContourDelta d = ContourDelta(tf - kHalf).keep_frac(frac_bits_);
-    const ContourT one = ContourT::from_int(1);
-
-    if (lambda.raw() >= 0) {
-        // Minified or at level 0: an ordinary RGBT texture, T = t.
-        out.delta = d;
-        out.t = ContourT(tf).keep_frac(frac_bits_);
-        if (out.t > one) out.t = one; // only if rounding t up to frac_bits reaches 1
-    } else {
-        // −λ in s6.8, 1/256 … 16. Its integer part n (truncation = floor, −λ > 0) and its
-        // fraction γ' (wrapping conversion to u0.8 keeps exactly the fraction bits).
-        const auto neg = -lambda;
-        const int n = static_cast<int>(ShiftCount(neg).raw());
-        const ContourGamma g = ContourGamma(neg);
-        // Barrel shift by n, saturating at ±2 (never wraps: n may be 16).
-        const ContourDelta shifted = d.shift_left(n);
-        // D + γ'·D + 0.5, exact in s4.24, rounded half up once to frac_bits, then saturated
-        // to [0, 1]: below 0 by the unsigned conversion, above 1 by the compare.
-        const ContourSum sum = shifted + g * shifted + kHalf;
-        ContourT tt = ContourT(sum.keep_frac(frac_bits_));
-        if (tt > one) tt = one;
-        out.t = tt;
-        out.delta = shifted;
-        out.shift = static_cast<std::uint8_t>(n);
-        out.gamma = g;
-        out.magnified = true;
-    }
-    out.t8 = weight8(out.t);
+    HWY_DYNAMIC_DISPATCH(sharpen_one)(frac_bits_, guard_bits_, t, lambda, out);
     return out;
 }
 
 ContourWeight ContourUnit::weight(ContourT t) {
-    return ContourWeight(t);
+    return ContourWeight::from_raw(HWY_DYNAMIC_DISPATCH(weight_one)(t));
 }
 
 std::uint8_t ContourUnit::weight8(ContourT t) {
-    return static_cast<std::uint8_t>(Weight8(weight(t)).raw());
+    return static_cast<std::uint8_t>(std::min<std::int64_t>(weight(t).raw(), 255));
 }
 
 Rgba8 ContourUnit::blend_layers(ContourT t, const Rgba8& inside, const Rgba8& outside) {
-    // The weight keeps its ninth bit: round(T·256) = 256 (T ≥ 255.5/256, in particular the
-    // saturated T = 1) gives exactly `inside`, 0 gives exactly `outside`.
-    const ContourWeight w = weight(t);
-    Rgba8 c{};
-    for (std::size_t i = 0; i < c.size(); ++i) {
-        const Channel a = Channel::from_raw(outside[i]), b = Channel::from_raw(inside[i]);
-        // w·(b − a) is exact in s10.8; one rounding half up to an integer step. |step| ≤
-        // |b − a| because w ≤ 1 and |b − a| is an integer, so a + step lies between a and b.
-        const LayerStep step = LayerStep(w * (b - a));
-        c[i] = static_cast<std::uint8_t>(LayerOut(a + step).raw());
-    }
+    Rgba8 c;
+    HWY_DYNAMIC_DISPATCH(blend_one)(t, inside, outside, c);
     return c;
+}
+
+void ContourUnit::colour_batch(const std::uint16_t* t, const std::int32_t* log2_ps,
+                               const Rgba8* inside, const Rgba8* outside, int count,
+                               Rgba8* dst) const {
+    HWY_DYNAMIC_DISPATCH(colour_batch)
+    (frac_bits_, guard_bits_, t, log2_ps, inside, outside, count, dst);
 }
 
 ContourOut ContourUnit::compute(Blend t, Lambda lambda, const Rgba8& inside,
@@ -100,3 +136,4 @@ ContourOut ContourUnit::compute(Blend t, Lambda lambda, const Rgba8& inside,
 }
 
 } // namespace texsim
+#endif // HWY_ONCE

@@ -1,19 +1,44 @@
-// The LOD stage's per-pixel datapath: integers only (SPEC §3).
-#include <algorithm>
-#include <cmath>
+// The LOD stage's per-pixel datapath: integers only (SPEC §3). The arithmetic is the lane code
+// of lod-inl.h, run here on one pixel (the fast path runs it on batches).
+// clang-format off: foreach_target.h re-includes this file once per target, so it comes first.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "lod/lod_unit.cpp"
+#include "hwy/foreach_target.h" // IWYU pragma: keep
+#include "hwy/highway.h"
+// clang-format on
 
-#include "texsim/lod.hpp"
+#include "lod/lod-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace texsim::HWY_NAMESPACE {
+
+// The LOD of one pixel: every lane holds it, lane 0 is read.
+void lod_one(const LodConstants& c, const LodIn& in, LodOut& out) {
+    const DI di;
+    const LodLanes l = lod_lanes(c, hn::Set(di, std::int64_t(in.w_mant.raw())),
+                                 hn::Set(di, in.w_exp), hn::Set(di, in.x), in.y);
+    out.lambda = Lambda::from_raw(hn::GetLane(l.lambda));
+    out.fine = std::uint8_t(hn::GetLane(l.fine));
+    out.coarse = std::uint8_t(hn::GetLane(l.coarse));
+    out.gamma = LodWeight::from_raw(hn::GetLane(l.gamma));
+    out.flags = std::uint8_t(hn::GetLane(l.flags));
+}
+
+// log2 of a normalised mantissa (bit 39 set), raw with Log2Value::frac_bits fraction bits.
+std::int64_t log2_normalised_one(const LodConstants& c, std::uint64_t mant) {
+    return hn::GetLane(log2_mantissa_lanes(c, hn::Set(DU(), mant)));
+}
+
+} // namespace texsim::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include <cmath>
 
 namespace texsim {
 
-namespace {
-
-constexpr int kLogFrac = Log2Value::frac_bits;  // 16: internal λ arithmetic
-constexpr int kLambdaFrac = Lambda::frac_bits;  // 8
-constexpr int kMantFrac = WMantissa::frac_bits; // 40
-constexpr int kInvF2Frac = 40;                  // LodSetup::inv_focal2
-
-} // namespace
+HWY_EXPORT(lod_one);
+HWY_EXPORT(log2_normalised_one);
 
 LodUnit::LodUnit(const HardwareConfig& cfg)
     : table_bits_(int(cfg.lod_log2_table_bits)), log2_frac_bits_(int(cfg.lod_log2_frac_bits)),
@@ -29,82 +54,44 @@ LodUnit::LodUnit(const HardwareConfig& cfg)
     }
 }
 
+LodConstants LodUnit::constants(const LodSetup& s) const {
+    constexpr int up = Log2Value::frac_bits - Lambda::frac_bits;
+    LodConstants c;
+    c.log2_table = table_.data();
+    c.log2_table_bits = table_bits_;
+    c.log2_frac_bits = log2_frac_bits_;
+    c.lambda_frac_bits = lambda_frac_bits_;
+    c.interpolate = interpolate_;
+    c.exact_distance = exact_distance_;
+    c.k_plane = std::int64_t(s.k_plane.raw());
+    c.bias = std::int64_t(s.bias.raw()) << up;
+    c.min_lod = std::int64_t(s.min_lod.raw()) << up;
+    c.max_lod = std::int64_t(s.max_lod.raw()) << up;
+    c.inv_focal2 = std::uint64_t(s.inv_focal2.raw());
+    c.width = s.width;
+    c.height = s.height;
+    c.trilinear = s.filter == Filter::Trilinear;
+    c.last_level = s.levels - 1;
+    return c;
+}
+
 Log2Value LodUnit::log2_mantissa(WMantissa m) const {
     if (m.raw() == 0) return Log2Value::lowest();
-    // Normalise (callers hand in m ∈ [0.5, 1) already; the shift is then 0).
+    // Normalise (callers hand in m ∈ [0.5, 1) already; the shift is then 0):
+    // log2 m = log2(m·2^lz) − lz.
     const int lz = m.leading_zeros();
-    const std::int64_t mant = std::int64_t(m.raw()) << lz; // bit 39 set: 0.5 ≤ mant < 1
-    // m = 0.5·(1 + f), f = the 39 bits below the leading one.
-    constexpr int kFBits = kMantFrac - 1;
-    const std::int64_t f = mant - (std::int64_t(1) << kFBits);
-    const int rem_bits = kFBits - table_bits_;
-    const std::size_t index = std::size_t(f >> rem_bits);
-    std::int64_t l = table_[index]; // log2(1 + f) with log2_frac_bits fraction bits
-    if (interpolate_) {
-        const std::int64_t rem = f & ((std::int64_t(1) << rem_bits) - 1);
-        const i128 slope = table_[index + 1] - table_[index];
-        l += std::int64_t(detail::drop_bits(slope * rem, rem_bits, Quant::RoundHalfUp));
-    }
-    // log2 m = log2(1 + f) − 1 − lz.
-    const std::int64_t raw = (l - (std::int64_t(1) + lz) * (std::int64_t(1) << log2_frac_bits_)) *
-                             (std::int64_t(1) << (kLogFrac - log2_frac_bits_));
-    return Log2Value::from_raw(raw);
+    LodConstants c = constants(LodSetup{});
+    const std::int64_t normalised =
+        HWY_DYNAMIC_DISPATCH(log2_normalised_one)(c, std::uint64_t(m.raw()) << lz);
+    return Log2Value::from_raw(normalised -
+                               std::int64_t(lz) * (std::int64_t(1) << Log2Value::frac_bits));
 }
 
 LodOut LodUnit::compute(const LodSetup& s, const LodIn& in) const {
     LodOut out;
-    if (in.w_mant.raw() == 0) {
-        out.flags = kNoW;
-        return out;
-    }
-    constexpr std::int64_t kOne = std::int64_t(1) << kLogFrac;
-    // log2 W = log2(w_mant) + w_exp, with 16 fraction bits.
-    const std::int64_t log2_w = std::int64_t(log2_mantissa(in.w_mant).raw()) + in.w_exp * kOne;
-    std::int64_t lam = std::int64_t(s.k_plane.raw()) - 2 * log2_w;
-    if (exact_distance_) {
-        // 1 + (Xs² + Ys²)/f² with Xs = (2x + 1 − width)/2: S = (2Xs)² + (2Ys)² is an integer,
-        // t = 1 + S·(1/f²)/4 has 42 fraction bits.
-        const std::int64_t dx = 2 * std::int64_t(in.x) + 1 - s.width;
-        const std::int64_t dy = 2 * std::int64_t(in.y) + 1 - s.height;
-        const i128 t = (i128(1) << (kInvF2Frac + 2)) + i128(dx * dx + dy * dy) * s.inv_focal2.raw();
-        const int msb = 127 - (std::uint64_t(t >> 64) ? std::countl_zero(std::uint64_t(t >> 64))
-                                                      : 64 + std::countl_zero(std::uint64_t(t)));
-        const int exponent = msb + 1 - (kInvF2Frac + 2); // t = m·2^exponent, m ∈ [0.5, 1)
-        const WMantissa m = WMantissa::from_raw(t >> (msb + 1 - kMantFrac)); // truncated
-        lam += std::int64_t(log2_mantissa(m).raw()) + exponent * kOne;
-    }
-    lam += std::int64_t(s.bias.raw()) << (kLogFrac - kLambdaFrac);
-    const std::int64_t lo = std::int64_t(s.min_lod.raw()) << (kLogFrac - kLambdaFrac);
-    const std::int64_t hi = std::int64_t(s.max_lod.raw()) << (kLogFrac - kLambdaFrac);
-    if (lam < lo) {
-        lam = lo;
-        out.flags |= kClampedLow;
-    } else if (lam > hi) {
-        lam = hi;
-        out.flags |= kClampedHigh;
-    }
-    // One rounding to lambda_frac_bits, then into s5.8 (saturating).
-    const int up = kLambdaFrac - lambda_frac_bits_;
-    const i128 rounded = detail::drop_bits(lam, kLogFrac - lambda_frac_bits_, Quant::RoundHalfUp);
-    out.lambda = Lambda::from_raw(rounded * (i128(1) << up));
-    const std::int64_t lr = out.lambda.raw();
-    constexpr std::int64_t kLevel = std::int64_t(1) << kLambdaFrac;
-    const std::int64_t last = s.levels - 1;
-    if (lr < 0) out.flags |= kMagnified;
-    if (s.filter == Filter::Trilinear) {
-        const std::int64_t fl = lr >> kLambdaFrac; // ⌊λ⌋
-        const std::int64_t fine = std::clamp<std::int64_t>(fl, 0, last);
-        out.fine = std::uint8_t(fine);
-        out.coarse = std::uint8_t(std::min(fine + 1, last));
-        if (lr >= 0 && out.coarse != out.fine) out.gamma = LodWeight::from_raw(lr & (kLevel - 1));
-        if (lr > last * kLevel) out.flags |= kClampedHigh;
-    } else {
-        // Vulkan's nearest level ⌈λ + 0.5⌉ − 1 = ⌊(λ·256 + 128 − 1) / 256⌋.
-        const std::int64_t level = (lr + kLevel / 2 - 1) >> kLambdaFrac;
-        out.fine = out.coarse = std::uint8_t(std::clamp<std::int64_t>(level, 0, last));
-        if (level > last) out.flags |= kClampedHigh;
-    }
+    HWY_DYNAMIC_DISPATCH(lod_one)(constants(s), in, out);
     return out;
 }
 
 } // namespace texsim
+#endif // HWY_ONCE

@@ -1,79 +1,98 @@
 // Trilinear blend (SPEC §4.4): the paper's seven lerps per channel with guard bits and one final
-// rounding. Integer arithmetic only: the lerp works on the raw integers of the fixed-point
-// formats named in trilinear.hpp (static_asserts below tie the two together).
-#include "texsim/trilinear.hpp"
+// rounding. The arithmetic is the lane code of blend-inl.h (the formats of trilinear.hpp), run
+// here on one quad (the fast path runs it on batches).
+// clang-format off: foreach_target.h re-includes this file once per target, so it comes first.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "trilinear/trilinear.cpp"
+#include "hwy/foreach_target.h" // IWYU pragma: keep
+#include "hwy/highway.h"
+// clang-format on
 
-namespace texsim {
+#include "trilinear/blend-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace texsim::HWY_NAMESPACE {
 namespace {
 
-static_assert(Blend::frac_bits == 8 && !Blend::is_signed, "Blend is the u8.8 container");
-static_assert(BlendWeight::frac_bits == 8 && BlendWeight::int_bits == 0, "weights are u0.8");
-constexpr int kProductFrac = Blend::frac_bits + BlendWeight::frac_bits; // a + w·(b − a): 16
-
-Blend from_texel(std::uint8_t t) {
-    return Blend::from_raw(std::int64_t(t) << Blend::frac_bits);
+VU texel_lanes(const Rgba8& t) {
+    return spread_texel(hn::Set(DU(), std::uint64_t(t[0]) | std::uint64_t(t[1]) << 8 |
+                                          std::uint64_t(t[2]) << 16 | std::uint64_t(t[3]) << 24));
 }
 
-// One final rounding, half up, from the guard bits to 8 bits: ⌊x + 1/2⌋. x ≤ 255 on the
-// guard grid, so the result never exceeds 255.
-std::uint8_t round_to_8(Blend x) {
-    return std::uint8_t((std::int32_t(x.raw()) + (1 << (Blend::frac_bits - 1))) >>
-                        Blend::frac_bits);
+BlendLanes quad_lanes(const Quad& q, BlendWeight a, BlendWeight b, int guard_bits) {
+    const DU du;
+    return bilinear_lanes(texel_lanes(q[0]), texel_lanes(q[1]), texel_lanes(q[2]),
+                          texel_lanes(q[3]), hn::Set(du, std::uint64_t(a.raw())),
+                          hn::Set(du, std::uint64_t(b.raw())), guard_bits);
+}
+
+TrilinearOut out_of(const BlendLanes& b) {
+    const std::uint64_t e = hn::GetLane(b.even), o = hn::GetLane(b.odd);
+    const std::uint32_t colour = std::uint32_t(hn::GetLane(round_colour(b)));
+    TrilinearOut out;
+    out.unrounded = {Blend::from_raw(e & 0xFFFFFFFF), Blend::from_raw(o & 0xFFFFFFFF),
+                     Blend::from_raw(e >> 32), Blend::from_raw(o >> 32)};
+    out.color = {std::uint8_t(colour), std::uint8_t(colour >> 8), std::uint8_t(colour >> 16),
+                 std::uint8_t(colour >> 24)};
+    return out;
 }
 
 } // namespace
+
+void bilinear_one(int guard_bits, const Quad& q, BlendWeight a, BlendWeight b, TrilinearOut& out) {
+    out = out_of(quad_lanes(q, a, b, guard_bits));
+}
+
+void trilinear_one(int guard_bits, const TrilinearIn& in, TrilinearOut& out) {
+    const BlendLanes f = quad_lanes(in.fine, in.f_alpha, in.f_beta, guard_bits);
+    const BlendLanes c = quad_lanes(in.coarse, in.c_alpha, in.c_beta, guard_bits);
+    // f already on the guard grid: γ = 0 gives it back exactly.
+    out = out_of(lerp_levels(f, c, hn::Set(DU(), std::uint64_t(in.gamma.raw())), guard_bits));
+}
+
+Blend lerp_one(int guard_bits, Blend a, Blend b, BlendWeight w) {
+    const DU du;
+    return Blend::from_raw(
+        hn::GetLane(lerp_parts(hn::Set(du, std::uint64_t(a.raw())),
+                               hn::Set(du, std::uint64_t(b.raw())),
+                               hn::Set(du, std::uint64_t(w.raw())), guard_bits)) &
+        0xFFFFFFFF);
+}
+
+} // namespace texsim::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace texsim {
+
+HWY_EXPORT(bilinear_one);
+HWY_EXPORT(trilinear_one);
+HWY_EXPORT(lerp_one);
 
 TrilinearUnit::TrilinearUnit(const HardwareConfig& cfg)
     : guard_bits_(int(cfg.trilinear_guard_bits)) {}
 
 Blend TrilinearUnit::lerp(Blend a, Blend b, BlendWeight w) const {
-    // Exact: a·2^8 + w·(b − a) in units of 2^−16, 0 … 255·2^16 (fits int32). It lies between
-    // a and b, so it is never negative and the shift below is a floor.
-    const std::int32_t ar = std::int32_t(a.raw()), br = std::int32_t(b.raw());
-    const std::int32_t exact = (ar << BlendWeight::frac_bits) + std::int32_t(w.raw()) * (br - ar);
-    // Truncate (floor) to G fraction bits, kept in the u8.8 container.
-    const int drop = kProductFrac - guard_bits_;
-    return Blend::from_raw(std::int64_t(exact >> drop) << (Blend::frac_bits - guard_bits_));
+    return HWY_DYNAMIC_DISPATCH(lerp_one)(guard_bits_, a, b, w);
 }
 
 TrilinearOut TrilinearUnit::nearest(const Quad& fine) const {
     TrilinearOut out;
     out.color = fine[0];
-    for (int c = 0; c < 4; ++c) out.unrounded[std::size_t(c)] = from_texel(fine[0][std::size_t(c)]);
+    for (std::size_t c = 0; c < 4; ++c)
+        out.unrounded[c] = Blend::from_raw(std::int64_t(fine[0][c]) << Blend::frac_bits);
     return out;
 }
 
-namespace {
-
-// An α lerp, exact: a·2^8 + α·(b − a) in units of 2^−8 is u8.8 with no bits lost (texels are
-// integers, α has 8 fraction bits), 0 … 255·2^8.
-Blend row_lerp(std::uint8_t a, std::uint8_t b, BlendWeight w) {
-    const std::int32_t ar = a, br = b;
-    return Blend::from_raw((ar << BlendWeight::frac_bits) + std::int32_t(w.raw()) * (br - ar));
-}
-
-} // namespace
-
 TrilinearOut TrilinearUnit::bilinear(const Quad& q, BlendWeight a, BlendWeight b) const {
     TrilinearOut out;
-    for (std::size_t c = 0; c < 4; ++c) {
-        const Blend bottom = row_lerp(q[0][c], q[1][c], a);
-        const Blend top = row_lerp(q[2][c], q[3][c], a);
-        out.unrounded[c] = lerp(bottom, top, b);
-        out.color[c] = round_to_8(out.unrounded[c]);
-    }
+    HWY_DYNAMIC_DISPATCH(bilinear_one)(guard_bits_, q, a, b, out);
     return out;
 }
 
 TrilinearOut TrilinearUnit::trilinear(const TrilinearIn& in) const {
-    const TrilinearOut f = bilinear(in.fine, in.f_alpha, in.f_beta);
-    const TrilinearOut c = bilinear(in.coarse, in.c_alpha, in.c_beta);
     TrilinearOut out;
-    for (std::size_t k = 0; k < 4; ++k) {
-        // f.unrounded already on the guard grid: γ = 0 gives it back exactly.
-        out.unrounded[k] = lerp(f.unrounded[k], c.unrounded[k], in.gamma);
-        out.color[k] = round_to_8(out.unrounded[k]);
-    }
+    HWY_DYNAMIC_DISPATCH(trilinear_one)(guard_bits_, in, out);
     return out;
 }
 
@@ -96,3 +115,4 @@ std::array<double, 4> trilinear_golden(const Quad& fine, const Quad& coarse, dou
 }
 
 } // namespace texsim
+#endif // HWY_ONCE

@@ -1,0 +1,145 @@
+// Texture address unit (SPEC §4.3), per pixel: the footprint (indices, weights, wraps) is the
+// lane code of footprint-inl.h run on one lookup; the paper's four-number split and the tiled
+// layout's addresses are made here from its indices (fields only the trace and the timing
+// model's layouts read).
+// clang-format off: foreach_target.h re-includes this file once per target, so it comes first.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "address/address_unit.cpp"
+#include "hwy/foreach_target.h" // IWYU pragma: keep
+#include "hwy/highway.h"
+// clang-format on
+
+#include "address/footprint-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace texsim::HWY_NAMESPACE {
+
+// The footprint of one lookup: every lane holds it, lane 0 is read.
+void footprint_one(const FootprintConstants& c, TexCoord u, TexCoord v, int level,
+                   LevelAddress& out, std::uint32_t (&frac)[2]) {
+    const DI di;
+    const FootprintLanes f =
+        footprint_lanes(c, hn::Set(di, std::int64_t(u.raw())), hn::Set(di, std::int64_t(v.raw())),
+                        hn::Set(di, level));
+    out.level = std::uint8_t(hn::GetLane(f.level));
+    out.i = {std::int32_t(hn::GetLane(f.i0)), std::int32_t(hn::GetLane(f.i1))};
+    out.j = {std::int32_t(hn::GetLane(f.j0)), std::int32_t(hn::GetLane(f.j1))};
+    out.alpha = TexelWeight::from_raw(hn::GetLane(f.alpha));
+    out.beta = TexelWeight::from_raw(hn::GetLane(f.beta));
+    frac[0] = std::uint32_t(hn::GetLane(f.frac_u));
+    frac[1] = std::uint32_t(hn::GetLane(f.frac_v));
+}
+
+// One index through a wrap mode.
+std::int32_t wrap_one(Wrap w, std::int64_t i, int size) {
+    const DI di;
+    const VI n = hn::Set(di, size);
+    return std::int32_t(hn::GetLane(wrap_lanes(w, false, hn::Set(di, i), n, n)));
+}
+
+} // namespace texsim::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include <algorithm>
+
+namespace texsim {
+
+HWY_EXPORT(footprint_one);
+HWY_EXPORT(wrap_one);
+
+std::int32_t wrap_index(Wrap w, std::int64_t i, int size) {
+    return HWY_DYNAMIC_DISPATCH(wrap_one)(w, i, size);
+}
+
+namespace {
+
+template <Wrap W>
+std::int32_t wrap_with(std::int64_t i, int size) {
+    return wrap_index(W, i, size);
+}
+
+} // namespace
+
+WrapFn wrap_function(Wrap w) {
+    switch (w) {
+    case Wrap::Repeat:
+        return wrap_with<Wrap::Repeat>;
+    case Wrap::MirroredRepeat:
+        return wrap_with<Wrap::MirroredRepeat>;
+    case Wrap::ClampToEdge:
+        return wrap_with<Wrap::ClampToEdge>;
+    case Wrap::ClampToBorder:
+        return wrap_with<Wrap::ClampToBorder>;
+    }
+    return wrap_with<Wrap::Repeat>;
+}
+
+AddressUnit::AddressUnit(const HardwareConfig& cfg)
+    : subtexel_bits_(int(cfg.address_subtexel_bits)) {}
+
+FootprintConstants AddressUnit::constants(const AddressSetup& s) const {
+    FootprintConstants c;
+    c.width = s.level_width.data();
+    c.height = s.level_height.data();
+    c.mask_s = s.mask_s.data();
+    c.mask_t = s.mask_t.data();
+    c.masked_s =
+        std::all_of(s.mask_s.begin(), s.mask_s.end(), [](std::int64_t m) { return m >= 0; });
+    c.masked_t =
+        std::all_of(s.mask_t.begin(), s.mask_t.end(), [](std::int64_t m) { return m >= 0; });
+    c.wrap_s = s.wrap_s;
+    c.wrap_t = s.wrap_t;
+    c.nearest = s.filter == Filter::Nearest;
+    c.subtexel_bits = subtexel_bits_;
+    c.last_level = int(s.level_size.size()) - 1;
+    return c;
+}
+
+LevelAddress AddressUnit::level(const AddressSetup& s, TexCoord u, TexCoord v, int level,
+                                bool fine) const {
+    LevelAddress out;
+    std::uint32_t frac[2];
+    HWY_DYNAMIC_DISPATCH(footprint_one)(constants(s), u, v, level, out, frac);
+    level = out.level;
+    const int w = s.level_size[std::size_t(level)][0];
+    // The four numbers: block and local of the wrapped i0 (j0), du = dv = 0; the weight is α
+    // (β), `drop` the fraction bits below it.
+    const bool nearest = s.filter == Filter::Nearest;
+    const int drop_bits = TexCoord::frac_bits + level - (nearest ? 0 : subtexel_bits_);
+    const std::uint32_t drop_mask = nearest ? ~0u : (std::uint32_t(1) << drop_bits) - 1;
+    out.su.weight = out.alpha;
+    out.sv.weight = out.beta;
+    out.su.drop = frac[0] & drop_mask;
+    out.sv.drop = frac[1] & drop_mask;
+    const int shift = fine ? 3 : 2;
+    out.su.block = out.i[0] >> shift;
+    out.sv.block = out.j[0] >> shift;
+    out.su.local = std::uint8_t(fine ? paper_fine_local(out.i[0]) : paper_coarse_local(out.i[0]));
+    out.sv.local = std::uint8_t(fine ? paper_fine_local(out.j[0]) : paper_coarse_local(out.j[0]));
+    const std::uint32_t base = s.level_base[std::size_t(level)];
+    for (int k = 0; k < 4; ++k) {
+        const int ti = out.i[std::size_t(k & 1)], tj = out.j[std::size_t(k >> 1)];
+        if (ti < 0 || tj < 0) {
+            out.border_mask = std::uint8_t(out.border_mask | (1 << k));
+            out.addr[std::size_t(k)] = 0;
+        } else {
+            out.addr[std::size_t(k)] = base + tiled_offset(ti, tj, w);
+        }
+    }
+    return out;
+}
+
+AddressOut AddressUnit::compute(const AddressSetup& s, TexCoord u, TexCoord v,
+                                const LodOut& lod) const {
+    AddressOut out;
+    out.fine = level(s, u, v, lod.fine, true);
+    if (s.filter == Filter::Trilinear) {
+        out.coarse = level(s, u, v, lod.coarse, false);
+        out.two_levels = lod.gamma.raw() > 0 && out.coarse.level != out.fine.level;
+    }
+    return out;
+}
+
+} // namespace texsim
+#endif // HWY_ONCE
