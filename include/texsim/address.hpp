@@ -71,17 +71,14 @@ struct AddressSetup {
     // 4×4 (80 texels, 320 bytes); byte offset of each pair's region (one per level).
     std::vector<std::uint32_t> pair_base;
     std::uint32_t pair_bytes = 0;
-    // The lane code's per-level tables (footprint-inl.h gathers them by level): width, height,
-    // and size − 1 where that axis wraps by a mask (a repeat of a power-of-two size), else −1.
-    std::vector<std::int64_t> level_width, level_height, mask_s, mask_t;
 };
 
 // What the address lane code (src/address/footprint-inl.h) reads, for the unit here and the
 // fast path's batches.
 struct FootprintConstants {
-    const std::int64_t *width = nullptr, *height = nullptr; // per level
-    const std::int64_t *mask_s = nullptr, *mask_t = nullptr;
-    bool masked_s = false, masked_t = false; // every level's axis wraps by its mask
+    // Level 0's size; level L's is max(1, size >> L), as every mip chain is built (mip_sizes).
+    int width = 1, height = 1;
+    bool masked_s = false, masked_t = false; // the axis repeats a power-of-two size: by a mask
     Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
     bool nearest = false;
     int subtexel_bits = 0; // address.subtexel_bits

@@ -66,7 +66,9 @@ struct LodIn {
 // What the LOD reads of a binding's setup and of the unit's knobs, for the lane code
 // (src/lod/lod-inl.h) that every path runs: the unit here and the fast path's batches.
 struct LodConstants {
-    const std::int64_t* log2_table = nullptr; // LodUnit::log2_table()
+    // LodUnit::log2_pairs(): entry i is log2_table[i] | log2_table[i + 1] << 32 (one read gives
+    // both ends of the interpolation).
+    const std::int64_t* log2_pairs = nullptr;
     int log2_table_bits = 0, log2_frac_bits = 0, lambda_frac_bits = 0;
     bool interpolate = false, exact_distance = false;
     // K_plane, bias and the clamps, raw with Log2Value::frac_bits fraction bits.
@@ -87,11 +89,14 @@ public:
     Log2Value log2_mantissa(WMantissa m) const;
     // The log2 ROM: log2(1 + i/2^k), raw with lod.log2_frac_bits fraction bits, 2^k + 1 entries.
     const std::vector<std::int64_t>& log2_table() const { return table_; }
+    // Entry i: table[i] | table[i + 1] << 32 (every entry is below 2^17), 2^k entries.
+    const std::vector<std::int64_t>& log2_pairs() const { return pairs_; }
 
 private:
     int table_bits_, log2_frac_bits_, lambda_frac_bits_;
     bool interpolate_, exact_distance_;
     std::vector<std::int64_t> table_; // log2(1 + i/2^k), raw with log2_frac_bits, 2^k + 1 entries
+    std::vector<std::int64_t> pairs_;
 };
 
 // K_plane from the exact geometry: F·s·f/d with s = max(tex_width/|u_axis|,

@@ -60,6 +60,15 @@ HWY_INLINE RowTexels fetch_row(const FastSampler::Constants& c, VI base, VI widt
     return r;
 }
 
+// The first texel of each lane's level in the packed texels: one read when the lanes share a
+// level, as neighbouring pixels mostly do.
+HWY_INLINE VI level_base(const FastSampler::Constants& c, VI level) {
+    const DI di;
+    const VI first = hn::Set(di, hn::GetLane(level));
+    if (hn::AllTrue(di, hn::Eq(level, first))) return hn::Set(di, c.level_base[hn::GetLane(level)]);
+    return hn::GatherIndex(di, c.level_base, level);
+}
+
 // The texel (i0, j0) of a footprint as it is (NEAREST), or the border colour.
 HWY_INLINE VU fetch_texel(const FastSampler::Constants& c, const FootprintLanes& f, VU border) {
     const DI di;
@@ -79,9 +88,8 @@ HWY_INLINE VU fetch_texel(const FastSampler::Constants& c, const FootprintLanes&
 // One level's fetch and bilinear blend.
 HWY_INLINE BlendLanes level_blend(const FastSampler::Constants& c, const FootprintLanes& f,
                                   VU border) {
-    const DI di;
     const DU du;
-    const VI base = hn::GatherIndex(di, c.level_base, f.level);
+    const VI base = level_base(c, f.level);
     const RowTexels bottom = fetch_row(c, base, f.width, f.i0, f.i1, f.j0, border);
     const RowTexels top = fetch_row(c, base, f.width, f.i0, f.i1, f.j1, border);
     return bilinear_lanes(bottom.t0, bottom.t1, top.t0, top.t1, hn::BitCast(du, f.alpha),
@@ -122,24 +130,31 @@ void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b)
     const std::size_t lanes = hn::Lanes(di);
     const std::size_t count = std::size_t(b.count);
     const std::size_t groups = (count + lanes - 1) / lanes;
-    // The inputs, padded to whole groups (a pad lane is behind the eye: W = 0).
-    HWY_ALIGN std::int64_t nu[kPadded] = {}, nv[kPadded] = {}, nw[kPadded] = {}, xs[kPadded] = {};
-    for (std::size_t k = 0; k < count; ++k) {
-        nu[k] = b.u[k];
-        nv[k] = b.v[k];
-        nw[k] = b.w[k];
-        xs[k] = b.x[k];
+    // The last group's inputs padded (a pad lane is behind the eye: W = 0); the others are
+    // read in place.
+    const std::size_t full = count / lanes * lanes;
+    HWY_ALIGN std::int64_t tail_u[kMaxLanes] = {}, tail_v[kMaxLanes] = {}, tail_w[kMaxLanes] = {};
+    HWY_ALIGN std::int32_t tail_x[kMaxLanes] = {};
+    for (std::size_t k = full; k < count; ++k) {
+        tail_u[k - full] = b.u[k];
+        tail_v[k - full] = b.v[k];
+        tail_w[k - full] = b.w[k];
+        tail_x[k - full] = b.x[k];
     }
+    const hn::Rebind<std::int32_t, DI> d32;
     // Perspective, then LOD, into per-stage arrays.
     HWY_ALIGN std::int64_t u[kPadded], v[kPadded], lambda[kPadded], fine[kPadded], coarse[kPadded],
         gamma[kPadded];
     for (std::size_t g = 0; g < groups; ++g) {
         const std::size_t at = g * lanes;
-        const DividedLanes d = divide_lanes(c.divide, hn::Load(di, nu + at), hn::Load(di, nv + at),
-                                            hn::Load(di, nw + at));
+        const bool tail = at >= full;
+        const DividedLanes d = divide_lanes(c.divide, hn::LoadU(di, tail ? tail_u : b.u + at),
+                                            hn::LoadU(di, tail ? tail_v : b.v + at),
+                                            hn::LoadU(di, tail ? tail_w : b.w + at));
         hn::Store(d.u, di, u + at);
         hn::Store(d.v, di, v + at);
-        const LodLanes l = lod_lanes(c.lod, d.w_mant, d.w_exp, hn::Load(di, xs + at), b.y);
+        const VI x = hn::PromoteTo(di, hn::LoadU(d32, tail ? tail_x : b.x + at));
+        const LodLanes l = lod_lanes(c.lod, d.w_mant, d.w_exp, x, b.y);
         hn::Store(l.lambda, di, lambda + at);
         hn::Store(l.fine, di, fine + at);
         hn::Store(l.coarse, di, coarse + at);
@@ -210,6 +225,7 @@ HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 #include <algorithm>
+#include <stdexcept>
 
 #include "testbench/pipeline.hpp"
 
@@ -223,10 +239,6 @@ Rgba8 unpack(std::uint32_t c) {
     return {std::uint8_t(c), std::uint8_t(c >> 8), std::uint8_t(c >> 16), std::uint8_t(c >> 24)};
 }
 
-bool power_of_two(int n) {
-    return n > 0 && (n & (n - 1)) == 0;
-}
-
 } // namespace
 
 FastSampler::FastSampler(const BoundTexture& t, const PerspectiveUnit& persp, const LodUnit& lod,
@@ -238,39 +250,28 @@ FastSampler::FastSampler(const BoundTexture& t, const PerspectiveUnit& persp, co
     tables->seeds.assign(c.divide.seeds, c.divide.seeds + seeds);
     c.divide.seeds = tables->seeds.data();
     c.lod = lod.constants(t.lod);
-    tables->log2_table = lod.log2_table();
-    c.lod.log2_table = tables->log2_table.data();
+    tables->log2_pairs = lod.log2_pairs();
+    c.lod.log2_pairs = tables->log2_pairs.data();
     c.footprint = address.constants(t.address);
     c.filter = t.binding.filter;
     c.guard_bits = int(cfg.trilinear_guard_bits);
     const Rgba8& b = t.binding.border;
     c.border = std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 |
                std::uint32_t(b[3]) << 24;
-    bool masked_s = true, masked_t = true;
-    for (const MipLevel& l : t.chain->levels) {
+    const std::vector<std::array<int, 2>> sizes =
+        mip_sizes(t.chain->levels[0].width, t.chain->levels[0].height);
+    for (std::size_t k = 0; k < t.chain->levels.size(); ++k) {
+        const MipLevel& l = t.chain->levels[k];
+        if (k >= sizes.size() || sizes[k][0] != l.width || sizes[k][1] != l.height)
+            throw std::logic_error("FastSampler: a mip chain whose level sizes are not mip_sizes");
         tables->level_base.push_back(std::int64_t(tables->texels.size()));
         for (const Rgba8& x : l.texels)
             tables->texels.push_back(std::uint32_t(x[0]) | std::uint32_t(x[1]) << 8 |
                                      std::uint32_t(x[2]) << 16 | std::uint32_t(x[3]) << 24);
-        tables->width.push_back(l.width);
-        tables->height.push_back(l.height);
-        const bool s = c.footprint.wrap_s == Wrap::Repeat && power_of_two(l.width);
-        const bool tt = c.footprint.wrap_t == Wrap::Repeat && power_of_two(l.height);
-        tables->mask_s.push_back(s ? l.width - 1 : -1);
-        tables->mask_t.push_back(tt ? l.height - 1 : -1);
-        masked_s = masked_s && s;
-        masked_t = masked_t && tt;
     }
     tables->texels.push_back(0); // the spare texel that the paired 8-byte fetch may read
     c.texels = tables->texels.data();
     c.level_base = tables->level_base.data();
-    c.footprint.width = tables->width.data();
-    c.footprint.height = tables->height.data();
-    c.footprint.mask_s = tables->mask_s.data();
-    c.footprint.mask_t = tables->mask_t.data();
-    c.footprint.masked_s = masked_s;
-    c.footprint.masked_t = masked_t;
-    c.footprint.last_level = int(t.chain->levels.size()) - 1;
     tables_ = std::move(tables);
 }
 

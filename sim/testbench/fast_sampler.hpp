@@ -106,7 +106,7 @@ private:
     // Owned tables the constants point into; shared by copies (a BoundTexture is copied once
     // it is set up).
     struct Tables {
-        std::vector<std::int64_t> seeds, log2_table, width, height, mask_s, mask_t, level_base;
+        std::vector<std::int64_t> seeds, log2_pairs, level_base;
         std::vector<std::uint32_t> texels;
         Constants constants;
     };

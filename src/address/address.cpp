@@ -59,12 +59,6 @@ AddressSetup make_address_setup(const MipChain& chain, const TextureBinding& b) 
     std::uint32_t tiled = 0, pair = 0;
     for (const MipLevel& l : chain.levels) {
         s.level_size.push_back({l.width, l.height});
-        s.level_width.push_back(l.width);
-        s.level_height.push_back(l.height);
-        const bool pow2_w = (l.width & (l.width - 1)) == 0,
-                   pow2_h = (l.height & (l.height - 1)) == 0;
-        s.mask_s.push_back(b.wrap_s == Wrap::Repeat && pow2_w ? l.width - 1 : -1);
-        s.mask_t.push_back(b.wrap_t == Wrap::Repeat && pow2_h ? l.height - 1 : -1);
         s.level_base.push_back(tiled);
         s.pair_base.push_back(pair);
         tiled += tiled_level_bytes(l.width, l.height);

@@ -41,8 +41,6 @@ std::int32_t wrap_one(Wrap w, std::int64_t i, int size) {
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
-#include <algorithm>
-
 namespace texsim {
 
 HWY_EXPORT(footprint_one);
@@ -79,15 +77,12 @@ AddressUnit::AddressUnit(const HardwareConfig& cfg)
     : subtexel_bits_(int(cfg.address_subtexel_bits)) {}
 
 FootprintConstants AddressUnit::constants(const AddressSetup& s) const {
+    const auto power_of_two = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
     FootprintConstants c;
-    c.width = s.level_width.data();
-    c.height = s.level_height.data();
-    c.mask_s = s.mask_s.data();
-    c.mask_t = s.mask_t.data();
-    c.masked_s =
-        std::all_of(s.mask_s.begin(), s.mask_s.end(), [](std::int64_t m) { return m >= 0; });
-    c.masked_t =
-        std::all_of(s.mask_t.begin(), s.mask_t.end(), [](std::int64_t m) { return m >= 0; });
+    c.width = s.level_size[0][0];
+    c.height = s.level_size[0][1];
+    c.masked_s = s.wrap_s == Wrap::Repeat && power_of_two(c.width);
+    c.masked_t = s.wrap_t == Wrap::Repeat && power_of_two(c.height);
     c.wrap_s = s.wrap_s;
     c.wrap_t = s.wrap_t;
     c.nearest = s.filter == Filter::Nearest;

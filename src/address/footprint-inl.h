@@ -26,7 +26,7 @@ struct FootprintLanes {
 };
 
 // A texel index through an axis's wrap mode (Vulkan's formulas, as in address.cpp's golden
-// tiling): `masked` when every level's size is a power of two repeated, `mask` = size − 1.
+// tiling): `masked` for a repeat of a power-of-two size, `mask` = size − 1.
 HWY_INLINE VI wrap_lanes(Wrap mode, bool masked, VI i, VI size, VI mask) {
     const DI di;
     const VI zero = hn::Zero(di), minus_one = hn::Set(di, -1);
@@ -75,10 +75,10 @@ HWY_INLINE FootprintLanes footprint_lanes(const FootprintConstants& c, VI u, VI 
         f.alpha = hn::ShiftLeftSame(f.frac_u >> drop, up);
         f.beta = hn::ShiftLeftSame(f.frac_v >> drop, up);
     }
-    f.width = hn::GatherIndex(di, c.width, f.level);
-    const VI height = hn::GatherIndex(di, c.height, f.level);
-    const VI mask_s = c.masked_s ? hn::GatherIndex(di, c.mask_s, f.level) : f.width;
-    const VI mask_t = c.masked_t ? hn::GatherIndex(di, c.mask_t, f.level) : height;
+    // The level's size: max(1, size >> L).
+    f.width = hn::Max(hn::Set(di, c.width) >> f.level, one);
+    const VI height = hn::Max(hn::Set(di, c.height) >> f.level, one);
+    const VI mask_s = hn::Sub(f.width, one), mask_t = hn::Sub(height, one);
     const VI step = c.nearest ? hn::Zero(di) : one;
     f.i0 = wrap_lanes(c.wrap_s, c.masked_s, first_u, f.width, mask_s);
     f.i1 = wrap_lanes(c.wrap_s, c.masked_s, hn::Add(first_u, step), f.width, mask_s);

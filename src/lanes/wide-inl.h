@@ -54,8 +54,8 @@ HWY_INLINE Wide mul_wide(VU a, VU b) {
     const VU p10 = hn::MulEven(hn::BitCast(d32, a_hi), hn::BitCast(d32, b));
     const VU p11 = hn::MulEven(hn::BitCast(d32, a_hi), hn::BitCast(d32, b_hi));
     // The middle column: below 3·2^32, so it cannot overflow.
-    const VU mid = hn::Add(hn::Add(hn::ShiftRight<32>(p00), hn::And(p01, low32)),
-                           hn::And(p10, low32));
+    const VU mid =
+        hn::Add(hn::Add(hn::ShiftRight<32>(p00), hn::And(p01, low32)), hn::And(p10, low32));
     Wide r;
     r.lo = hn::Or(hn::And(p00, low32), hn::ShiftLeft<32>(mid));
     r.hi = hn::Add(hn::Add(p11, hn::ShiftRight<32>(mid)),
@@ -74,30 +74,28 @@ HWY_INLINE VU mul_narrow(VU a, VU b) {
     return hn::Add(mul32(a, b), hn::ShiftLeft<32>(mul32(a, hn::ShiftRight<32>(b))));
 }
 
-// The index of the highest set bit of x ≥ 1 (0 … 63), by halving.
+// The index of the highest set bit of x ≥ 1 (0 … 63): the exponent of x converted to double.
+// Rounding to 53 bits can only carry x up to the next power of two, never below its own: one
+// correction step makes it exact for every x.
 HWY_INLINE VU floor_log2(VU x) {
     const DU du;
-    VU r = hn::Zero(du);
-    const auto step = [&](auto shifted, std::uint64_t s) {
-        const auto m = hn::Ne(shifted, hn::Zero(du));
-        x = hn::IfThenElse(m, shifted, x);
-        r = hn::IfThenElse(m, hn::Add(r, hn::Set(du, s)), r);
-    };
-    step(hn::ShiftRight<32>(x), 32);
-    step(hn::ShiftRight<16>(x), 16);
-    step(hn::ShiftRight<8>(x), 8);
-    step(hn::ShiftRight<4>(x), 4);
-    step(hn::ShiftRight<2>(x), 2);
-    step(hn::ShiftRight<1>(x), 1);
-    return r;
+    const DI di;
+    // x < 2^63 as a signed value; x ≥ 2^63 has bit 63 as its highest.
+    const auto top = hn::Lt(hn::BitCast(di, x), hn::Zero(di));
+    const auto xd = hn::ConvertTo(DF(), hn::BitCast(di, hn::AndNot(hn::Set(du, 1ull << 63), x)));
+    VU e = hn::Sub(hn::ShiftRight<52>(hn::BitCast(du, xd)), hn::Set(du, 1023));
+    e = hn::Min(e, hn::Set(du, 62));
+    const auto carried = hn::Eq(x >> e, hn::Zero(du)); // rounded up to 2^e
+    e = hn::IfThenElse(carried, hn::Sub(e, hn::Set(du, 1)), e);
+    return hn::IfThenElse(hn::RebindMask(du, top), hn::Set(du, 63), e);
 }
 
 // The same for a 128-bit x ≥ 1 (0 … 127).
 HWY_INLINE VU floor_log2(const Wide& x) {
     const DU du;
     const auto high = hn::Ne(x.hi, hn::Zero(du));
-    const VU in_hi = hn::Add(floor_log2(hn::IfThenElse(high, x.hi, hn::Set(du, 1))),
-                             hn::Set(du, 64));
+    const VU in_hi =
+        hn::Add(floor_log2(hn::IfThenElse(high, x.hi, hn::Set(du, 1))), hn::Set(du, 64));
     return hn::IfThenElse(high, in_hi, floor_log2(hn::IfThenElse(high, hn::Set(du, 1), x.lo)));
 }
 
@@ -105,9 +103,9 @@ HWY_INLINE VU floor_log2(const Wide& x) {
 HWY_INLINE Wide add_wide(const Wide& x, const Wide& y) {
     const VU lo = hn::Add(x.lo, y.lo);
     // The carry out of the low words, without an unsigned 64-bit compare.
-    const VU carry = hn::ShiftRight<63>(hn::Add(
-        hn::Add(hn::ShiftRight<1>(x.lo), hn::ShiftRight<1>(y.lo)),
-        hn::And(hn::And(x.lo, y.lo), hn::Set(DU(), 1))));
+    const VU carry =
+        hn::ShiftRight<63>(hn::Add(hn::Add(hn::ShiftRight<1>(x.lo), hn::ShiftRight<1>(y.lo)),
+                                   hn::And(hn::And(x.lo, y.lo), hn::Set(DU(), 1))));
     return {lo, hn::Add(hn::Add(x.hi, y.hi), carry)};
 }
 
@@ -118,13 +116,12 @@ HWY_INLINE VU shift_right_wide(const Wide& x, VU k, hn::Mask<DU>& over) {
     const VU c63 = hn::Set(du, 63), c64 = hn::Set(du, 64);
     const auto low = hn::Lt(hn::BitCast(DI(), k), hn::Set(DI(), 64)); // k < 64
     const auto low_u = hn::RebindMask(du, low);
-    const VU k_lo = hn::Min(k, c63);                                  // k < 64 lanes: k
-    const VU k_up = hn::Sub(c64, hn::Max(k_lo, hn::Set(du, 1)));      // 64 − k, in 1 … 63
-    const VU k_hi = hn::Sub(hn::Max(k, c64), c64);                    // k ≥ 64 lanes: k − 64
+    const VU k_lo = hn::Min(k, c63);                             // k < 64 lanes: k
+    const VU k_up = hn::Sub(c64, hn::Max(k_lo, hn::Set(du, 1))); // 64 − k, in 1 … 63
+    const VU k_hi = hn::Sub(hn::Max(k, c64), c64);               // k ≥ 64 lanes: k − 64
     const VU from_lo = (x.lo >> k_lo);
     // x.hi's bits that reach the low word: none when k = 0.
-    const VU carried =
-        hn::IfThenElseZero(hn::Ne(k, hn::Zero(du)), (x.hi << k_up));
+    const VU carried = hn::IfThenElseZero(hn::Ne(k, hn::Zero(du)), (x.hi << k_up));
     const VU small = hn::Or(from_lo, carried);
     const VU large = (x.hi >> hn::Min(k_hi, c63));
     over = hn::And(low_u, hn::Ne((x.hi >> k_lo), hn::Zero(du)));

@@ -32,10 +32,11 @@ HWY_INLINE VI log2_mantissa_lanes(const LodConstants& c, VU mant) {
     const VU f = hn::Sub(mant, hn::Set(du, std::uint64_t(1) << kFBits));
     const int rem_bits = kFBits - c.log2_table_bits;
     const VI index = hn::BitCast(di, hn::ShiftRightSame(f, rem_bits));
-    VI l = hn::GatherIndex(di, c.log2_table, index); // log2(1 + f), log2_frac_bits fraction bits
+    // log2(1 + f) at the interval's two ends, log2_frac_bits fraction bits.
+    const VI pair = hn::GatherIndex(di, c.log2_pairs, index);
+    VI l = hn::And(pair, hn::Set(di, 0xFFFFFFFF));
     if (c.interpolate) {
-        const VI next = hn::GatherIndex(di, c.log2_table, hn::Add(index, hn::Set(di, 1)));
-        const VU slope = hn::BitCast(du, hn::Sub(next, l)); // ≥ 0 (log2 rises), < 2^17
+        const VU slope = hn::BitCast(du, hn::Sub(hn::ShiftRight<32>(pair), l)); // ≥ 0, < 2^17
         const VU rem = hn::And(f, hn::Set(du, (std::uint64_t(1) << rem_bits) - 1));
         const VU prod = mul_narrow(slope, rem); // < 2^55
         const VU rounded = hn::ShiftRightSame(

@@ -52,12 +52,13 @@ LodUnit::LodUnit(const HardwareConfig& cfg)
         const double x = 1.0 + std::ldexp(double(i), -table_bits_);
         table_[i] = std::llround(std::ldexp(std::log2(x), log2_frac_bits_));
     }
+    for (std::size_t i = 0; i + 1 < n; ++i) pairs_.push_back(table_[i] | table_[i + 1] << 32);
 }
 
 LodConstants LodUnit::constants(const LodSetup& s) const {
     constexpr int up = Log2Value::frac_bits - Lambda::frac_bits;
     LodConstants c;
-    c.log2_table = table_.data();
+    c.log2_pairs = pairs_.data();
     c.log2_table_bits = table_bits_;
     c.log2_frac_bits = log2_frac_bits_;
     c.lambda_frac_bits = lambda_frac_bits_;

@@ -26,16 +26,11 @@ struct DividedLanes {
     MI sat_u, sat_v;
 };
 
-// One texture coordinate: |num|·r (r < 2^42) rounded half up by 2^−k (k per lane, any sign),
-// signed, saturated to TexCoord. `up` = TexCoord::frac_bits − persp.uv_frac_bits.
-HWY_INLINE VI texcoord_lanes(VI num, VU r, VI k, int up, MI& saturated) {
+// texcoord_lanes for any k: the rounded quotient's low 64 bits, and in `over` the lanes where
+// it does not fit them (or is at least 2^24, for k ≤ 0).
+HWY_INLINE VU texcoord_general(const Wide& p, VI k, hn::Mask<DU> neg_u, hn::Mask<DU>& over) {
     const DI di;
     const DU du;
-    const auto neg = hn::Lt(num, hn::Zero(di));
-    const auto neg_u = hn::RebindMask(du, neg);
-    const VU num_u = hn::BitCast(du, num);
-    const VU mag = hn::IfThenElse(neg_u, hn::Sub(hn::Zero(du), num_u), num_u); // ≤ 2^63
-    const Wide p = mul_wide(mag, r);                                           // < 2^105
     const auto right = hn::Gt(k, hn::Zero(di));
     // k ≥ 1: (P + 2^(k−1)) / 2^k, floor; a negative product rounds half up with 2^(k−1) − 1 on
     // its magnitude (−⌊(P + 2^(k−1) − 1) / 2^k⌋ = ⌊(−P + 2^(k−1)) / 2^k⌋). Past k = 106 the
@@ -54,8 +49,14 @@ HWY_INLINE VI texcoord_lanes(VI num, VU r, VI k, int up, MI& saturated) {
     const VU kl = hn::BitCast(du, hn::Min(hn::Neg(hn::Min(k, hn::Zero(di))), hn::Set(di, 24)));
     const VU q_l = p.lo << kl;
     const auto right_u = hn::RebindMask(du, right);
-    const VU q = hn::IfThenElse(right_u, q_r, q_l);
-    const auto over = hn::Or(hn::And(right_u, over_r), hn::AndNot(right_u, big));
+    over = hn::Or(hn::And(right_u, over_r), hn::AndNot(right_u, big));
+    return hn::IfThenElse(right_u, q_r, q_l);
+}
+
+// The signed, saturated TexCoord from the rounded magnitude q (`over`: beyond 64 bits).
+HWY_INLINE VI texcoord_saturate(VU q, hn::Mask<DU> over, MI neg, int up, MI& saturated) {
+    const DI di;
+    const DU du;
     // q itself beyond 32 bits is far past s16.8.
     const auto too_long = hn::Or(over, hn::Ne(hn::ShiftRight<32>(q), hn::Zero(du)));
     const VI qi = hn::BitCast(di, hn::IfThenZeroElse(too_long, q));
@@ -69,6 +70,35 @@ HWY_INLINE VI texcoord_lanes(VI num, VU r, VI k, int up, MI& saturated) {
     c = hn::BitCast(di, hn::ShiftLeftSame(hn::BitCast(du, c), up));
     c = hn::IfThenElse(sat_pos, hn::Set(di, std::int64_t(TexCoord::raw_max)), c);
     return hn::IfThenElse(sat_neg, hn::Set(di, std::int64_t(TexCoord::raw_min)), c);
+}
+
+// One texture coordinate: |num|·r (r < 2^42) rounded half up by 2^−k (k per lane, any sign),
+// signed, saturated to TexCoord. `up` = TexCoord::frac_bits − persp.uv_frac_bits; lanes in
+// `ignore` (behind the eye) give any value.
+HWY_INLINE VI texcoord_lanes(VI num, VU r, VI k, int up, MI ignore, MI& saturated) {
+    const DI di;
+    const DU du;
+    const auto neg = hn::Lt(num, hn::Zero(di));
+    const auto neg_u = hn::RebindMask(du, neg);
+    const VU num_u = hn::BitCast(du, num);
+    const VU mag = hn::IfThenElse(neg_u, hn::Sub(hn::Zero(du), num_u), num_u); // ≤ 2^63
+    const Wide p = mul_wide(mag, r);                                           // < 2^105
+    const auto right = hn::Gt(k, hn::Zero(di));
+    hn::Mask<DU> over;
+    VU q;
+    if (hn::AllTrue(di, hn::Or(ignore, hn::And(right, hn::Lt(k, hn::Set(di, 64)))))) {
+        // The usual case, 1 ≤ k ≤ 63 in every lane that counts: the rounding constant and the
+        // shift stay within 64-bit words (the other lanes' k clamped there, results unused).
+        const VU ku = hn::BitCast(du, hn::Min(hn::Max(k, hn::Set(di, 1)), hn::Set(di, 63)));
+        const VU half = hn::Sub(hn::Set(du, 1) << hn::Sub(ku, hn::Set(du, 1)),
+                                hn::IfThenElseZero(neg_u, hn::Set(du, 1)));
+        const Wide sum = add_wide(p, {half, hn::Zero(du)});
+        q = hn::Or(sum.lo >> ku, sum.hi << hn::Sub(hn::Set(du, 64), ku));
+        over = hn::Ne(sum.hi >> ku, hn::Zero(du));
+    } else {
+        q = texcoord_general(p, k, neg_u, over);
+    }
+    return texcoord_saturate(q, over, neg, up, saturated);
 }
 
 // (a·b) / 2^s, floor, for a, b < 2^43 and a uniform 8 ≤ s ≤ 40 with a result below 2^64.
@@ -110,8 +140,10 @@ HWY_INLINE DividedLanes divide_lanes(const DivideConstants& c, VI n_u, VI n_v, V
     // u = N_u·2^−exp_u / (Wn·2^(msb+1−exp_w)) = (N_u·r) · 2^−(R + exp_u + msb + 1 − exp_w).
     const VI shift_common = hn::Add(msb, hn::Set(di, R + 1 - c.exp[2] - c.uv_frac_bits));
     const int up = TexCoord::frac_bits - c.uv_frac_bits;
-    o.u = texcoord_lanes(n_u, r, hn::Add(shift_common, hn::Set(di, c.exp[0])), up, o.sat_u);
-    o.v = texcoord_lanes(n_v, r, hn::Add(shift_common, hn::Set(di, c.exp[1])), up, o.sat_v);
+    o.u =
+        texcoord_lanes(n_u, r, hn::Add(shift_common, hn::Set(di, c.exp[0])), up, o.behind, o.sat_u);
+    o.v =
+        texcoord_lanes(n_v, r, hn::Add(shift_common, hn::Set(di, c.exp[1])), up, o.behind, o.sat_v);
     o.u = hn::IfThenZeroElse(o.behind, o.u);
     o.v = hn::IfThenZeroElse(o.behind, o.v);
     o.sat_u = hn::AndNot(o.behind, o.sat_u);
