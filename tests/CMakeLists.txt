@@ -27,4 +27,11 @@ foreach(scene ${TEXSIM_REGRESS_SCENES})
     COMMAND sh -c "\"$1\" trace scenes/regress/${name}.json -o \"${out}\" --timing --check --quiet && \"$1\" diff tests/golden/${name}.trace \"${out}\""
             sh $<TARGET_FILE:texsim>
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # The same on the portable SIMD target, which every CPU runs (and the sanitizer build checks
+  # in plain C++): the bits do not depend on the target.
+  set(out_portable "${CMAKE_CURRENT_BINARY_DIR}/regress-${name}.emu128.trace")
+  add_test(NAME regression.${name}.emu128
+    COMMAND sh -c "\"$1\" --simd EMU128 trace scenes/regress/${name}.json -o \"${out_portable}\" --timing --check --quiet && \"$1\" diff tests/golden/${name}.trace \"${out_portable}\""
+            sh $<TARGET_FILE:texsim>
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()

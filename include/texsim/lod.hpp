@@ -85,6 +85,10 @@ public:
     // The LOD's constants for binding `s` (they point into this unit's log2 table).
     LodConstants constants(const LodSetup& s) const;
     LodOut compute(const LodSetup& s, const LodIn& in) const;
+    // compute()'s last steps alone, for any λ before the bias (raw with Log2Value fraction
+    // bits): the bias and clamps, the rounding and the level selection of binding `s` (the
+    // curved surfaces' LOD ends here too).
+    LodOut select(const LodSetup& s, std::int64_t lambda) const;
     // log2 of a normalised mantissa m ∈ [0.5, 1) by table and interpolation: −1 … 0.
     Log2Value log2_mantissa(WMantissa m) const;
     // The log2 ROM: log2(1 + i/2^k), raw with lod.log2_frac_bits fraction bits, 2^k + 1 entries.

@@ -84,7 +84,7 @@ private:
     std::int64_t log2_integer(std::uint64_t n) const;    // log2 n, 16 fraction bits; n > 0
     std::int64_t log2_distance(SurfaceDistance v) const; // 16 fraction bits; mant > 0
     LodUnit log2_;
-    int coord_frac_, lambda_frac_bits_;
+    int coord_frac_;
 };
 
 // Golden models (double).

@@ -48,39 +48,17 @@ HWY_INLINE VI log2_mantissa_lanes(const LodConstants& c, VU mant) {
         di, hn::ShiftLeftSame(hn::BitCast(du, centred), Log2Value::frac_bits - c.log2_frac_bits));
 }
 
-// LodUnit::compute per lane: W = w_mant·2^w_exp from the perspective stage (w_mant 0 behind
-// the eye), x the pixel's column and y its row (for lod.distance = exact).
-HWY_INLINE LodLanes lod_lanes(const LodConstants& c, VI w_mant, VI w_exp, VI x, int y) {
+// The binding's bias and clamps, one rounding to lod.lambda_frac_bits and the level selection,
+// from λ before the bias (raw with Log2Value::frac_bits fraction bits): the planar LOD above
+// and the curved surfaces' (SurfaceLodUnit) both end here. Lanes in `no_w` give the kNoW
+// outputs.
+HWY_INLINE LodLanes select_lanes(const LodConstants& c, VI lam, MI no_w) {
     const DI di;
     const DU du;
     constexpr int kLogFrac = Log2Value::frac_bits;
     constexpr int kLambdaFrac = Lambda::frac_bits;
     constexpr std::int64_t kLevel = std::int64_t(1) << kLambdaFrac;
     const VI zero = hn::Zero(di), one = hn::Set(di, 1);
-    const auto no_w = hn::Eq(w_mant, zero);
-    const VU mant = hn::BitCast(
-        du,
-        hn::IfThenElse(no_w, hn::Set(di, std::int64_t(1) << (WMantissa::frac_bits - 1)), w_mant));
-    const VI log2_w = hn::Add(log2_mantissa_lanes(c, mant), shift_left_signed<kLogFrac>(w_exp));
-    VI lam = hn::Sub(hn::Set(di, c.k_plane), hn::Add(log2_w, log2_w));
-    if (c.exact_distance) {
-        // 1 + (Xs² + Ys²)/f² with Xs = (2x + 1 − width)/2: S = (2Xs)² + (2Ys)² is an integer,
-        // t = 1 + S·(1/f²)/4 has 42 fraction bits.
-        constexpr int kInvF2Frac = 40;
-        const VI dx = hn::Abs(hn::Sub(hn::Add(x, x), hn::Set(di, c.width - 1)));
-        const std::int64_t dy = std::abs(2 * std::int64_t(y) + 1 - c.height);
-        const VU dxu = hn::BitCast(du, dx);
-        const VU s = hn::Add(mul32(dxu, dxu), hn::Set(du, std::uint64_t(dy * dy)));
-        Wide t = mul_wide(s, hn::Set(du, c.inv_focal2));
-        t = add_wide(t, {hn::Set(du, std::uint64_t(1) << (kInvF2Frac + 2)), hn::Zero(du)});
-        const VU msb = floor_log2(t);
-        const VI exponent = hn::Sub(hn::BitCast(di, msb), hn::Set(di, kInvF2Frac + 1));
-        hn::Mask<DU> over;
-        const VU m = shift_right_wide(t, hn::Sub(msb, hn::Set(du, WMantissa::frac_bits - 1)),
-                                      over); // truncated
-        lam =
-            hn::Add(lam, hn::Add(log2_mantissa_lanes(c, m), shift_left_signed<kLogFrac>(exponent)));
-    }
     lam = hn::Add(lam, hn::Set(di, c.bias));
     const VI lo = hn::Set(di, c.min_lod), hi = hn::Set(di, c.max_lod);
     const auto low = hn::Lt(lam, lo), high = hn::AndNot(low, hn::Gt(lam, hi));
@@ -117,6 +95,40 @@ HWY_INLINE LodLanes lod_lanes(const LodConstants& c, VI w_mant, VI w_exp, VI x, 
     o.gamma = hn::IfThenZeroElse(no_w, o.gamma);
     o.flags = hn::IfThenElse(no_w, hn::Set(di, kNoW), flags);
     return o;
+}
+
+// LodUnit::compute per lane: W = w_mant·2^w_exp from the perspective stage (w_mant 0 behind
+// the eye), x the pixel's column and y its row (for lod.distance = exact).
+HWY_INLINE LodLanes lod_lanes(const LodConstants& c, VI w_mant, VI w_exp, VI x, int y) {
+    const DI di;
+    const DU du;
+    constexpr int kLogFrac = Log2Value::frac_bits;
+    const VI zero = hn::Zero(di);
+    const auto no_w = hn::Eq(w_mant, zero);
+    const VU mant = hn::BitCast(
+        du,
+        hn::IfThenElse(no_w, hn::Set(di, std::int64_t(1) << (WMantissa::frac_bits - 1)), w_mant));
+    const VI log2_w = hn::Add(log2_mantissa_lanes(c, mant), shift_left_signed<kLogFrac>(w_exp));
+    VI lam = hn::Sub(hn::Set(di, c.k_plane), hn::Add(log2_w, log2_w));
+    if (c.exact_distance) {
+        // 1 + (Xs² + Ys²)/f² with Xs = (2x + 1 − width)/2: S = (2Xs)² + (2Ys)² is an integer,
+        // t = 1 + S·(1/f²)/4 has 42 fraction bits.
+        constexpr int kInvF2Frac = 40;
+        const VI dx = hn::Abs(hn::Sub(hn::Add(x, x), hn::Set(di, c.width - 1)));
+        const std::int64_t dy = std::abs(2 * std::int64_t(y) + 1 - c.height);
+        const VU dxu = hn::BitCast(du, dx);
+        const VU s = hn::Add(mul32(dxu, dxu), hn::Set(du, std::uint64_t(dy * dy)));
+        Wide t = mul_wide(s, hn::Set(du, c.inv_focal2));
+        t = add_wide(t, {hn::Set(du, std::uint64_t(1) << (kInvF2Frac + 2)), hn::Zero(du)});
+        const VU msb = floor_log2(t);
+        const VI exponent = hn::Sub(hn::BitCast(di, msb), hn::Set(di, kInvF2Frac + 1));
+        hn::Mask<DU> over;
+        const VU m = shift_right_wide(t, hn::Sub(msb, hn::Set(du, WMantissa::frac_bits - 1)),
+                                      over); // truncated
+        lam =
+            hn::Add(lam, hn::Add(log2_mantissa_lanes(c, m), shift_left_signed<kLogFrac>(exponent)));
+    }
+    return select_lanes(c, lam, no_w);
 }
 
 } // namespace texsim::HWY_NAMESPACE

@@ -24,6 +24,17 @@ void lod_one(const LodConstants& c, const LodIn& in, LodOut& out) {
     out.flags = std::uint8_t(hn::GetLane(l.flags));
 }
 
+// The select of one λ (before the bias, Log2Value fraction bits).
+void select_one(const LodConstants& c, std::int64_t lambda, LodOut& out) {
+    const DI di;
+    const LodLanes l = select_lanes(c, hn::Set(di, lambda), hn::Lt(hn::Zero(di), hn::Zero(di)));
+    out.lambda = Lambda::from_raw(hn::GetLane(l.lambda));
+    out.fine = std::uint8_t(hn::GetLane(l.fine));
+    out.coarse = std::uint8_t(hn::GetLane(l.coarse));
+    out.gamma = LodWeight::from_raw(hn::GetLane(l.gamma));
+    out.flags = std::uint8_t(hn::GetLane(l.flags));
+}
+
 // log2 of a normalised mantissa (bit 39 set), raw with Log2Value::frac_bits fraction bits.
 std::int64_t log2_normalised_one(const LodConstants& c, std::uint64_t mant) {
     return hn::GetLane(log2_mantissa_lanes(c, hn::Set(DU(), mant)));
@@ -38,6 +49,7 @@ HWY_AFTER_NAMESPACE();
 namespace texsim {
 
 HWY_EXPORT(lod_one);
+HWY_EXPORT(select_one);
 HWY_EXPORT(log2_normalised_one);
 
 LodUnit::LodUnit(const HardwareConfig& cfg)
@@ -86,6 +98,12 @@ Log2Value LodUnit::log2_mantissa(WMantissa m) const {
         HWY_DYNAMIC_DISPATCH(log2_normalised_one)(c, std::uint64_t(m.raw()) << lz);
     return Log2Value::from_raw(normalised -
                                std::int64_t(lz) * (std::int64_t(1) << Log2Value::frac_bits));
+}
+
+LodOut LodUnit::select(const LodSetup& s, std::int64_t lambda) const {
+    LodOut out;
+    HWY_DYNAMIC_DISPATCH(select_one)(constants(s), lambda, out);
+    return out;
 }
 
 LodOut LodUnit::compute(const LodSetup& s, const LodIn& in) const {

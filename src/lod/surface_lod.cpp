@@ -96,8 +96,7 @@ SurfaceLodSetup make_surface_lod_setup(const View& view, const Object& object, i
 }
 
 SurfaceLodUnit::SurfaceLodUnit(const HardwareConfig& cfg)
-    : log2_(cfg), coord_frac_(ObjectCoord::frac_bits),
-      lambda_frac_bits_(int(cfg.lod_lambda_frac_bits)) {}
+    : log2_(cfg), coord_frac_(ObjectCoord::frac_bits) {}
 
 std::int64_t SurfaceLodUnit::log2_integer(std::uint64_t n) const {
     const int bits = 64 - std::countl_zero(n); // n = m·2^bits, m ∈ [0.5, 1)
@@ -113,7 +112,6 @@ SurfaceLodOut SurfaceLodUnit::compute(const SurfaceLodSetup& s, const SurfaceLod
     SurfaceLodOut out;
     const LodSetup& sel = s.select;
     const std::int64_t hi = std::int64_t(sel.max_lod.raw()) << (kLogFrac - kLambdaFrac);
-    const std::int64_t lo = std::int64_t(sel.min_lod.raw()) << (kLogFrac - kLambdaFrac);
     std::int64_t lam = 0;
     if (in.plane_dist.mant.raw() == 0 || in.dist2.mant.raw() == 0) {
         out.flags |= kSurfaceGrazing;
@@ -153,34 +151,8 @@ SurfaceLodOut SurfaceLodUnit::compute(const SurfaceLodSetup& s, const SurfaceLod
         out.log2_sv = to_log2_value(sv);
         lam = fp + std::max(su, sv);
     }
-    // Bias, clamps, one rounding and the level selection: as the planar LOD stage (lod.hpp).
-    LodOut& o = out.lod;
-    lam += std::int64_t(sel.bias.raw()) << (kLogFrac - kLambdaFrac);
-    if (lam < lo) {
-        lam = lo;
-        o.flags |= kClampedLow;
-    } else if (lam > hi) {
-        lam = hi;
-        o.flags |= kClampedHigh;
-    }
-    const int up = kLambdaFrac - lambda_frac_bits_;
-    const i128 rounded = detail::drop_bits(lam, kLogFrac - lambda_frac_bits_, Quant::RoundHalfUp);
-    o.lambda = Lambda::from_raw(rounded * (i128(1) << up));
-    const std::int64_t lr = o.lambda.raw();
-    constexpr std::int64_t kLevel = std::int64_t(1) << kLambdaFrac;
-    const std::int64_t last = sel.levels - 1;
-    if (lr < 0) o.flags |= kMagnified;
-    if (sel.filter == Filter::Trilinear) {
-        const std::int64_t fine = std::clamp<std::int64_t>(lr >> kLambdaFrac, 0, last);
-        o.fine = std::uint8_t(fine);
-        o.coarse = std::uint8_t(std::min(fine + 1, last));
-        if (lr >= 0 && o.coarse != o.fine) o.gamma = LodWeight::from_raw(lr & (kLevel - 1));
-        if (lr > last * kLevel) o.flags |= kClampedHigh;
-    } else {
-        const std::int64_t level = (lr + kLevel / 2 - 1) >> kLambdaFrac;
-        o.fine = o.coarse = std::uint8_t(std::clamp<std::int64_t>(level, 0, last));
-        if (level > last) o.flags |= kClampedHigh;
-    }
+    // Bias, clamps, one rounding and the level selection: the planar LOD stage's (lod.hpp).
+    out.lod = log2_.select(sel, lam);
     return out;
 }
 
