@@ -225,6 +225,8 @@ HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 #include <algorithm>
+#include <bit>
+#include <cstring>
 #include <stdexcept>
 
 #include "testbench/pipeline.hpp"
@@ -303,7 +305,9 @@ void FastSampler::colour_batch(const Numerators& n, const int* x, int y, int cou
     b.t_unrounded = out.t_unrounded;
     b.lambda = out.lambda;
     HWY_DYNAMIC_DISPATCH(sample_kernel)(tables_->constants, b);
-    for (int k = 0; k < count; ++k) out.color[k] = unpack(colour[k]);
+    static_assert(std::endian::native == std::endian::little && sizeof(Rgba8) == 4,
+                  "a packed colour's bytes are its channels, channel 0 first");
+    std::memcpy(out.color, colour, sizeof(Rgba8) * std::size_t(count));
 }
 
 FastSample FastSampler::sample(const PerspectiveNumerators& n, int x, int y) const {

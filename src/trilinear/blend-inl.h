@@ -29,14 +29,12 @@ struct BlendLanes {
 };
 
 // A texel (four 8-bit channels in the low 32 bits of a lane) spread to the lane's four 16-bit
-// parts, channel 0 lowest.
+// parts, channel 0 lowest: one byte shuffle (within each 128-bit block, as on every target).
 HWY_INLINE VU spread_texel(VU t) {
-    const DU du;
-    const VU c0 = hn::And(t, hn::Set(du, 0xFFull));
-    const VU c1 = hn::ShiftLeft<8>(hn::And(t, hn::Set(du, 0xFF00ull)));
-    const VU c2 = hn::ShiftLeft<16>(hn::And(t, hn::Set(du, 0xFF0000ull)));
-    const VU c3 = hn::ShiftLeft<24>(hn::And(t, hn::Set(du, 0xFF000000ull)));
-    return hn::Or(hn::Or(c0, c1), hn::Or(c2, c3));
+    const hn::Repartition<std::uint8_t, DU> d8;
+    alignas(16) static constexpr std::uint8_t kSpread[16] = {
+        0, 0x80, 1, 0x80, 2, 0x80, 3, 0x80, 8, 0x80, 9, 0x80, 10, 0x80, 11, 0x80};
+    return hn::BitCast(DU(), hn::TableLookupBytesOr0(hn::BitCast(d8, t), hn::LoadDup128(d8, kSpread)));
 }
 
 // w (0 … 255) in every 16-bit part of a lane.
