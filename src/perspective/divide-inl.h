@@ -103,6 +103,15 @@ HWY_INLINE VI texcoord_lanes(VI num, VU r, VI k, int up, MI ignore, MI& saturate
 
 // (a·b) / 2^s, floor, for a, b < 2^43 and a uniform 8 ≤ s ≤ 40 with a result below 2^64.
 HWY_INLINE VU mul_shift(VU a, VU b, int s) {
+    if (s <= 32) {
+        // ⌊a0·b0 / 2^s⌋ + (a0·b1 + a1·b0)·2^(32−s) + a1·b1·2^(64−s) with a = a1·2^32 + a0:
+        // every term after the first is an integer, so their sum mod 2^64 is the result.
+        const VU a_hi = hn::ShiftRight<32>(a), b_hi = hn::ShiftRight<32>(b);
+        const VU low = hn::ShiftRightSame(mul32(a, b), s);
+        const VU mid = hn::Add(mul32(a, b_hi), mul32(a_hi, b));
+        return hn::Add(hn::Add(low, hn::ShiftLeftSame(mid, 32 - s)),
+                       hn::ShiftLeftSame(mul32(a_hi, b_hi), 64 - s));
+    }
     const Wide p = mul_wide(a, b);
     return hn::Or(hn::ShiftRightSame(p.lo, s), hn::ShiftLeftSame(p.hi, 64 - s));
 }
