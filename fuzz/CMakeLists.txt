@@ -15,7 +15,7 @@ target_include_directories(texsim_model_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/includ
                                               PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(texsim_model_fuzz PUBLIC TEXSIM_VERSION="${PROJECT_VERSION}")
 target_compile_options(texsim_model_fuzz PRIVATE ${TEXSIM_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
-target_link_libraries(texsim_model_fuzz PUBLIC nlohmann_json::nlohmann_json glm::glm
+target_link_libraries(texsim_model_fuzz PUBLIC nlohmann_json::nlohmann_json glm::glm texsim_highway
                                         OpenImageIO::OpenImageIO)
 
 foreach(name fuzz_scene fuzz_trace)

@@ -284,23 +284,37 @@ PerspectiveNumerators FastSampler::Numerators::at(int k) const {
     return n;
 }
 
+namespace {
+
+// A batch's numerators as the kernel reads them (three arrays), from pixel k's `numerators(k)`.
+struct NumeratorArrays {
+    std::int64_t u[FastSampler::kBatch], v[FastSampler::kBatch], w[FastSampler::kBatch];
+    template <class F>
+    FastSampler::Batch batch(F numerators, const int* x, int y, int count) {
+        for (int k = 0; k < count; ++k) {
+            const PerspectiveNumerators p = numerators(k);
+            u[k] = p.n[0];
+            v[k] = p.n[1];
+            w[k] = p.n[2];
+        }
+        FastSampler::Batch b;
+        b.u = u;
+        b.v = v;
+        b.w = w;
+        b.x = x;
+        b.y = y;
+        b.count = count;
+        return b;
+    }
+};
+
+} // namespace
+
 void FastSampler::colour_batch(const Numerators& n, const int* x, int y, int count,
                                const Results& out) const {
-    std::int64_t u[kBatch], v[kBatch], w[kBatch];
-    for (int k = 0; k < count; ++k) {
-        const PerspectiveNumerators p = n.at(k);
-        u[k] = p.n[0];
-        v[k] = p.n[1];
-        w[k] = p.n[2];
-    }
+    NumeratorArrays arrays;
+    Batch b = arrays.batch([&](int k) { return n.at(k); }, x, y, count);
     std::uint32_t colour[kBatch];
-    Batch b;
-    b.u = u;
-    b.v = v;
-    b.w = w;
-    b.x = x;
-    b.y = y;
-    b.count = count;
     b.color = colour;
     b.t_unrounded = out.t_unrounded;
     b.lambda = out.lambda;
@@ -318,19 +332,8 @@ FastSample FastSampler::sample(const PerspectiveNumerators& n, int x, int y) con
 
 void FastSampler::sample_batch(const PerspectiveNumerators* n, const int* x, int y, int count,
                                FastSample* out, Outputs outputs) const {
-    std::int64_t u[kBatch], v[kBatch], w[kBatch];
-    for (int k = 0; k < count; ++k) {
-        u[k] = n[k].n[0];
-        v[k] = n[k].n[1];
-        w[k] = n[k].n[2];
-    }
-    Batch b;
-    b.u = u;
-    b.v = v;
-    b.w = w;
-    b.x = x;
-    b.y = y;
-    b.count = count;
+    NumeratorArrays arrays;
+    Batch b = arrays.batch([&](int k) { return n[k]; }, x, y, count);
     // The footprints in every case; the colour and T too for Outputs::All.
     b.footprints = out;
     std::uint32_t colour[kBatch];
