@@ -171,18 +171,18 @@ void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b)
         const std::size_t at = g * lanes, used = std::min(lanes, count - at);
         const VI uu = hn::Load(di, u + at), vv = hn::Load(di, v + at);
         const FootprintLanes f = footprint_lanes(c.footprint, uu, vv, hn::Load(di, fine + at));
-        FootprintLanes fc = f;
-        auto two_levels = hn::Lt(zero, zero);
+        // Two levels are blended where γ > 0: the LOD makes γ 0 whenever the coarse level is
+        // the fine one (AddressOut::two_levels), and both are within the chain.
         const VI gam = hn::Load(di, gamma + at);
-        if (trilinear) {
-            fc = footprint_lanes(c.footprint, uu, vv, hn::Load(di, coarse + at));
-            two_levels = hn::And(hn::Gt(gam, zero), hn::Ne(fc.level, f.level));
-        }
+        const auto two_levels = hn::Gt(gam, zero);
+        const auto coarse_footprint = [&] {
+            return footprint_lanes(c.footprint, uu, vv, hn::Load(di, coarse + at));
+        };
         if (b.footprints) {
             store_footprints(f, at, used, &FastSample::fine, b.footprints);
             HWY_ALIGN std::int64_t two[kMaxLanes] = {};
             if (trilinear) {
-                store_footprints(fc, at, used, &FastSample::coarse, b.footprints);
+                store_footprints(coarse_footprint(), at, used, &FastSample::coarse, b.footprints);
                 hn::Store(hn::VecFromMask(di, two_levels), di, two);
             }
             for (std::size_t k = 0; k < used; ++k) {
@@ -198,20 +198,15 @@ void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b)
             continue;
         }
         BlendLanes blend = level_blend(c, f, border);
-        if (!hn::AllFalse(di, two_levels)) {
-            const BlendLanes mixed =
-                lerp_levels(blend, level_blend(c, fc, border), hn::BitCast(du, gam), c.guard_bits);
+        if (trilinear && !hn::AllFalse(di, two_levels)) {
+            const BlendLanes mixed = lerp_levels(blend, level_blend(c, coarse_footprint(), border),
+                                                 hn::BitCast(du, gam), c.guard_bits);
             const auto two_u = hn::RebindMask(du, two_levels);
             blend.even = hn::IfThenElse(two_u, mixed.even, blend.even);
             blend.odd = hn::IfThenElse(two_u, mixed.odd, blend.odd);
         }
         hn::Store(round_colour(blend), du, colour + at);
         hn::Store(unrounded_t(blend), du, t_unrounded + at);
-    }
-    if (!blend_wanted) {
-        for (std::size_t k = 0; k < count; ++k)
-            if (b.lambda) b.lambda[k] = std::int32_t(lambda[k]);
-        return;
     }
     for (std::size_t k = 0; k < count; ++k) {
         if (b.color) b.color[k] = std::uint32_t(colour[k]);
@@ -235,31 +230,18 @@ namespace texsim {
 
 HWY_EXPORT(sample_kernel);
 
-namespace {
-
-Rgba8 unpack(std::uint32_t c) {
-    return {std::uint8_t(c), std::uint8_t(c >> 8), std::uint8_t(c >> 16), std::uint8_t(c >> 24)};
-}
-
-} // namespace
+namespace {} // namespace
 
 FastSampler::FastSampler(const BoundTexture& t, const PerspectiveUnit& persp, const LodUnit& lod,
                          const AddressUnit& address, const HardwareConfig& cfg) {
     auto tables = std::make_shared<Tables>();
     Constants& c = tables->constants;
     c.divide = persp.constants(t.persp);
-    const std::size_t seeds = std::size_t(c.divide.seed_mask) + 1;
-    tables->seeds.assign(c.divide.seeds, c.divide.seeds + seeds);
-    c.divide.seeds = tables->seeds.data();
     c.lod = lod.constants(t.lod);
-    tables->log2_pairs = lod.log2_pairs();
-    c.lod.log2_pairs = tables->log2_pairs.data();
     c.footprint = address.constants(t.address);
     c.filter = t.binding.filter;
     c.guard_bits = int(cfg.trilinear_guard_bits);
-    const Rgba8& b = t.binding.border;
-    c.border = std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 |
-               std::uint32_t(b[3]) << 24;
+    c.border = pack_rgba8(t.binding.border);
     const std::vector<std::array<int, 2>> sizes =
         mip_sizes(t.chain->levels[0].width, t.chain->levels[0].height);
     for (std::size_t k = 0; k < t.chain->levels.size(); ++k) {
@@ -267,9 +249,7 @@ FastSampler::FastSampler(const BoundTexture& t, const PerspectiveUnit& persp, co
         if (k >= sizes.size() || sizes[k][0] != l.width || sizes[k][1] != l.height)
             throw std::logic_error("FastSampler: a mip chain whose level sizes are not mip_sizes");
         tables->level_base.push_back(std::int64_t(tables->texels.size()));
-        for (const Rgba8& x : l.texels)
-            tables->texels.push_back(std::uint32_t(x[0]) | std::uint32_t(x[1]) << 8 |
-                                     std::uint32_t(x[2]) << 16 | std::uint32_t(x[3]) << 24);
+        for (const Rgba8& x : l.texels) tables->texels.push_back(pack_rgba8(x));
     }
     tables->texels.push_back(0); // the spare texel that the paired 8-byte fetch may read
     c.texels = tables->texels.data();
@@ -345,7 +325,7 @@ void FastSampler::sample_batch(const PerspectiveNumerators* n, const int* x, int
     HWY_DYNAMIC_DISPATCH(sample_kernel)(tables_->constants, b);
     if (outputs == Outputs::Footprints) return;
     for (int k = 0; k < count; ++k) {
-        out[k].color = unpack(colour[k]);
+        out[k].color = unpack_rgba8(colour[k]);
         out[k].t_unrounded = t[k];
     }
 }

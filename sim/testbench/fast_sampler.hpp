@@ -47,6 +47,7 @@ struct FastSample {
 
 class FastSampler {
 public:
+    // `persp` and `lod` must outlive the sampler: it reads their seed and log2 tables.
     FastSampler(const BoundTexture& t, const PerspectiveUnit& persp, const LodUnit& lod,
                 const AddressUnit& address, const HardwareConfig& cfg);
 
@@ -103,10 +104,10 @@ public:
     };
 
 private:
-    // Owned tables the constants point into; shared by copies (a BoundTexture is copied once
-    // it is set up).
+    // The packed texels and level bases the constants point into (the seed and log2 tables
+    // are the units'), shared by copies: a BoundTexture is copied once it is set up.
     struct Tables {
-        std::vector<std::int64_t> seeds, log2_pairs, level_base;
+        std::vector<std::int64_t> level_base;
         std::vector<std::uint32_t> texels;
         Constants constants;
     };

@@ -150,13 +150,13 @@ public:
     // Starts a scanline: the accumulators at (x0, y).
     std::vector<PerspectiveNumerators> start_row(int x0, int y) const;
     // The functional fast path: the bit-exact final colour of pixel (x, y) alone, through the
-    // same units as evaluate() but without a PixelResult, goldens, or the values only the sinks
+    // same lane code as evaluate() but without a PixelResult, goldens, or the values only the sinks
     // read (and without dividing for visibility when the scene has one plane). Always equal to
     // evaluate(x, y, rows).color (tests/test_composed.cpp).
     Rgba8 shade(int x, int y, const std::vector<PerspectiveNumerators>& rows) const;
     // The fast path over a span of scanline y: out[k] = shade(x0 + k, y, …) for 0 ≤ k < count,
     // with each binding's lookups made in batches (FastSampler::colour_batch) and the contour
-    // stage on a batch at once (FastContour::color_batch).
+    // stage on a batch at once (ContourUnit::colour_batch).
     void shade_span(int x0, int y, int count, Rgba8* out) const;
     // The lookups of pixel (x, y) through the fast path, for a scene without free forms
     // (false when it has them: their pixels take evaluate()).

@@ -14,12 +14,7 @@ namespace texsim::HWY_NAMESPACE {
 namespace {
 
 VU packed(const Rgba8& c) {
-    return hn::Set(DU(), std::uint64_t(c[0]) | std::uint64_t(c[1]) << 8 |
-                             std::uint64_t(c[2]) << 16 | std::uint64_t(c[3]) << 24);
-}
-
-Rgba8 unpacked(std::uint64_t c) {
-    return {std::uint8_t(c), std::uint8_t(c >> 8), std::uint8_t(c >> 16), std::uint8_t(c >> 24)};
+    return hn::Set(DU(), pack_rgba8(c));
 }
 
 } // namespace
@@ -41,7 +36,7 @@ std::int64_t weight_one(ContourT t) {
 }
 
 void blend_one(ContourT t, const Rgba8& inside, const Rgba8& outside, Rgba8& out) {
-    out = unpacked(hn::GetLane(
+    out = unpack_rgba8(hn::GetLane(
         blend_layers_lanes(hn::Set(DI(), std::int64_t(t.raw())), packed(inside), packed(outside))));
 }
 
@@ -57,8 +52,8 @@ void colour_batch(int frac_bits, int guard_bits, const std::uint16_t* t, const s
     for (int k = 0; k < count; ++k) {
         ts[k] = t[k];
         ls[k] = lambda[k];
-        in[k] = hn::GetLane(packed(inside[k]));
-        out[k] = hn::GetLane(packed(outside[k]));
+        in[k] = pack_rgba8(inside[k]);
+        out[k] = pack_rgba8(outside[k]);
     }
     const std::size_t lanes = hn::Lanes(di);
     for (std::size_t at = 0; at < std::size_t(count); at += lanes) {
@@ -67,7 +62,7 @@ void colour_batch(int frac_bits, int guard_bits, const std::uint16_t* t, const s
         hn::Store(blend_layers_lanes(c.t, hn::Load(du, in + at), hn::Load(du, out + at)), du,
                   colour + at);
     }
-    for (int k = 0; k < count; ++k) dst[k] = unpacked(colour[k]);
+    for (int k = 0; k < count; ++k) dst[k] = unpack_rgba8(colour[k]);
 }
 
 } // namespace texsim::HWY_NAMESPACE

@@ -15,8 +15,7 @@ namespace texsim::HWY_NAMESPACE {
 namespace {
 
 VU texel_lanes(const Rgba8& t) {
-    return spread_texel(hn::Set(DU(), std::uint64_t(t[0]) | std::uint64_t(t[1]) << 8 |
-                                          std::uint64_t(t[2]) << 16 | std::uint64_t(t[3]) << 24));
+    return spread_texel(hn::Set(DU(), pack_rgba8(t)));
 }
 
 BlendLanes quad_lanes(const Quad& q, BlendWeight a, BlendWeight b, int guard_bits) {
@@ -32,8 +31,7 @@ TrilinearOut out_of(const BlendLanes& b) {
     TrilinearOut out;
     out.unrounded = {Blend::from_raw(e & 0xFFFFFFFF), Blend::from_raw(o & 0xFFFFFFFF),
                      Blend::from_raw(e >> 32), Blend::from_raw(o >> 32)};
-    out.color = {std::uint8_t(colour), std::uint8_t(colour >> 8), std::uint8_t(colour >> 16),
-                 std::uint8_t(colour >> 24)};
+    out.color = unpack_rgba8(colour);
     return out;
 }
 
