@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -30,6 +31,121 @@ std::string info_pipeline(const std::string& scene) {
     const std::size_t at = r.out.find("\npipeline ");
     REQUIRE(at != std::string::npos);
     return r.out.substr(at + 1);
+}
+
+// Every field of a planar pixel's result as numbers (bit-exact fields by their raw values,
+// goldens as they are), in a fixed order: two results are equal when these are bit for bit.
+struct Fields {
+    std::vector<double> v;
+    template <class F>
+    void fixed(const F& f) {
+        v.push_back(double(f.raw()));
+    }
+    void add(double d) { v.push_back(d); }
+    void colour(const texsim::Rgba8& c) {
+        for (int k = 0; k < 4; ++k) add(c[std::size_t(k)]);
+    }
+    void golden(const texsim::PerspectiveGolden& g) {
+        for (double d : {g.u, g.v, g.w, g.behind ? 1.0 : 0.0}) add(d);
+    }
+    void level(const texsim::LevelAddress& a) {
+        add(a.level);
+        for (int k = 0; k < 2; ++k) {
+            add(a.i[std::size_t(k)]);
+            add(a.j[std::size_t(k)]);
+        }
+        fixed(a.alpha);
+        fixed(a.beta);
+        for (const texsim::CoordSplit* c : {&a.su, &a.sv}) {
+            add(c->block);
+            add(c->local);
+            fixed(c->weight);
+            add(c->drop);
+        }
+        for (std::uint32_t x : a.addr) add(x);
+        add(a.border_mask);
+    }
+    void sample(const texsim::SampleResult& s) {
+        fixed(s.lod.lambda);
+        add(s.lod.fine);
+        add(s.lod.coarse);
+        fixed(s.lod.gamma);
+        add(s.lod.flags);
+        level(s.addr.fine);
+        level(s.addr.coarse);
+        add(s.addr.two_levels);
+        colour(s.tri.color);
+        for (const texsim::Blend& b : s.tri.unrounded) fixed(b);
+        add(s.lambda_local);
+        for (double d : s.color_local) add(d);
+        add(s.lambda_e2e);
+        for (double d : {s.study.paper_exact_d, s.study.paper_z, s.study.ellipse}) add(d);
+        for (double d : s.color_e2e) add(d);
+    }
+    explicit Fields(const texsim::PixelResult& px) {
+        for (int d : {px.x, px.y, px.object}) add(d);
+        fixed(px.persp.u);
+        fixed(px.persp.v);
+        fixed(px.persp.w_mant);
+        add(px.persp.w_exp);
+        fixed(px.persp.recip);
+        add(px.persp.flags);
+        golden(px.persp_local);
+        golden(px.persp_e2e);
+        add(px.texture.has_value());
+        if (px.texture) sample(*px.texture);
+        add(px.contour.has_value());
+        if (px.contour) {
+            const texsim::ContourResult& c = *px.contour;
+            sample(c.shape);
+            sample(c.inside);
+            sample(c.outside);
+            add(c.inside_textured);
+            add(c.outside_textured);
+            fixed(c.out.t);
+            add(c.out.t8);
+            colour(c.out.color);
+            fixed(c.out.delta);
+            add(c.out.shift);
+            fixed(c.out.gamma);
+            add(c.out.magnified);
+            for (double d : {c.t_local, c.t_exact, c.t_e2e}) add(d);
+        }
+        colour(px.color);
+        for (double d : px.color_e2e) add(d);
+    }
+    // Bit for bit, so that NaN equals NaN (the LOD study's, beyond a horizon).
+    bool operator==(const Fields& o) const {
+        return v.size() == o.v.size() &&
+               std::memcmp(v.data(), o.v.data(), v.size() * sizeof(double)) == 0;
+    }
+};
+
+// The regression scenes, each with mipmap and contour off too, the checker under every filter
+// and with a second, untextured plane below it (visibility then divides).
+std::vector<texsim::Scene> composition_scenes() {
+    std::vector<texsim::Scene> scenes;
+    for (const std::string& rel : texsim::testing::regression_scenes()) {
+        scenes.push_back(texsim::load_scene(source_path(rel)));
+        texsim::Scene off = scenes.back();
+        off.effects.mipmap = false;
+        off.effects.contour = false;
+        scenes.push_back(off);
+    }
+    for (texsim::Filter f : {texsim::Filter::Nearest, texsim::Filter::Bilinear}) {
+        texsim::Scene s = scenes[0];
+        s.objects[0].texture->filter = f;
+        scenes.push_back(s);
+    }
+    {
+        texsim::Scene s = scenes[0];
+        texsim::Object below = s.objects[0];
+        below.origin.y -= 0.5; // below: both planes valid on many pixels, the textured one nearer
+        below.texture.reset();
+        s.objects.push_back(below);
+        scenes.push_back(s);
+    }
+    return scenes;
 }
 
 } // namespace
@@ -158,28 +274,7 @@ TEST_CASE("the functional model without goldens gives the same bit-exact trace")
 }
 
 TEST_CASE("the functional fast path gives evaluate()'s colour on every pixel") {
-    std::vector<texsim::Scene> scenes;
-    for (const std::string& rel : texsim::testing::regression_scenes()) {
-        scenes.push_back(texsim::load_scene(source_path(rel)));
-        texsim::Scene off = scenes.back();
-        off.effects.mipmap = false;
-        off.effects.contour = false;
-        scenes.push_back(off);
-    }
-    // Every filter on the checker; and a second, untextured plane, so visibility divides.
-    for (texsim::Filter f : {texsim::Filter::Nearest, texsim::Filter::Bilinear}) {
-        texsim::Scene s = scenes[0];
-        s.objects[0].texture->filter = f;
-        scenes.push_back(s);
-    }
-    {
-        texsim::Scene s = scenes[0];
-        texsim::Object below = s.objects[0];
-        below.origin.y -= 0.5; // below: both planes valid on many pixels, the textured one nearer
-        below.texture.reset();
-        s.objects.push_back(below);
-        scenes.push_back(s);
-    }
+    const std::vector<texsim::Scene> scenes = composition_scenes();
     for (const texsim::Scene& scene : scenes) {
         const texsim::Pipeline p(scene, texsim::PipelineOptions{false});
         std::size_t differ = 0, span_differ = 0, textured = 0;
@@ -205,5 +300,35 @@ TEST_CASE("the functional fast path gives evaluate()'s colour on every pixel") {
         CHECK(textured > scene.camera.width * scene.camera.height / 8); // coverage
         CHECK(differ == 0);
         CHECK(span_differ == 0);
+    }
+}
+
+TEST_CASE("evaluate_span gives evaluate()'s result, field for field, on every pixel") {
+    // The batched stages (FastSampler::stage_batch) against the units one pixel at a time, with
+    // and without goldens, over whole rows and over spans that start mid-row.
+    for (const texsim::Scene& scene : composition_scenes()) {
+        for (bool goldens : {true, false}) {
+            const texsim::Pipeline p(scene, texsim::PipelineOptions{goldens});
+            const int w = scene.camera.width;
+            std::vector<texsim::PixelResult> span(static_cast<std::size_t>(w)),
+                tail(static_cast<std::size_t>(w));
+            std::size_t differ = 0, textured = 0;
+            for (int y = 0; y < scene.camera.height; ++y) {
+                p.evaluate_span(0, y, w, span.data());
+                const int x0 = 1 + y % 7;
+                p.evaluate_span(x0, y, w - x0, tail.data());
+                std::vector<texsim::PerspectiveNumerators> rows = p.start_row(0, y);
+                for (int x = 0; x < w; ++x, p.step_row(rows)) {
+                    const Fields one(p.evaluate(x, y, rows));
+                    differ += Fields(span[std::size_t(x)]) == one ? 0 : 1;
+                    if (x >= x0) differ += Fields(tail[std::size_t(x - x0)]) == one ? 0 : 1;
+                    const texsim::PixelResult& px = span[std::size_t(x)];
+                    textured += px.texture || px.contour ? 1 : 0;
+                }
+            }
+            INFO(scene.file << " objects " << scene.objects.size() << " goldens " << goldens);
+            CHECK(differ == 0);
+            if (!p.freeform()) CHECK(textured > std::size_t(w * scene.camera.height / 8));
+        }
     }
 }

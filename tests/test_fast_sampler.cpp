@@ -121,7 +121,7 @@ texsim::FastSample unit_sample(const Units& units, const texsim::BoundTexture& t
     po = units.persp.divide(t.persp, n);
     const texsim::LodOut lo = units.lod.compute(t.lod, {po.w_mant, po.w_exp, x, y});
     ao = units.address.compute(t.address, po.u, po.v, lo);
-    const texsim::TrilinearOut tri = t.filter(units.trilinear, t, ao, lo.gamma, nullptr);
+    const texsim::TrilinearOut tri = t.filter(units.trilinear, t, ao, lo.gamma);
     texsim::FastSample s;
     s.color = tri.color;
     s.t_unrounded = std::uint16_t(tri.unrounded[3].raw());

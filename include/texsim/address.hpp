@@ -97,6 +97,11 @@ public:
     AddressOut compute(const AddressSetup& s, TexCoord u, TexCoord v, const LodOut& lod) const;
     // `fine` selects the 3-bit (fine) or 2-bit (coarse) split; the footprint is the same.
     LevelAddress level(const AddressSetup& s, TexCoord u, TexCoord v, int level, bool fine) const;
+    // The rest of a level's address from its footprint (level, i, j, α, β, as the lane code
+    // gives them) and its fractions frac(s), frac(t): the four-number split and the tiled
+    // layout's texel addresses and border mask.
+    void complete(const AddressSetup& s, LevelAddress& a, const std::array<std::uint32_t, 2>& frac,
+                  bool fine) const;
     int subtexel_bits() const { return subtexel_bits_; }
 
 private:
@@ -121,22 +126,33 @@ constexpr std::uint32_t nibble(int i, int j) {
 }
 // Morton (Z) order of a block inside its 8×8-block superblock: v2 u2 v1 u1 v0 u0.
 constexpr std::uint32_t morton3(int bx, int by) {
-    std::uint32_t m = 0;
-    for (int b = 0; b < 3; ++b)
-        m |= std::uint32_t(((bx >> b & 1) << (2 * b)) | ((by >> b & 1) << (2 * b + 1)));
-    return m;
+    // Bits 0, 1, 2 of a coordinate to bits 0, 2, 4.
+    const auto spread = [](int c) {
+        const std::uint32_t b = std::uint32_t(c) & 7;
+        return (b & 1) | (b & 2) << 1 | (b & 4) << 2;
+    };
+    return spread(bx) | spread(by) << 1;
 }
 constexpr int kSuperblockTexels = 32;               // 8 blocks of 4 texels
 constexpr std::uint32_t kPairBlockTexels = 64 + 16; // a mip-pair block: 64 fine, 16 coarse
 } // namespace layout
 
-// Tiled-layout byte offset of texel (i, j) inside a level of width w (in texels).
-constexpr std::uint32_t tiled_offset(int i, int j, int width) {
+// Tiled-layout byte offset of texel (i, j) inside a level of width w (in texels):
+// ((superblock·64 + block)·16 + nibble)·4, superblock = (j >> 5)·⌈w/32⌉ + (i >> 5). Each term
+// is a column part plus a row part (the block's and nibble's bits of i and j never overlap), so
+// a footprint's four offsets take two of each.
+constexpr std::uint32_t tiled_column(int i) {
+    return (std::uint32_t(i >> 5) << 12) + (layout::morton3((i >> 2) & 7, 0) << 6) +
+           (layout::nibble(i, 0) << 2);
+}
+constexpr std::uint32_t tiled_row(int j, int width) {
     const std::uint32_t supers_per_row =
         std::uint32_t(width + layout::kSuperblockTexels - 1) / layout::kSuperblockTexels;
-    const std::uint32_t super = std::uint32_t(j >> 5) * supers_per_row + std::uint32_t(i >> 5);
-    const std::uint32_t block = layout::morton3((i >> 2) & 7, (j >> 2) & 7);
-    return ((super * 64 + block) * 16 + layout::nibble(i, j)) * 4;
+    return ((std::uint32_t(j >> 5) * supers_per_row) << 12) +
+           (layout::morton3(0, (j >> 2) & 7) << 6) + (layout::nibble(0, j) << 2);
+}
+constexpr std::uint32_t tiled_offset(int i, int j, int width) {
+    return tiled_column(i) + tiled_row(j, width);
 }
 // Row-major byte offset of texel (i, j) inside a level of width w.
 constexpr std::uint32_t row_major_offset(int i, int j, int width) {

@@ -136,6 +136,14 @@ constexpr int max_i(int a, int b) {
     return a > b ? a : b;
 }
 
+// 2^e, exactly (|e| ≤ 1022).
+constexpr double power_of_two(int e) {
+    double r = 1;
+    for (; e > 0; --e) r *= 2;
+    for (; e < 0; ++e) r /= 2;
+    return r;
+}
+
 } // namespace detail
 
 template <int W, int I, Sign S = Sign::Signed, Quant Q = Quant::Trunc, Overflow O = Overflow::Wrap>
@@ -193,7 +201,9 @@ public:
     }
 
     // Exact when W ≤ 53; otherwise rounded to nearest by the conversion of the raw integer.
-    double to_double() const { return std::ldexp(static_cast<double>(raw_), -frac_bits); }
+    // (A product with the LSB, an exact power of two: the value std::ldexp gives.)
+    double to_double() const { return static_cast<double>(raw_) * kLsb; }
+    static constexpr double kLsb = detail::power_of_two(-frac_bits);
 
     // Number of leading zero bits within the W-bit pattern (W for zero). Unsigned types only:
     // the normalisation step of a reciprocal or a logarithm.

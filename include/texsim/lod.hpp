@@ -11,6 +11,7 @@
 // fine level ⌊λ⌋, coarse = fine + 1, γ = frac(λ).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -126,6 +127,18 @@ struct LodStudy {
 };
 LodStudy lod_study(const View& view, const Object& plane, int tex_width, int tex_height,
                    const HardwareConfig& cfg, double x, double y);
+// What lod_study reads of a plane and the configuration, made once per binding (the first
+// form above makes it on every call).
+struct LodStudyPlane {
+    double footprint = 0;           // F (lod.footprint)
+    double density = 0;             // texels per unit of the plane
+    double distance = 0;            // d, eye to plane
+    std::array<glm::dvec3, 3> rows; // the plane solved in camera space (m_u, m_v, m_w)
+    bool ok = false;                // false for a degenerate plane
+};
+LodStudyPlane make_lod_study_plane(const View& view, const Object& plane, int tex_width,
+                                   int tex_height, const HardwareConfig& cfg);
+LodStudy lod_study(const LodStudyPlane& sp, const View& view, double x, double y);
 // From a golden λ before the bias: adds the bias, clamps to [min_lod, max_lod], then selects
 // levels and γ the way the hardware does (trilinear: ⌊λ⌋ and ⌊λ⌋+1; one-level filters:
 // Vulkan's nearest level ⌈λ + 0.5⌉ − 1).

@@ -4,11 +4,13 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <ostream>
 #include <thread>
 #include <time.h>
+#include <unistd.h>
 
 #include <OpenImageIO/oiioversion.h>
 
@@ -59,7 +61,7 @@ std::size_t count_lookups(const Pipeline& p) {
 }
 
 // How a measurement runs the functional model: the colour only (Pipeline::shade) or every
-// stage's outputs (Pipeline::evaluate, what the sinks get).
+// stage's outputs (Pipeline::evaluate_span, what the sinks get).
 enum class Path { Shade, Evaluate };
 
 // Rows y ≡ first (mod step) of the frame; a checksum of the colours keeps the work from being
@@ -68,6 +70,7 @@ std::uint64_t evaluate_rows(const Pipeline& p, Path path, int first, int step) {
     std::uint64_t sum = 0;
     const int w = p.scene().camera.width, h = p.scene().camera.height;
     std::vector<Rgba8> span(static_cast<std::size_t>(w));
+    std::vector<PixelResult> results(path == Path::Evaluate ? std::size_t(w) : 0);
     for (int y = first; y < h; y += step) {
         if (path == Path::Shade) {
             // The span is written through a call the compiler cannot see into: two of its
@@ -76,12 +79,9 @@ std::uint64_t evaluate_rows(const Pipeline& p, Path path, int first, int step) {
             sum += span.front()[0] + span.back()[3];
             continue;
         }
-        std::vector<PerspectiveNumerators> rows = p.start_row(0, y);
-        for (int x = 0; x < w; ++x) {
-            const Rgba8 c = p.evaluate(x, y, rows).color;
-            p.step_row(rows);
-            sum += c[0] + c[3];
-        }
+        // Every pixel's PixelResult, as the sinks get them (run_frame).
+        p.evaluate_span(0, y, w, results.data());
+        for (const PixelResult& px : results) sum += px.color[0] + px.color[3];
     }
     return sum;
 }
@@ -159,13 +159,33 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
     if (lookups == 0) throw InputError(o.scene, "the frame makes no texture lookups");
 
     std::vector<Work> work;
-    constexpr std::size_t kOiio = 5; // the reference row
+    constexpr std::size_t kOiio = 6; // the reference row
     work.push_back({"functional, colour only (shade)",
                     [&] { return evaluate_frame(functional, Path::Shade, 1); }, lookups});
     work.push_back({"functional, all stage outputs",
                     [&] { return evaluate_frame(functional, Path::Evaluate, 1); }, lookups});
     work.push_back({"functional + golden comparison",
                     [&] { return evaluate_frame(golden, Path::Evaluate, 1); }, lookups});
+    // What `texsim trace SCENE -o FILE` runs: the goldens' pipeline, the accuracy statistics
+    // and the trace written to a file (in the temporary folder, removed afterwards).
+    const std::string trace_path = (std::filesystem::temp_directory_path() /
+                                    ("texsim-bench-" + std::to_string(::getpid()) + ".trace"))
+                                       .string();
+    struct RemoveAfter {
+        const std::string& path;
+        ~RemoveAfter() { std::remove(path.c_str()); }
+    } remove_trace{trace_path};
+    double trace_bytes = 0; // of one frame
+    work.push_back({"stage trace to a file (texsim trace)",
+                    [&] {
+                        StatsSink stats(golden);
+                        TraceSink trace(golden, trace_path);
+                        run_frame(golden, {&stats, &trace}, nullptr, 1);
+                        trace_bytes = double(std::filesystem::file_size(trace_path));
+                        return std::uint64_t(0);
+                    },
+                    lookups});
+    constexpr std::size_t kTrace = 3;
     work.push_back({"timing model (cycle-accurate)",
                     [&] { return timing::run_frame_timing(functional).stats.cycles; }, lookups});
     // The same frame's work described once, outside the measurement: the cycle loop's share.
@@ -245,6 +265,9 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
             note = "wall-time scaling " + times(median(wk.wall_rates) / one_thread_wall) +
                    " over 1 thread";
         if (&wk == &work[kOiio]) note = "reference";
+        if (&wk == &work[kTrace])
+            note = mega(trace_bytes * median(wk.frame_rates)) + "B/s of trace (" +
+                   mega(trace_bytes) + "B a frame)";
         if (wk.name.find(" off") != std::string::npos)
             note = "frame time " + times(median(work[0].frame_rates) / median(wk.frame_rates)) +
                    " of the full scene's";

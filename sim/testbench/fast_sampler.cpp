@@ -18,7 +18,6 @@ namespace texsim::HWY_NAMESPACE {
 namespace {
 
 constexpr int kBatch = FastSampler::kBatch;
-constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(std::int64_t);
 constexpr std::size_t kPadded = std::size_t(kBatch) + kMaxLanes;
 
 // One row of a level's footprint: texels (i0, j) and (i1, j) spread for the blend, the border
@@ -159,11 +158,17 @@ void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b)
         hn::Store(l.fine, di, fine + at);
         hn::Store(l.coarse, di, coarse + at);
         hn::Store(l.gamma, di, gamma + at);
+        if (b.stages) {
+            StageSample* const s = b.stages + at;
+            const std::size_t used = std::min(lanes, count - at);
+            store_divided(d, used, [&](std::size_t k) -> PerspectiveOut& { return s[k].persp; });
+            store_lod(l, used, [&](std::size_t k) -> LodOut& { return s[k].lod; });
+        }
     }
     // Address, fetch and blend: the fine level of every group, the coarse one where it is
     // blended (γ > 0 and another level); the footprints when asked for.
     const bool trilinear = c.filter == Filter::Trilinear;
-    const bool blend_wanted = b.color || b.t_unrounded;
+    const bool blend_wanted = b.color || b.t_unrounded || b.stages;
     const VI zero = hn::Zero(di);
     const VU border = hn::Set(du, c.border);
     HWY_ALIGN std::uint64_t colour[kPadded], t_unrounded[kPadded];
@@ -175,14 +180,16 @@ void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b)
         // the fine one (AddressOut::two_levels), and both are within the chain.
         const VI gam = hn::Load(di, gamma + at);
         const auto two_levels = hn::Gt(gam, zero);
-        const auto coarse_footprint = [&] {
-            return footprint_lanes(c.footprint, uu, vv, hn::Load(di, coarse + at));
-        };
+        // The coarse footprint where it is stored or blended.
+        const bool blends_two = trilinear && blend_wanted && !hn::AllFalse(di, two_levels);
+        const bool coarse_needed = trilinear && (b.footprints || b.stages || blends_two);
+        const FootprintLanes fc =
+            coarse_needed ? footprint_lanes(c.footprint, uu, vv, hn::Load(di, coarse + at)) : f;
         if (b.footprints) {
             store_footprints(f, at, used, &FastSample::fine, b.footprints);
             HWY_ALIGN std::int64_t two[kMaxLanes] = {};
             if (trilinear) {
-                store_footprints(coarse_footprint(), at, used, &FastSample::coarse, b.footprints);
+                store_footprints(fc, at, used, &FastSample::coarse, b.footprints);
                 hn::Store(hn::VecFromMask(di, two_levels), di, two);
             }
             for (std::size_t k = 0; k < used; ++k) {
@@ -190,21 +197,42 @@ void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b)
                 b.footprints[at + k].two_levels = two[k] != 0;
             }
         }
+        StageSample* const s = b.stages ? b.stages + at : nullptr;
+        if (s) {
+            store_footprint(
+                f, used, [&](std::size_t k) -> LevelAddress& { return s[k].addr.fine; },
+                [&](std::size_t k) -> std::array<std::uint32_t, 2>& { return s[k].fine_frac; });
+            if (trilinear) {
+                store_footprint(
+                    fc, used, [&](std::size_t k) -> LevelAddress& { return s[k].addr.coarse; },
+                    [&](std::size_t k) -> std::array<std::uint32_t, 2>& {
+                        return s[k].coarse_frac;
+                    });
+                store_lanes(hn::VecFromMask(di, two_levels), used,
+                            [&](std::size_t k, std::int64_t m) { s[k].addr.two_levels = m != 0; });
+            } else {
+                for (std::size_t k = 0; k < used; ++k) {
+                    s[k].addr.coarse = {};
+                    s[k].addr.two_levels = false;
+                    s[k].coarse_frac = {};
+                }
+            }
+        }
         if (!blend_wanted) continue;
+        BlendLanes blend;
         if (c.filter == Filter::Nearest) {
-            const VU t = fetch_texel(c, f, border);
-            hn::Store(t, du, colour + at);
-            hn::Store(hn::ShiftLeft<Blend::frac_bits>(hn::ShiftRight<24>(t)), du, t_unrounded + at);
-            continue;
+            blend = texel_blend(fetch_texel(c, f, border));
+        } else {
+            blend = level_blend(c, f, border);
+            if (blends_two) {
+                const BlendLanes mixed = lerp_levels(blend, level_blend(c, fc, border),
+                                                     hn::BitCast(du, gam), c.guard_bits);
+                const auto two_u = hn::RebindMask(du, two_levels);
+                blend.even = hn::IfThenElse(two_u, mixed.even, blend.even);
+                blend.odd = hn::IfThenElse(two_u, mixed.odd, blend.odd);
+            }
         }
-        BlendLanes blend = level_blend(c, f, border);
-        if (trilinear && !hn::AllFalse(di, two_levels)) {
-            const BlendLanes mixed = lerp_levels(blend, level_blend(c, coarse_footprint(), border),
-                                                 hn::BitCast(du, gam), c.guard_bits);
-            const auto two_u = hn::RebindMask(du, two_levels);
-            blend.even = hn::IfThenElse(two_u, mixed.even, blend.even);
-            blend.odd = hn::IfThenElse(two_u, mixed.odd, blend.odd);
-        }
+        if (s) store_blend(blend, used, [&](std::size_t k) -> TrilinearOut& { return s[k].tri; });
         hn::Store(round_colour(blend), du, colour + at);
         hn::Store(unrounded_t(blend), du, t_unrounded + at);
     }
@@ -302,6 +330,14 @@ void FastSampler::colour_batch(const Numerators& n, const int* x, int y, int cou
     static_assert(std::endian::native == std::endian::little && sizeof(Rgba8) == 4,
                   "a packed colour's bytes are its channels, channel 0 first");
     std::memcpy(out.color, colour, sizeof(Rgba8) * std::size_t(count));
+}
+
+void FastSampler::stage_batch(const Numerators& n, const int* x, int y, int count,
+                              StageSample* out) const {
+    NumeratorArrays arrays;
+    Batch b = arrays.batch([&](int k) { return n.at(k); }, x, y, count);
+    b.stages = out;
+    HWY_DYNAMIC_DISPATCH(sample_kernel)(tables_->constants, b);
 }
 
 FastSample FastSampler::sample(const PerspectiveNumerators& n, int x, int y) const {

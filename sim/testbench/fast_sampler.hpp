@@ -22,6 +22,7 @@
 #include "texsim/perspective.hpp"
 #include "texsim/scene.hpp"
 #include "texsim/texture.hpp"
+#include "texsim/trilinear.hpp"
 
 namespace texsim {
 
@@ -43,6 +44,17 @@ struct FastSample {
     std::int32_t lambda = 0;       // raw s5.8 λ after bias and clamps (Lambda)
     FastFootprint fine, coarse;
     bool two_levels = false; // the coarse footprint was blended (γ > 0, levels differ)
+};
+
+// Every stage's outputs of one lookup as the units give them (what evaluate() and a trace
+// record), except the address's four-number split and texel addresses: AddressUnit::complete
+// makes those from the footprints and their fractions.
+struct StageSample {
+    PerspectiveOut persp;
+    LodOut lod;
+    AddressOut addr; // the footprints (level, i, j, α, β) and two_levels
+    std::array<std::uint32_t, 2> fine_frac{}, coarse_frac{}; // frac(s), frac(t) of each level
+    TrilinearOut tri;
 };
 
 class FastSampler {
@@ -80,6 +92,9 @@ public:
     void colour_batch(const Numerators& n, const int* x, int y, int count,
                       const Results& out) const;
 
+    // Every stage's outputs of such a batch (out[k] for pixel k).
+    void stage_batch(const Numerators& n, const int* x, int y, int count, StageSample* out) const;
+
     // Everything the lane code reads, resolved at construction: each stage's constants, the
     // levels' texels (packed), the filter and the border colour.
     struct Constants {
@@ -101,6 +116,7 @@ public:
         std::uint16_t* t_unrounded = nullptr;
         std::int32_t* lambda = nullptr;
         FastSample* footprints = nullptr; // λ, fine, coarse, two_levels; no fetch or blend
+        StageSample* stages = nullptr;    // every stage's outputs
     };
 
 private:

@@ -22,32 +22,46 @@ bool nearer(const PerspectiveOut& a, const PerspectiveOut& b) {
 }
 
 TrilinearOut filter_nearest(const TrilinearUnit& unit, const BoundTexture& t, const AddressOut& a,
-                            LodWeight, std::array<double, 4>* local) {
-    const Quad fine = fetch_quad(*t.chain, a.fine, t.binding.border);
-    if (local) *local = to_double(fine[0]);
-    return unit.nearest(fine);
+                            LodWeight) {
+    return unit.nearest(fetch_quad(*t.chain, a.fine, t.binding.border));
 }
 
 TrilinearOut filter_bilinear(const TrilinearUnit& unit, const BoundTexture& t, const AddressOut& a,
-                             LodWeight, std::array<double, 4>* local) {
-    const Quad fine = fetch_quad(*t.chain, a.fine, t.binding.border);
+                             LodWeight) {
     const LevelAddress& f = a.fine;
-    if (local) *local = bilinear_golden(fine, f.alpha.to_double(), f.beta.to_double());
-    return unit.bilinear(fine, f.alpha, f.beta);
+    return unit.bilinear(fetch_quad(*t.chain, f, t.binding.border), f.alpha, f.beta);
 }
 
 // Trilinear: the second level only where the address says γ > 0 (a data decision, not a mode).
 TrilinearOut filter_trilinear(const TrilinearUnit& unit, const BoundTexture& t, const AddressOut& a,
-                              LodWeight gamma, std::array<double, 4>* local) {
-    if (!a.two_levels) return filter_bilinear(unit, t, a, gamma, local);
-    const Quad fine = fetch_quad(*t.chain, a.fine, t.binding.border);
-    const Quad coarse = fetch_quad(*t.chain, a.coarse, t.binding.border);
+                              LodWeight gamma) {
+    if (!a.two_levels) return filter_bilinear(unit, t, a, gamma);
     const LevelAddress& f = a.fine;
     const LevelAddress& c = a.coarse;
-    if (local)
-        *local = trilinear_golden(fine, coarse, f.alpha.to_double(), f.beta.to_double(),
-                                  c.alpha.to_double(), c.beta.to_double(), gamma.to_double());
-    return unit.trilinear(TrilinearIn{fine, coarse, f.alpha, f.beta, c.alpha, c.beta, gamma});
+    return unit.trilinear(TrilinearIn{fetch_quad(*t.chain, f, t.binding.border),
+                                      fetch_quad(*t.chain, c, t.binding.border), f.alpha, f.beta,
+                                      c.alpha, c.beta, gamma});
+}
+
+// The stage-local golden blends: the same texels and weights, in double.
+std::array<double, 4> local_nearest(const BoundTexture& t, const AddressOut& a, LodWeight) {
+    return to_double(fetch_quad(*t.chain, a.fine, t.binding.border)[0]);
+}
+
+std::array<double, 4> local_bilinear(const BoundTexture& t, const AddressOut& a, LodWeight) {
+    const LevelAddress& f = a.fine;
+    return bilinear_golden(fetch_quad(*t.chain, f, t.binding.border), f.alpha.to_double(),
+                           f.beta.to_double());
+}
+
+std::array<double, 4> local_trilinear(const BoundTexture& t, const AddressOut& a, LodWeight gamma) {
+    if (!a.two_levels) return local_bilinear(t, a, gamma);
+    const LevelAddress& f = a.fine;
+    const LevelAddress& c = a.coarse;
+    return trilinear_golden(fetch_quad(*t.chain, f, t.binding.border),
+                            fetch_quad(*t.chain, c, t.binding.border), f.alpha.to_double(),
+                            f.beta.to_double(), c.alpha.to_double(), c.beta.to_double(),
+                            gamma.to_double());
 }
 
 FilterFn filter_function(Filter f) {
@@ -60,6 +74,18 @@ FilterFn filter_function(Filter f) {
         return filter_trilinear;
     }
     return filter_trilinear;
+}
+
+LocalFilterFn local_filter_function(Filter f) {
+    switch (f) {
+    case Filter::Nearest:
+        return local_nearest;
+    case Filter::Bilinear:
+        return local_bilinear;
+    case Filter::Trilinear:
+        return local_trilinear;
+    }
+    return local_trilinear;
 }
 
 } // namespace
@@ -84,7 +110,9 @@ BoundTexture Pipeline::bind(const Object& plane, const TextureBinding& b) {
     t.persp = make_perspective_setup(view_, plane, l0.width, l0.height, scene_.hardware);
     t.address = make_address_setup(*t.chain, b);
     t.lod = make_lod_setup(view_, plane, l0.width, l0.height, levels, b, scene_.hardware);
+    t.study = make_lod_study_plane(view_, plane, l0.width, l0.height, scene_.hardware);
     t.filter = filter_function(b.filter);
+    t.local_filter = local_filter_function(b.filter);
     t.fast.emplace(t, persp_, lod_, address_, scene_.hardware);
     return t;
 }
@@ -115,6 +143,7 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
         planes_.push_back(std::move(p));
     }
     if (has_contour_) contour_.emplace(scene_.hardware);
+    single_plane_ = planes_.size() == 1 && !planes_[0].free_form;
     // Row sets, after planes_ stops moving.
     for (PlaneSetup& p : planes_) {
         if (p.free_form) continue;
@@ -187,50 +216,66 @@ void Pipeline::step_row(std::vector<PerspectiveNumerators>& rows) const {
         PerspectiveUnit::step_x(*row_sets_[i], rows[i]);
 }
 
-SampleResult Pipeline::sample(const BoundTexture& t, const std::vector<PerspectiveNumerators>& rows,
-                              int x, int y, PerspectiveOut* persp_out, PerspectiveGolden* local,
-                              PerspectiveGolden* e2e_out) const {
-    SampleResult r;
-    const bool goldens = options_.goldens;
-    const PerspectiveNumerators& n = rows[t.rows];
-    const PerspectiveOut p = persp_.divide(t.persp, n);
-    if (persp_out) *persp_out = p;
-    PerspectiveGolden e2e;
-    if (goldens) {
-        e2e = perspective_golden_exact(t.persp, x, y);
-        if (local) *local = perspective_golden_local(t.persp, n);
-        if (e2e_out) *e2e_out = e2e;
-    }
+Pipeline::Lookup Pipeline::sample(const BoundTexture& t, const PerspectiveNumerators& n, int x,
+                                  int y, SampleResult& r) const {
+    Lookup l;
+    l.persp = persp_.divide(t.persp, n);
+    r.lod = lod_.compute(t.lod, LodIn{l.persp.w_mant, l.persp.w_exp, x, y});
+    r.addr = address_.compute(t.address, l.persp.u, l.persp.v, r.lod);
+    r.tri = t.filter(trilinear_, t, r.addr, r.lod.gamma);
+    if (options_.goldens) add_goldens(t, n, x, y, l, r);
+    return l;
+}
 
-    const LodIn li{p.w_mant, p.w_exp, x, y};
-    r.lod = lod_.compute(t.lod, li);
-    r.addr = address_.compute(t.address, p.u, p.v, r.lod);
-    r.tri = t.filter(trilinear_, t, r.addr, r.lod.gamma, goldens ? &r.color_local : nullptr);
-    if (!goldens) return r;
-    r.lambda_local = lod_golden_local(t.lod, li, scene_.hardware).lambda;
+Pipeline::Lookup Pipeline::batched(const BoundTexture& t, const PerspectiveNumerators& n, int x,
+                                   int y, const StageSample& s, SampleResult& r) const {
+    Lookup l;
+    l.persp = s.persp;
+    r.lod = s.lod;
+    r.addr = s.addr;
+    address_.complete(t.address, r.addr.fine, s.fine_frac, true);
+    if (t.address.filter == Filter::Trilinear)
+        address_.complete(t.address, r.addr.coarse, s.coarse_frac, false);
+    r.tri = s.tri;
+    if (options_.goldens) add_goldens(t, n, x, y, l, r);
+    return l;
+}
+
+void Pipeline::add_goldens(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y,
+                           Lookup& l, SampleResult& r) const {
+    l.persp_local = perspective_golden_local(t.persp, n);
+    l.persp_e2e = perspective_golden_exact(t.persp, x, y);
+    r.color_local = t.local_filter(t, r.addr, r.lod.gamma);
+    r.lambda_local =
+        lod_golden_local(t.lod, LodIn{l.persp.w_mant, l.persp.w_exp, x, y}, scene_.hardware).lambda;
 
     // End to end: exact plane → exact λ (by the formula the configuration selects) → double
     // address and blend.
-    const MipLevel& l0 = t.chain->levels[0];
-    r.study = lod_study(view_, *t.plane, l0.width, l0.height, scene_.hardware, x, y);
+    r.study = lod_study(t.study, view_, x, y);
     const double unbiased = scene_.hardware.lod_distance ? r.study.paper_exact_d : r.study.paper_z;
     const LodGolden g = lod_select(t.lod, unbiased);
+    const PerspectiveGolden& e2e = l.persp_e2e;
     r.lambda_e2e = g.lambda;
     r.color_e2e = golden_level(t, e2e.u, e2e.v, g.fine);
     if (g.coarse != g.fine && g.gamma > 0) {
         const auto c = golden_level(t, e2e.u, e2e.v, g.coarse);
         for (int k = 0; k < 4; ++k) r.color_e2e[k] += g.gamma * (c[k] - r.color_e2e[k]);
     }
-    return r;
 }
 
-int Pipeline::visible_object(const std::vector<PerspectiveNumerators>& rows) const {
+int Pipeline::visible_plane(const std::vector<PerspectiveNumerators>& rows, int k) const {
     // One plane: divide() flags kBehindEye exactly when N_w ≤ 0, so no division is needed.
-    if (planes_.size() == 1) return rows[planes_[0].rows].n[2] > 0 ? 0 : -1;
+    if (single_plane_) {
+        const PlaneSetup& p = planes_[0];
+        return rows[p.rows].n[2] + std::int64_t(k) * p.persp.a[2] > 0 ? 0 : -1;
+    }
     int object = -1;
     PerspectiveOut best;
     for (std::size_t i = 0; i < planes_.size(); ++i) {
-        const PerspectiveOut p = persp_.divide(planes_[i].persp, rows[planes_[i].rows]);
+        const PlaneSetup& plane = planes_[i];
+        if (plane.free_form) continue;
+        const PerspectiveOut p =
+            persp_.divide(plane.persp, PerspectiveUnit::ahead(plane.persp, rows[plane.rows], k));
         if (!p.valid()) continue;
         if (object < 0 || nearer(p, best)) {
             object = int(i);
@@ -240,57 +285,54 @@ int Pipeline::visible_object(const std::vector<PerspectiveNumerators>& rows) con
     return object;
 }
 
-PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumerators>& rows) const {
-    PixelResult px;
+void Pipeline::reset(PixelResult& px, int x, int y) const {
     px.x = x;
     px.y = y;
+    px.object = -1;
+    px.persp = {};
+    px.persp_local = px.persp_e2e = {};
+    px.texture.reset();
+    px.contour.reset();
+    px.freeform.reset();
+    px.volume.reset();
     px.color = scene_.background;
     px.color_e2e = to_double(scene_.background);
+}
 
-    PerspectiveOut best;
-    for (std::size_t i = 0; i < planes_.size(); ++i) {
-        if (planes_[i].free_form) continue;
-        const PerspectiveOut p = persp_.divide(planes_[i].persp, rows[planes_[i].rows]);
-        if (!p.valid()) continue;
-        if (px.object < 0 || nearer(p, best)) {
-            px.object = int(i);
-            best = p;
-        }
-    }
-    // A free form nearer than the visible plane (or with no plane) takes the pixel.
-    if (freeform_ && freeform_->evaluate(x, y, px)) return px;
-    if (px.object < 0) return px;
+template <class RowsAt, class LookupOf>
+void Pipeline::compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const {
     const PlaneSetup& plane = planes_[std::size_t(px.object)];
-    px.persp = best;
-    if (options_.goldens) {
-        px.persp_local = perspective_golden_local(plane.persp, rows[plane.rows]);
-        px.persp_e2e = perspective_golden_exact(plane.persp, x, y);
-    }
     px.color = plane.color;
     px.color_e2e = to_double(plane.color);
-
+    // The first lookup's perspective values are the pixel's; without one, the plane's (s, t).
+    bool reported = false;
+    const auto report = [&](const Lookup& l) {
+        if (reported) return;
+        px.persp = l.persp;
+        px.persp_local = l.persp_local;
+        px.persp_e2e = l.persp_e2e;
+        reported = true;
+    };
     if (plane.texture) {
-        // The first texture's coordinates are the pixel's reported perspective values.
-        px.texture = sample(*plane.texture, rows, x, y, &px.persp, &px.persp_local, &px.persp_e2e);
-        px.color = px.texture->tri.color;
-        px.color_e2e = px.texture->color_e2e;
+        const SampleResult& r = px.texture.emplace();
+        report(lookup(*plane.texture, px.texture.value()));
+        px.color = r.tri.color;
+        px.color_e2e = r.color_e2e;
     }
     if (plane.shape) {
         const ContourBinding& cb = *scene_.objects[std::size_t(px.object)].contour;
-        ContourResult c;
-        c.shape = sample(*plane.shape, rows, x, y, plane.texture ? nullptr : &px.persp,
-                         plane.texture ? nullptr : &px.persp_local,
-                         plane.texture ? nullptr : &px.persp_e2e);
+        ContourResult& c = px.contour.emplace();
+        report(lookup(*plane.shape, c.shape));
         Rgba8 in = cb.inside.color, out = cb.outside.color;
         std::array<double, 4> in_e2e = to_double(in), out_e2e = to_double(out);
         if (plane.inside) {
-            c.inside = sample(*plane.inside, rows, x, y);
+            lookup(*plane.inside, c.inside);
             c.inside_textured = true;
             in = c.inside.tri.color;
             in_e2e = c.inside.color_e2e;
         }
         if (plane.outside) {
-            c.outside = sample(*plane.outside, rows, x, y);
+            lookup(*plane.outside, c.outside);
             c.outside_textured = true;
             out = c.outside.tri.color;
             out_e2e = c.outside.color_e2e;
@@ -316,9 +358,96 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
             px.color = in;
             px.color_e2e = in_e2e;
         }
-        px.contour = c;
     }
+    if (reported) return;
+    const PerspectiveNumerators& n = rows_at(plane.rows);
+    px.persp = persp_.divide(plane.persp, n);
+    if (options_.goldens) {
+        px.persp_local = perspective_golden_local(plane.persp, n);
+        px.persp_e2e = perspective_golden_exact(plane.persp, px.x, px.y);
+    }
+}
+
+PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumerators>& rows) const {
+    PixelResult px;
+    reset(px, x, y);
+    px.object = visible_plane(rows, 0);
+    // A free form nearer than the visible plane (or with no plane) takes the pixel.
+    if (freeform_ && freeform_->evaluate(x, y, px)) return px;
+    if (px.object < 0) return px;
+    compose(
+        px, [&](std::size_t set) -> const PerspectiveNumerators& { return rows[set]; },
+        [&](const BoundTexture& t, SampleResult& r) { return sample(t, rows[t.rows], x, y, r); });
     return px;
+}
+
+void Pipeline::evaluate_span(int x0, int y, int count, PixelResult* out) const {
+    std::vector<PerspectiveNumerators> rows = start_row(x0, y);
+    if (freeform_) {
+        for (int k = 0; k < count; ++k, step_row(rows)) out[k] = evaluate(x0 + k, y, rows);
+        return;
+    }
+    // Per batch: each pixel's visible plane, then plane by plane each binding's lookups over
+    // that plane's pixels at once (FastSampler::stage_batch), then each pixel composed as
+    // evaluate() composes it.
+    constexpr int kBatch = FastSampler::kBatch;
+    constexpr std::size_t kB = std::size_t(kBatch);
+    struct Scratch {
+        std::array<int, kB> pixel{}, xs{};
+        std::array<std::int64_t, kB> u{}, v{}, w{};
+        std::array<std::array<StageSample, kB>, 4> stages; // texture, shape, inside, outside
+    };
+    // Per thread, made once: the batches' stage outputs are 100 KB, and every span (a row,
+    // or less) would otherwise clear them again.
+    static thread_local Scratch sc;
+    for (int base = 0; base < count; base += kBatch) {
+        const int m = std::min(kBatch, count - base);
+        for (int k = 0; k < m; ++k) {
+            reset(out[base + k], x0 + base + k, y);
+            out[base + k].object = visible_plane(rows, k);
+        }
+        for (std::size_t p = 0; p < planes_.size(); ++p) {
+            const PlaneSetup& plane = planes_[p];
+            int seen = 0;
+            for (int k = 0; k < m; ++k)
+                if (out[base + k].object == int(p)) sc.pixel[std::size_t(seen++)] = k;
+            if (seen == 0) continue;
+            const std::array<const std::optional<BoundTexture>*, 4> slots = {
+                &plane.texture, &plane.shape, &plane.inside, &plane.outside};
+            for (std::size_t s = 0; s < slots.size(); ++s) {
+                if (!*slots[s]) continue;
+                const BoundTexture& b = **slots[s];
+                for (int c = 0; c < seen; ++c) {
+                    const int k = sc.pixel[std::size_t(c)];
+                    const PerspectiveNumerators n =
+                        PerspectiveUnit::ahead(b.persp, rows[b.rows], k);
+                    sc.u[std::size_t(c)] = n.n[0];
+                    sc.v[std::size_t(c)] = n.n[1];
+                    sc.w[std::size_t(c)] = n.n[2];
+                    sc.xs[std::size_t(c)] = x0 + base + k;
+                }
+                FastSampler::Numerators nums;
+                nums.u = sc.u.data();
+                nums.v = sc.v.data();
+                nums.w = sc.w.data();
+                b.fast->stage_batch(nums, sc.xs.data(), y, seen, sc.stages[s].data());
+            }
+            for (int c = 0; c < seen; ++c) {
+                const int k = sc.pixel[std::size_t(c)];
+                const auto rows_at = [&](std::size_t set) {
+                    return PerspectiveUnit::ahead(*row_sets_[set], rows[set], k);
+                };
+                const auto lookup = [&](const BoundTexture& t, SampleResult& r) {
+                    std::size_t s = 0;
+                    while (!(slots[s]->has_value() && &**slots[s] == &t)) ++s;
+                    return batched(t, rows_at(t.rows), x0 + base + k, y,
+                                   sc.stages[s][std::size_t(c)], r);
+                };
+                compose(out[base + k], rows_at, lookup);
+            }
+        }
+        step_row(rows, m);
+    }
 }
 
 } // namespace texsim

@@ -82,11 +82,12 @@ struct PixelLookups {
 };
 
 // The filter of one binding (nearest, bilinear or trilinear), bound when the pipeline is
-// built: fetches the texels `a` names and blends them (γ: the coarse level's weight); with
-// `local`, also the stage-local golden blend of the same texels and weights.
+// built: fetches the texels `a` names and blends them (γ: the coarse level's weight).
 using FilterFn = TrilinearOut (*)(const TrilinearUnit& unit, const BoundTexture& t,
-                                  const AddressOut& a, LodWeight gamma,
-                                  std::array<double, 4>* local);
+                                  const AddressOut& a, LodWeight gamma);
+// Its stage-local golden: the same texels and weights blended in double.
+using LocalFilterFn = std::array<double, 4> (*)(const BoundTexture& t, const AddressOut& a,
+                                                LodWeight gamma);
 
 // A texture binding resolved when the pipeline is built. Each has its own perspective rows:
 // u, v are in level-0 texels of this texture.
@@ -97,7 +98,9 @@ struct BoundTexture {
     PerspectiveSetup persp;
     AddressSetup address;
     LodSetup lod;
-    FilterFn filter = nullptr;       // from binding.filter
+    LodStudyPlane study;       // the end-to-end golden's plane (lod_study)
+    FilterFn filter = nullptr; // from binding.filter
+    LocalFilterFn local_filter = nullptr;
     std::size_t rows = 0;            // index of its accumulators in the pipeline's row set
     std::optional<FastSampler> fast; // the same lookup's colour path (shade())
 };
@@ -147,6 +150,10 @@ public:
     // Evaluates pixel (x, y); `rows` are the accumulators of every perspective row set at
     // this pixel, advanced by the caller with forward differences along the scanline.
     PixelResult evaluate(int x, int y, const std::vector<PerspectiveNumerators>& rows) const;
+    // The same for pixels x0 … x0 + count − 1 of scanline y into out[0 … count − 1]: each
+    // binding's stages over batches of pixels (FastSampler::stage_batch), the goldens and the
+    // contour stage per pixel; equal to evaluate() field for field (tests/test_composed.cpp).
+    void evaluate_span(int x0, int y, int count, PixelResult* out) const;
     // Starts a scanline: the accumulators at (x0, y).
     std::vector<PerspectiveNumerators> start_row(int x0, int y) const;
     // The functional fast path: the bit-exact final colour of pixel (x, y) alone, through the
@@ -172,15 +179,34 @@ public:
     void step_row(std::vector<PerspectiveNumerators>& rows, int k) const;
 
 private:
-    int visible_object(const std::vector<PerspectiveNumerators>& rows) const; // −1: none
+    // The visible plane (nearest in front of the eye, −1 = none) at pixel k of a span whose
+    // first pixel's accumulators are `rows` (the one visibility test of every path).
+    int visible_plane(const std::vector<PerspectiveNumerators>& rows, int k) const;
+    // What a lookup gives compose() beside its SampleResult (written in place): its
+    // perspective outputs and, with goldens, their goldens.
+    struct Lookup {
+        PerspectiveOut persp;
+        PerspectiveGolden persp_local, persp_e2e;
+    };
+    // A lookup through the units (numerators n), or from a batch's stage outputs `s`, into r.
+    Lookup sample(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y,
+                  SampleResult& r) const;
+    Lookup batched(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y,
+                   const StageSample& s, SampleResult& r) const;
+    void add_goldens(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y, Lookup& l,
+                     SampleResult& r) const;
+    // A pixel of (x, y) as the background leaves it: no object, the background colour.
+    void reset(PixelResult& px, int x, int y) const;
+    // The rest of a pixel whose visible plane px.object is set: its lookups (`lookup(t)` for
+    // binding t, into its SampleResult), the contour stage, the colours and goldens. rows_at(set):
+    // the pixel's accumulators of row set `set`.
+    template <class RowsAt, class LookupOf>
+    void compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const;
     // The contour stage's colour from the shape's lookup (raw unrounded T and λ) and the
     // inside and outside colours.
     Rgba8 contour_color(std::uint16_t t_unrounded, std::int32_t lambda, const Rgba8& in,
                         const Rgba8& out) const;
     BoundTexture bind(const Object& plane, const TextureBinding& b);
-    SampleResult sample(const BoundTexture& t, const std::vector<PerspectiveNumerators>& rows,
-                        int x, int y, PerspectiveOut* persp_out = nullptr,
-                        PerspectiveGolden* local = nullptr, PerspectiveGolden* e2e = nullptr) const;
 
     Scene scene_;
     View view_;
@@ -193,6 +219,7 @@ private:
     TrilinearUnit trilinear_;
     std::optional<ContourUnit> contour_; // only when has_contour_
     bool has_contour_ = false;
+    bool single_plane_ = false; // one plane and no free form: visible where its N_w > 0
     PipelineOptions options_;
     std::unique_ptr<FreeformPath> freeform_;
     Lambda footprint_levels_; // log2 of lod.footprint's factor: 1 for paper, 0 for vulkan

@@ -10,7 +10,7 @@ namespace texsim {
 Rgba8 Pipeline::shade(int x, int y, const std::vector<PerspectiveNumerators>& rows) const {
     // Free forms have no colour-only path yet: the full evaluation gives the same colour.
     if (freeform_) return evaluate(x, y, rows).color;
-    const int object = visible_object(rows);
+    const int object = visible_plane(rows, 0);
     if (object < 0) return scene_.background;
     const PlaneSetup& plane = planes_[std::size_t(object)];
     const auto lookup = [&](const BoundTexture& t) { return t.fast->sample(rows[t.rows], x, y); };
@@ -27,7 +27,7 @@ Rgba8 Pipeline::shade(int x, int y, const std::vector<PerspectiveNumerators>& ro
 bool Pipeline::lookups(int x, int y, const std::vector<PerspectiveNumerators>& rows,
                        PixelLookups& out) const {
     if (freeform_) return false;
-    out.object = visible_object(rows);
+    out.object = visible_plane(rows, 0);
     out.count = 0;
     if (out.object < 0) return true;
     const PlaneSetup& plane = planes_[std::size_t(out.object)];
@@ -116,7 +116,6 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
     std::array<Rgba8, kBatch> inside{}, outside{}, shape{};
     std::array<std::uint16_t, kBatch> shape_t{};
     std::array<std::int32_t, kBatch> shape_lambda{};
-    std::vector<PerspectiveNumerators> at;
     const bool one_plane = planes_.size() == 1;
     // One textured plane: where N_w > 0 at both ends of a batch it is > 0 on all of it (N_w is
     // affine along the row), and the lookups write the colours in place.
@@ -151,24 +150,8 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
             const std::int64_t a = row_sets_[set]->a[std::size_t(r)];
             for (int k = 0; k < m; ++k) dst[k] = n + std::int64_t(k) * a;
         };
-        if (acc.empty()) {
-            acc.resize(sets * 3 * kB);
-            at.resize(sets);
-        }
-        if (one_plane) {
-            // divide() flags kBehindEye exactly when N_w ≤ 0 (visible_object).
-            const std::int64_t w = rows[planes_[0].rows].n[2], a = planes_[0].persp.a[2];
-            for (int k = 0; k < m; ++k)
-                object[std::size_t(k)] = w + std::int64_t(k) * a > 0 ? 0 : -1;
-        } else {
-            for (std::size_t i = 0; i < sets; ++i)
-                for (int r = 0; r < 3; ++r) fill(i, r);
-            for (int k = 0; k < m; ++k) {
-                for (std::size_t i = 0; i < sets; ++i)
-                    for (int r = 0; r < 3; ++r) at[i].n[std::size_t(r)] = row(i, r)[k];
-                object[std::size_t(k)] = visible_object(at);
-            }
-        }
+        if (acc.empty()) acc.resize(sets * 3 * kB);
+        for (int k = 0; k < m; ++k) object[std::size_t(k)] = visible_plane(rows, k);
         for (int k = 0; k < m; ++k)
             out[base + k] = object[std::size_t(k)] < 0
                                 ? scene_.background
@@ -191,7 +174,7 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
                 } else {
                     // The subset, packed.
                     for (int r = 0; r < 3; ++r) {
-                        if (one_plane) fill(t.rows, r);
+                        fill(t.rows, r);
                         for (int c = 0; c < seen; ++c)
                             subset[std::size_t(r) * kB + std::size_t(c)] =
                                 row(t.rows, r)[pixel[std::size_t(c)]];

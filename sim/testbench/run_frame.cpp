@@ -44,11 +44,7 @@ private:
 
 void evaluate_row(const Pipeline& p, int y, int w, std::vector<PixelResult>& out) {
     out.resize(std::size_t(w));
-    std::vector<PerspectiveNumerators> rows = p.start_row(0, y);
-    for (int x = 0; x < w; ++x) {
-        out[std::size_t(x)] = p.evaluate(x, y, rows);
-        p.step_row(rows);
-    }
+    p.evaluate_span(0, y, w, out.data());
 }
 
 void feed_row(const std::vector<FrameSink*>& sinks, const std::vector<PixelResult>& row, int y) {

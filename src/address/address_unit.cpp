@@ -16,18 +16,14 @@ namespace texsim::HWY_NAMESPACE {
 
 // The footprint of one lookup: every lane holds it, lane 0 is read.
 void footprint_one(const FootprintConstants& c, TexCoord u, TexCoord v, int level,
-                   LevelAddress& out, std::uint32_t (&frac)[2]) {
+                   LevelAddress& out, std::array<std::uint32_t, 2>& frac) {
     const DI di;
     const FootprintLanes f =
         footprint_lanes(c, hn::Set(di, std::int64_t(u.raw())), hn::Set(di, std::int64_t(v.raw())),
                         hn::Set(di, level));
-    out.level = std::uint8_t(hn::GetLane(f.level));
-    out.i = {std::int32_t(hn::GetLane(f.i0)), std::int32_t(hn::GetLane(f.i1))};
-    out.j = {std::int32_t(hn::GetLane(f.j0)), std::int32_t(hn::GetLane(f.j1))};
-    out.alpha = TexelWeight::from_raw(hn::GetLane(f.alpha));
-    out.beta = TexelWeight::from_raw(hn::GetLane(f.beta));
-    frac[0] = std::uint32_t(hn::GetLane(f.frac_u));
-    frac[1] = std::uint32_t(hn::GetLane(f.frac_v));
+    store_footprint(
+        f, 1, [&](std::size_t) -> LevelAddress& { return out; },
+        [&](std::size_t) -> std::array<std::uint32_t, 2>& { return frac; });
 }
 
 // One index through a wrap mode.
@@ -94,9 +90,15 @@ FootprintConstants AddressUnit::constants(const AddressSetup& s) const {
 LevelAddress AddressUnit::level(const AddressSetup& s, TexCoord u, TexCoord v, int level,
                                 bool fine) const {
     LevelAddress out;
-    std::uint32_t frac[2];
+    std::array<std::uint32_t, 2> frac{};
     HWY_DYNAMIC_DISPATCH(footprint_one)(constants(s), u, v, level, out, frac);
-    level = out.level;
+    complete(s, out, frac, fine);
+    return out;
+}
+
+void AddressUnit::complete(const AddressSetup& s, LevelAddress& out,
+                           const std::array<std::uint32_t, 2>& frac, bool fine) const {
+    const int level = out.level;
     const int w = s.level_size[std::size_t(level)][0];
     // The four numbers: block and local of the wrapped i0 (j0), du = dv = 0; the weight is α
     // (β), `drop` the fraction bits below it.
@@ -113,16 +115,17 @@ LevelAddress AddressUnit::level(const AddressSetup& s, TexCoord u, TexCoord v, i
     out.su.local = std::uint8_t(fine ? paper_fine_local(out.i[0]) : paper_coarse_local(out.i[0]));
     out.sv.local = std::uint8_t(fine ? paper_fine_local(out.j[0]) : paper_coarse_local(out.j[0]));
     const std::uint32_t base = s.level_base[std::size_t(level)];
-    for (int k = 0; k < 4; ++k) {
-        const int ti = out.i[std::size_t(k & 1)], tj = out.j[std::size_t(k >> 1)];
-        if (ti < 0 || tj < 0) {
+    const std::array<std::uint32_t, 2> column = {tiled_column(out.i[0]), tiled_column(out.i[1])};
+    const std::array<std::uint32_t, 2> row = {tiled_row(out.j[0], w), tiled_row(out.j[1], w)};
+    out.border_mask = 0;
+    for (std::size_t k = 0; k < 4; ++k) {
+        if (out.i[k & 1] < 0 || out.j[k >> 1] < 0) {
             out.border_mask = std::uint8_t(out.border_mask | (1 << k));
-            out.addr[std::size_t(k)] = 0;
+            out.addr[k] = 0;
         } else {
-            out.addr[std::size_t(k)] = base + tiled_offset(ti, tj, w);
+            out.addr[k] = base + column[k & 1] + row[k >> 1];
         }
     }
-    return out;
 }
 
 AddressOut AddressUnit::compute(const AddressSetup& s, TexCoord u, TexCoord v,

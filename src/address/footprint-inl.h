@@ -87,6 +87,28 @@ HWY_INLINE FootprintLanes footprint_lanes(const FootprintConstants& c, VI u, VI 
     return f;
 }
 
+// Lanes [0, used) of a footprint into per-pixel records: `out(k)` is lane k's LevelAddress
+// (level, indices, weights; the split and the addresses are AddressUnit::complete's) and
+// `frac(k)` its fractions (frac_u, frac_v), from which the split's `drop` comes.
+template <class Out, class Frac>
+HWY_INLINE void store_footprint(const FootprintLanes& f, std::size_t used, Out out, Frac frac) {
+    using I32 = std::int32_t;
+    store_lanes(f.level, used,
+                [&](std::size_t k, std::int64_t r) { out(k).level = std::uint8_t(r); });
+    store_lanes(f.i0, used, [&](std::size_t k, std::int64_t r) { out(k).i[0] = I32(r); });
+    store_lanes(f.i1, used, [&](std::size_t k, std::int64_t r) { out(k).i[1] = I32(r); });
+    store_lanes(f.j0, used, [&](std::size_t k, std::int64_t r) { out(k).j[0] = I32(r); });
+    store_lanes(f.j1, used, [&](std::size_t k, std::int64_t r) { out(k).j[1] = I32(r); });
+    store_lanes(f.alpha, used,
+                [&](std::size_t k, std::int64_t r) { out(k).alpha = TexelWeight::from_raw(r); });
+    store_lanes(f.beta, used,
+                [&](std::size_t k, std::int64_t r) { out(k).beta = TexelWeight::from_raw(r); });
+    store_lanes(f.frac_u, used,
+                [&](std::size_t k, std::int64_t r) { frac(k)[0] = std::uint32_t(r); });
+    store_lanes(f.frac_v, used,
+                [&](std::size_t k, std::int64_t r) { frac(k)[1] = std::uint32_t(r); });
+}
+
 } // namespace texsim::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

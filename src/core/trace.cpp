@@ -228,9 +228,11 @@ std::size_t Header::find_stage(const std::string& n) const {
 // Writer
 
 struct Writer::Impl {
+    // A stage's record after "x y": its text with the hex digits left blank
+    // (" name f0=___ f1=_ …\n"), copied whole and then filled in.
     struct StageOut {
-        std::string prefix;              // " name"
-        std::vector<std::string> fields; // " field="
+        std::string text;
+        std::vector<std::uint32_t> at; // offset of each field's digits in `text`
         std::vector<int> digits;
         std::vector<std::uint64_t> masks;
         std::size_t max_len = 0; // longest record line, newline included
@@ -290,16 +292,17 @@ Writer::Writer(const std::string& path, Header h) : impl_(std::make_unique<Impl>
     m.buf.resize(std::size_t(2) * kMaxLineLength);
     for (const StageSpec& s : m.h.stages) {
         Impl::StageOut so;
-        so.prefix = " " + s.name;
-        so.max_len = decimal_digits(static_cast<std::uint64_t>(m.h.width)) +
-                     decimal_digits(static_cast<std::uint64_t>(m.h.height)) + 2 + so.prefix.size() +
-                     1;
+        so.text = " " + s.name;
         for (const FieldSpec& f : s.fields) {
-            so.fields.push_back(" " + f.name + "=");
+            so.text += " " + f.name + "=";
+            so.at.push_back(std::uint32_t(so.text.size()));
             so.digits.push_back(hex_digits(f.width()));
             so.masks.push_back(f.mask());
-            so.max_len += so.fields.back().size() + static_cast<std::size_t>(so.digits.back());
+            so.text.append(std::size_t(so.digits.back()), '0');
         }
+        so.text += "\n";
+        so.max_len = decimal_digits(static_cast<std::uint64_t>(m.h.width)) +
+                     decimal_digits(static_cast<std::uint64_t>(m.h.height)) + 1 + so.text.size();
         m.out.push_back(std::move(so));
     }
 
@@ -352,9 +355,9 @@ void Writer::write(int x, int y, std::size_t stage, std::span<const std::uint64_
     if (x < 0 || x >= m.h.width || y < 0 || y >= m.h.height)
         throw std::logic_error("trace::Writer: pixel (" + std::to_string(x) + ", " +
                                std::to_string(y) + ") outside the frame");
-    if (bits.size() != so.fields.size())
+    if (bits.size() != so.digits.size())
         throw std::logic_error("trace::Writer: stage '" + m.h.stages[stage].name + "' has " +
-                               std::to_string(so.fields.size()) + " fields, got " +
+                               std::to_string(so.digits.size()) + " fields, got " +
                                std::to_string(bits.size()) + " values");
     for (std::size_t i = 0; i < bits.size(); ++i)
         if (bits[i] & ~so.masks[i]) {
@@ -370,17 +373,24 @@ void Writer::write(int x, int y, std::size_t stage, std::span<const std::uint64_
     p = std::to_chars(p, end, x).ptr;
     *p++ = ' ';
     p = std::to_chars(p, end, y).ptr;
-    std::memcpy(p, so.prefix.data(), so.prefix.size());
-    p += so.prefix.size();
+    std::memcpy(p, so.text.data(), so.text.size());
+    // Two digits per step from a table of the 256 byte values.
+    static constexpr auto kPairs = [] {
+        std::array<char, 512> t{};
+        for (int b = 0; b < 256; ++b) {
+            t[std::size_t(2 * b)] = kHexDigits[b >> 4];
+            t[std::size_t(2 * b + 1)] = kHexDigits[b & 15];
+        }
+        return t;
+    }();
     for (std::size_t i = 0; i < bits.size(); ++i) {
-        std::memcpy(p, so.fields[i].data(), so.fields[i].size());
-        p += so.fields[i].size();
+        char* const q = p + so.at[i];
         std::uint64_t v = bits[i];
-        const int nd = so.digits[i];
-        for (int d = nd - 1; d >= 0; --d, v >>= 4) p[d] = kHexDigits[v & 15];
-        p += nd;
+        int d = so.digits[i];
+        for (; d >= 2; d -= 2, v >>= 8) std::memcpy(q + d - 2, &kPairs[2 * (v & 0xFF)], 2);
+        if (d == 1) q[0] = kHexDigits[v & 15];
     }
-    *p++ = '\n';
+    p += so.text.size();
     m.used = static_cast<std::size_t>(p - m.buf.data());
     ++m.count;
 }

@@ -14,6 +14,7 @@
 #define TEXSIM_LANES_WIDE_INL_H_
 #endif
 
+#include <cstddef>
 #include <cstdint>
 
 #include "hwy/highway.h"
@@ -29,6 +30,25 @@ using DF = hn::Rebind<double, DI>;
 using VI = hn::Vec<DI>;
 using VU = hn::Vec<DU>;
 using MI = hn::Mask<DI>;
+// The most lanes of any target (for arrays a vector is stored to).
+constexpr std::size_t kMaxLanes = HWY_MAX_BYTES / sizeof(std::int64_t);
+
+// Lanes [0, used) of `v` handed to `set(k, value)` (a record's field): how the lane code hands
+// a group of pixels on to per-pixel records.
+template <class V, class Set>
+HWY_INLINE void store_lanes(V v, std::size_t used, Set set) {
+    HWY_ALIGN hn::TFromV<V> a[kMaxLanes];
+    hn::Store(v, hn::DFromV<V>(), a);
+    for (std::size_t k = 0; k < used; ++k) set(k, a[k]);
+}
+// Lanes [0, used) of mask `m` as `flag` or 0 (a record's flag bit).
+template <class Flags>
+HWY_INLINE void store_flag(MI m, std::uint8_t flag, std::size_t used, Flags flags) {
+    HWY_ALIGN std::int64_t a[kMaxLanes];
+    hn::Store(hn::VecFromMask(DI(), m), DI(), a);
+    for (std::size_t k = 0; k < used; ++k)
+        if (a[k] != 0) flags(k) = std::uint8_t(flags(k) | flag);
+}
 
 // a ≥ b and a ≤ b on signed lanes (Highway 1.0 has only < and > for 64-bit integers on x86).
 HWY_INLINE MI ge(VI a, VI b) {

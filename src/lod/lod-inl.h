@@ -131,6 +131,21 @@ HWY_INLINE LodLanes lod_lanes(const LodConstants& c, VI w_mant, VI w_exp, VI x, 
     return select_lanes(c, lam, no_w);
 }
 
+// Lanes [0, used) of a LOD into per-pixel records: `out(k)` is lane k's LodOut.
+template <class Out>
+HWY_INLINE void store_lod(const LodLanes& l, std::size_t used, Out out) {
+    store_lanes(l.lambda, used,
+                [&](std::size_t k, std::int64_t r) { out(k).lambda = Lambda::from_raw(r); });
+    store_lanes(l.fine, used,
+                [&](std::size_t k, std::int64_t r) { out(k).fine = std::uint8_t(r); });
+    store_lanes(l.coarse, used,
+                [&](std::size_t k, std::int64_t r) { out(k).coarse = std::uint8_t(r); });
+    store_lanes(l.gamma, used,
+                [&](std::size_t k, std::int64_t r) { out(k).gamma = LodWeight::from_raw(r); });
+    store_lanes(l.flags, used,
+                [&](std::size_t k, std::int64_t r) { out(k).flags = std::uint8_t(r); });
+}
+
 } // namespace texsim::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

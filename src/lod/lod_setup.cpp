@@ -83,26 +83,39 @@ LodGolden lod_golden_local(const LodSetup& s, const LodIn& in, const HardwareCon
     return lod_select(s, lam);
 }
 
+LodStudyPlane make_lod_study_plane(const View& view, const Object& plane, int tex_width,
+                                   int tex_height, const HardwareConfig& cfg) {
+    LodStudyPlane sp;
+    sp.footprint = footprint_factor(cfg);
+    sp.density = texel_density(plane, tex_width, tex_height);
+    sp.distance = eye_plane_distance(view, plane);
+    const detail::CameraPlane cp = detail::camera_plane(view, plane, tex_width, tex_height);
+    sp.rows = cp.rows;
+    sp.ok = cp.ok;
+    return sp;
+}
+
 LodStudy lod_study(const View& view, const Object& plane, int tex_width, int tex_height,
                    const HardwareConfig& cfg, double x, double y) {
-    LodStudy st;
+    return lod_study(make_lod_study_plane(view, plane, tex_width, tex_height, cfg), view, x, y);
+}
+
+LodStudy lod_study(const LodStudyPlane& sp, const View& view, double x, double y) {
     constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-    const double F = footprint_factor(cfg);
-    const double s = texel_density(plane, tex_width, tex_height);
-    const double d = eye_plane_distance(view, plane);
-    const detail::CameraPlane cp = detail::camera_plane(view, plane, tex_width, tex_height);
+    const double F = sp.footprint, s = sp.density, d = sp.distance;
     const glm::dvec3 p(view.xs(x), view.ys(y), view.focal); // the ray in camera coordinates
-    const double w = cp.ok ? glm::dot(cp.rows[2], p) : 0.0; // W = 1/τ
+    const double w = sp.ok ? glm::dot(sp.rows[2], p) : 0.0; // W = 1/τ
     if (!(w > 0) || !(d > 0)) return {kNaN, kNaN, kNaN};
+    LodStudy st;
     const double tau = 1 / w;
     const double D = tau * glm::length(p), Z = tau * view.focal;
     st.paper_exact_d = std::log2(F * s * D * D / (view.focal * d));
     st.paper_z = std::log2(F * s * Z * Z / (view.focal * d));
     // Jacobian of (u, v) = (N_u, N_v)/N_w in (Xs, Ys): ∂u/∂Xs = (m_u.x·W − N_u·m_w.x)/W².
-    const double nu = glm::dot(cp.rows[0], p), nv = glm::dot(cp.rows[1], p);
-    const auto& mu = cp.rows[0];
-    const auto& mv = cp.rows[1];
-    const auto& mw = cp.rows[2];
+    const double nu = glm::dot(sp.rows[0], p), nv = glm::dot(sp.rows[1], p);
+    const auto& mu = sp.rows[0];
+    const auto& mv = sp.rows[1];
+    const auto& mw = sp.rows[2];
     const double ux = (mu.x * w - nu * mw.x) / (w * w), uy = (mu.y * w - nu * mw.y) / (w * w);
     const double vx = (mv.x * w - nv * mw.x) / (w * w), vy = (mv.y * w - nv * mw.y) / (w * w);
     const double A = ux * ux + vx * vx, C = uy * uy + vy * vy, B = 2 * (ux * uy + vx * vy);

@@ -17,22 +17,14 @@ void lod_one(const LodConstants& c, const LodIn& in, LodOut& out) {
     const DI di;
     const LodLanes l = lod_lanes(c, hn::Set(di, std::int64_t(in.w_mant.raw())),
                                  hn::Set(di, in.w_exp), hn::Set(di, in.x), in.y);
-    out.lambda = Lambda::from_raw(hn::GetLane(l.lambda));
-    out.fine = std::uint8_t(hn::GetLane(l.fine));
-    out.coarse = std::uint8_t(hn::GetLane(l.coarse));
-    out.gamma = LodWeight::from_raw(hn::GetLane(l.gamma));
-    out.flags = std::uint8_t(hn::GetLane(l.flags));
+    store_lod(l, 1, [&](std::size_t) -> LodOut& { return out; });
 }
 
 // The select of one λ (before the bias, Log2Value fraction bits).
 void select_one(const LodConstants& c, std::int64_t lambda, LodOut& out) {
     const DI di;
     const LodLanes l = select_lanes(c, hn::Set(di, lambda), hn::Lt(hn::Zero(di), hn::Zero(di)));
-    out.lambda = Lambda::from_raw(hn::GetLane(l.lambda));
-    out.fine = std::uint8_t(hn::GetLane(l.fine));
-    out.coarse = std::uint8_t(hn::GetLane(l.coarse));
-    out.gamma = LodWeight::from_raw(hn::GetLane(l.gamma));
-    out.flags = std::uint8_t(hn::GetLane(l.flags));
+    store_lod(l, 1, [&](std::size_t) -> LodOut& { return out; });
 }
 
 // log2 of a normalised mantissa (bit 39 set), raw with Log2Value::frac_bits fraction bits.

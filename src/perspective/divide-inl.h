@@ -160,6 +160,26 @@ HWY_INLINE DividedLanes divide_lanes(const DivideConstants& c, VI n_u, VI n_v, V
     return o;
 }
 
+// Lanes [0, used) of a divide into per-pixel records: `out(k)` is lane k's PerspectiveOut.
+template <class Out>
+HWY_INLINE void store_divided(const DividedLanes& d, std::size_t used, Out out) {
+    store_lanes(d.u, used,
+                [&](std::size_t k, std::int64_t r) { out(k).u = TexCoord::from_raw(r); });
+    store_lanes(d.v, used,
+                [&](std::size_t k, std::int64_t r) { out(k).v = TexCoord::from_raw(r); });
+    store_lanes(d.w_mant, used,
+                [&](std::size_t k, std::int64_t r) { out(k).w_mant = WMantissa::from_raw(r); });
+    store_lanes(d.w_exp, used,
+                [&](std::size_t k, std::int64_t r) { out(k).w_exp = std::int32_t(r); });
+    store_lanes(d.recip, used,
+                [&](std::size_t k, std::int64_t r) { out(k).recip = Reciprocal::from_raw(r); });
+    const auto flags = [&](std::size_t k) -> std::uint8_t& { return out(k).flags; };
+    for (std::size_t k = 0; k < used; ++k) flags(k) = 0;
+    store_flag(d.behind, kBehindEye, used, flags);
+    store_flag(d.sat_u, kSaturatedU, used, flags);
+    store_flag(d.sat_v, kSaturatedV, used, flags);
+}
+
 } // namespace texsim::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 

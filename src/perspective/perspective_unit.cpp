@@ -17,15 +17,7 @@ void divide_one(const DivideConstants& c, const PerspectiveNumerators& n, Perspe
     const DI di;
     const DividedLanes d =
         divide_lanes(c, hn::Set(di, n.n[0]), hn::Set(di, n.n[1]), hn::Set(di, n.n[2]));
-    out.u = TexCoord::from_raw(hn::GetLane(d.u));
-    out.v = TexCoord::from_raw(hn::GetLane(d.v));
-    out.w_mant = WMantissa::from_raw(hn::GetLane(d.w_mant));
-    out.w_exp = std::int32_t(hn::GetLane(d.w_exp));
-    out.recip = Reciprocal::from_raw(hn::GetLane(d.recip));
-    const auto bit = [&](MI m, std::uint8_t f) {
-        return hn::GetLane(hn::VecFromMask(di, m)) != 0 ? f : std::uint8_t(0);
-    };
-    out.flags = bit(d.behind, kBehindEye) | bit(d.sat_u, kSaturatedU) | bit(d.sat_v, kSaturatedV);
+    store_divided(d, 1, [&](std::size_t) -> PerspectiveOut& { return out; });
 }
 
 } // namespace texsim::HWY_NAMESPACE

@@ -32,9 +32,10 @@ struct BlendLanes {
 // parts, channel 0 lowest: one byte shuffle (within each 128-bit block, as on every target).
 HWY_INLINE VU spread_texel(VU t) {
     const hn::Repartition<std::uint8_t, DU> d8;
-    alignas(16) static constexpr std::uint8_t kSpread[16] = {
-        0, 0x80, 1, 0x80, 2, 0x80, 3, 0x80, 8, 0x80, 9, 0x80, 10, 0x80, 11, 0x80};
-    return hn::BitCast(DU(), hn::TableLookupBytesOr0(hn::BitCast(d8, t), hn::LoadDup128(d8, kSpread)));
+    alignas(16) static constexpr std::uint8_t kSpread[16] = {0, 0x80, 1, 0x80, 2,  0x80, 3,  0x80,
+                                                             8, 0x80, 9, 0x80, 10, 0x80, 11, 0x80};
+    return hn::BitCast(DU(),
+                       hn::TableLookupBytesOr0(hn::BitCast(d8, t), hn::LoadDup128(d8, kSpread)));
 }
 
 // w (0 … 255) in every 16-bit part of a lane.
@@ -96,6 +97,35 @@ HWY_INLINE VU round_colour(const BlendLanes& b) {
 // Channel 3 (T) before the rounding, Blend raw.
 HWY_INLINE VU unrounded_t(const BlendLanes& b) {
     return hn::ShiftRight<32>(b.odd);
+}
+
+// A texel (low 32 bits, channel 0 lowest) as a blend: its channels on the Blend grid, as
+// NEAREST hands them on (the rounding gives the texel back).
+HWY_INLINE BlendLanes texel_blend(VU t) {
+    const DU du;
+    const VU spread = spread_texel(t); // channel c in bits 16c … 16c + 15
+    const VU parts = hn::Set(du, 0x0000FFFF0000FFFFull);
+    return {hn::ShiftLeft<Blend::frac_bits>(hn::And(spread, parts)),
+            hn::ShiftLeft<Blend::frac_bits>(hn::And(hn::ShiftRight<16>(spread), parts))};
+}
+
+// Lanes [0, used) of a blend into per-pixel records: `out(k)` is lane k's TrilinearOut.
+template <class Out>
+HWY_INLINE void store_blend(const BlendLanes& b, std::size_t used, Out out) {
+    const auto part = [](std::uint64_t x, int half) {
+        return Blend::from_raw(std::int64_t(x >> (32 * half) & 0xFFFFFFFFu));
+    };
+    store_lanes(b.even, used, [&](std::size_t k, std::uint64_t e) {
+        out(k).unrounded[0] = part(e, 0);
+        out(k).unrounded[2] = part(e, 1);
+    });
+    store_lanes(b.odd, used, [&](std::size_t k, std::uint64_t o) {
+        out(k).unrounded[1] = part(o, 0);
+        out(k).unrounded[3] = part(o, 1);
+    });
+    store_lanes(round_colour(b), used, [&](std::size_t k, std::uint64_t c) {
+        out(k).color = unpack_rgba8(std::uint32_t(c));
+    });
 }
 
 } // namespace texsim::HWY_NAMESPACE

@@ -26,16 +26,16 @@ BlendLanes quad_lanes(const Quad& q, BlendWeight a, BlendWeight b, int guard_bit
 }
 
 TrilinearOut out_of(const BlendLanes& b) {
-    const std::uint64_t e = hn::GetLane(b.even), o = hn::GetLane(b.odd);
-    const std::uint32_t colour = std::uint32_t(hn::GetLane(round_colour(b)));
     TrilinearOut out;
-    out.unrounded = {Blend::from_raw(e & 0xFFFFFFFF), Blend::from_raw(o & 0xFFFFFFFF),
-                     Blend::from_raw(e >> 32), Blend::from_raw(o >> 32)};
-    out.color = unpack_rgba8(colour);
+    store_blend(b, 1, [&](std::size_t) -> TrilinearOut& { return out; });
     return out;
 }
 
 } // namespace
+
+void nearest_one(const Rgba8& texel, TrilinearOut& out) {
+    out = out_of(texel_blend(hn::Set(DU(), pack_rgba8(texel))));
+}
 
 void bilinear_one(int guard_bits, const Quad& q, BlendWeight a, BlendWeight b, TrilinearOut& out) {
     out = out_of(quad_lanes(q, a, b, guard_bits));
@@ -63,6 +63,7 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace texsim {
 
+HWY_EXPORT(nearest_one);
 HWY_EXPORT(bilinear_one);
 HWY_EXPORT(trilinear_one);
 HWY_EXPORT(lerp_one);
@@ -76,9 +77,7 @@ Blend TrilinearUnit::lerp(Blend a, Blend b, BlendWeight w) const {
 
 TrilinearOut TrilinearUnit::nearest(const Quad& fine) const {
     TrilinearOut out;
-    out.color = fine[0];
-    for (std::size_t c = 0; c < 4; ++c)
-        out.unrounded[c] = Blend::from_raw(std::int64_t(fine[0][c]) << Blend::frac_bits);
+    HWY_DYNAMIC_DISPATCH(nearest_one)(fine[0], out);
     return out;
 }
 
