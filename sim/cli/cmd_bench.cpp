@@ -3,6 +3,7 @@
 
 #include "bench/bench.hpp"
 #include "cli/commands.hpp"
+#include "cli/option_ranges.hpp"
 
 namespace texsim::cli {
 
@@ -14,12 +15,12 @@ void add_bench_command(CLI::App& app, std::vector<Command>& commands) {
     auto o = std::make_shared<bench::BenchOptions>();
     sub->add_option("SCENE", o->scene, "Scene file (JSON); default scenes/plane_checker.json");
     sub->add_option("--seconds", o->seconds, "About how long the measurements take (default 10)")
-        ->check(CLI::Range(0.1, 3600.0));
+        ->check(within(kBenchSeconds));
     sub->add_option("--rounds", o->rounds, "Rounds; each rate is the median (default 5)")
-        ->check(CLI::Range(1, 100));
+        ->check(within(kBenchRounds));
     sub->add_option("--threads", o->threads,
                     "Threads of the multi-thread row (default: the hardware's concurrency)")
-        ->check(CLI::Range(1, 256));
+        ->check(within(kThreads));
     sub->add_option("--resolution", o->resolution, "Override the camera's resolution, WxH");
     commands.push_back({sub, [o](std::ostream& out, std::ostream& err) {
                             return bench::run_bench(*o, out, err);

@@ -1,5 +1,6 @@
 // `texsim diff A B`: the first divergences between two stage traces.
 #include "cli/commands.hpp"
+#include "cli/option_ranges.hpp"
 #include "texsim/trace.hpp"
 
 namespace texsim::cli {
@@ -13,7 +14,9 @@ void add_diff_command(CLI::App& app, std::vector<Command>& commands) {
     auto max = std::make_shared<std::size_t>(10);
     sub->add_option("A", *a, "First trace")->required();
     sub->add_option("B", *b, "Second trace")->required();
-    sub->add_option("--max", *max, "How many divergences to name")->capture_default_str();
+    sub->add_option("--max", *max, "How many divergences to name")
+        ->capture_default_str()
+        ->check(within(kDiffMax));
     commands.push_back({sub, [=](std::ostream& out, std::ostream& err) {
                             trace::DiffOptions opt;
                             opt.max_reported = *max;
