@@ -64,7 +64,7 @@ trap 'rm -rf "$work"' EXIT
 sweep() { # DIR SCENE ARGS…
   local dir=$1 scene=$2
   shift 2
-  "$texsim" sweep "$scene" -o "$dir" --divide "$divide" --jobs "$jobs" "$@" >/dev/null
+  "$texsim" sweep "$scene" -o "$dir" --divide "$divide" --jobs "$jobs" --wall-clock "$@" >/dev/null
 }
 
 # A Markdown table of CSV's rows: the knob KNOB's value (the default marked), then `columns`.
@@ -178,8 +178,9 @@ the cartesian product of the varied knobs (every other knob at the scene's value
 - **ROM bits** (\`table_bits\`): a storage cost the timing model does not see, the fraction bits
   of the two look-up tables: 2^persp.seed_index_bits × persp.seed_bits (reciprocal seeds) +
   (2^lod.log2_table_bits + 1) × lod.log2_frac_bits (log2 mantissa).
-- **Simulation time** (\`sim_seconds\`): wall clock of the point (machine-dependent; with
-  \`--jobs\` above 1 the points share the cores).
+- **Simulation time** (\`sim_seconds\`, only with \`--wall-clock\`: without it the same command
+  writes the same bytes): wall clock of the point (machine-dependent; with \`--jobs\` above 1
+  the points share the cores).
 - \`default\` is 1 on the point whose configuration equals the scene's (with \`--set\` applied),
   \`pareto\` is 1 on the front.
 

@@ -141,9 +141,10 @@ TEST_CASE("a tiny real sweep: CSV shape, the default point equals the testbench'
         CHECK(csv.rows[i].at("trilinear.guard_bits") == order[i].second);
         CHECK(csv.rows[i].at("default") == (i == 2 ? "1" : "0"));
     }
-    for (const char* name : {"psnr_db", "cycles_per_pixel", "latency_cycles", "sim_seconds",
-                             "trilinear_e2e_max", "trilinear_e2e_mean", "pareto"})
+    for (const char* name : {"psnr_db", "cycles_per_pixel", "latency_cycles", "trilinear_e2e_max",
+                             "trilinear_e2e_mean", "pareto"})
         CHECK(csv.rows[0].count(name) == 1);
+    CHECK(csv.rows[0].count("sim_seconds") == 0); // the wall clock only with --wall-clock
 
     // The default point against `texsim render`'s path: run_frame with a StatsSink, and the
     // timing model's own run of the same scene.

@@ -95,6 +95,15 @@ std::uint64_t bits_of(const F& v) {
 class Writer {
 public:
     Writer(const std::string& path, Header h);
+    // A Writer whose file the caller manages (the CLI's output rules, docs/outputs.md): it
+    // writes `file` — created or truncated when `create`, else opened in place (a pipe, a
+    // device) — never renames or removes it, and names `name` in messages. An empty `file` is
+    // the constructor above.
+    struct Destination {
+        std::string name, file;
+        bool create = true;
+    };
+    Writer(const Destination& d, Header h);
     ~Writer();
     Writer(Writer&&) noexcept;
     Writer& operator=(Writer&&) noexcept;

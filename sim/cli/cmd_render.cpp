@@ -4,6 +4,8 @@
 #include <ostream>
 
 #include "cli/commands.hpp"
+#include "cli/option_ranges.hpp"
+#include "testbench/pending_file.hpp"
 #include "testbench/testbench.hpp"
 #include "texsim/error.hpp"
 #include "texsim/scene.hpp"
@@ -23,7 +25,31 @@ struct RenderArgs {
     std::vector<std::string> sets; // "group.key=value"
     std::string resolution;        // "WxH" overrides camera.resolution
     int threads = 0;               // 0: default_threads()
+    // The output options as parsed (given or not: `-o ""` is an error, no option is none).
+    CLI::Option *output = nullptr, *trace_option = nullptr, *stats_option = nullptr,
+                *vcd_option = nullptr;
+    std::string RenderArgs::*output_member = nullptr;
+
+    std::vector<NamedOutput> outputs() const {
+        std::vector<NamedOutput> o;
+        const auto add = [&](const CLI::Option* opt, const char* name, const std::string& path) {
+            if (opt && opt->count() > 0) o.push_back({name, path});
+        };
+        add(output, "-o", this->*output_member);
+        if (output_member != &RenderArgs::trace) add(trace_option, "--trace", trace);
+        add(stats_option, "--stats", stats_json);
+        add(vcd_option, "--vcd", vcd);
+        return o;
+    }
 };
+
+// The files a run reads: the scene and its image textures.
+std::vector<std::string> scene_inputs(const Scene& s) {
+    std::vector<std::string> in{s.file};
+    for (const TextureDesc& t : s.textures)
+        if (t.kind == TextureKind::Image) in.push_back(t.file);
+    return in;
+}
 
 struct CycleWindow {
     std::uint64_t first = 0, last = 999;
@@ -88,11 +114,14 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
         if (a.vcd.empty()) throw InputError("--vcd-window", "needs --vcd FILE");
         window = parse_window(a.vcd_window);
     }
-    if (!a.exr.empty()) check_writable(a.exr, true);
-    if (!a.trace.empty()) check_writable(a.trace, false);
-    if (!a.stats_json.empty()) check_writable(a.stats_json, true);
-    if (!a.vcd.empty()) check_writable(a.vcd, true);
+    // Outputs: none empty, no two the same file, none an input (pending_file.hpp); when one is
+    // the standard output, the reports go to stderr.
+    const std::vector<NamedOutput> outputs = a.outputs();
+    check_outputs(outputs, {a.scene});
+    std::ostream& report = writes_stdout(outputs) ? err : out;
+    if (!a.exr.empty()) ExrSink::date_time(); // a bad SOURCE_DATE_EPOCH, before any work
     Scene scene = load_scene(a.scene);
+    check_outputs(outputs, scene_inputs(scene));
     apply_sets(scene, a.sets);
     apply_resolution(scene, a.resolution);
     const Pipeline pipeline(scene);
@@ -130,12 +159,12 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
             &trace.emplace(pipeline, a.trace, frame_timing ? &frame_timing->cycles : nullptr));
     run_frame(pipeline, sinks, a.quiet ? nullptr : &err,
               a.threads > 0 ? a.threads : default_threads());
-    if (!a.quiet) stats.stats.print(out);
+    if (!a.quiet) stats.stats.print(report);
     const bool ok = stats.stats.passed();
-    out << (ok ? "accuracy: all targets met\n" : "accuracy: targets MISSED\n");
-    if (a.timing) timing::print_timing_stats(frame_timing->stats, out);
+    report << (ok ? "accuracy: all targets met\n" : "accuracy: targets MISSED\n");
+    if (a.timing) timing::print_timing_stats(frame_timing->stats, report);
     for (const std::string* f : {&a.stats_json, &a.vcd, &a.exr, &a.trace})
-        if (!f->empty()) out << "wrote " << *f << "\n";
+        if (!f->empty()) report << "wrote " << *f << "\n";
     return (a.check && !ok) ? 1 : 0;
 }
 
@@ -144,14 +173,17 @@ std::shared_ptr<RenderArgs> add_render_options(CLI::App* sub, std::string Render
                                                const std::string& output_help) {
     auto a = std::make_shared<RenderArgs>();
     sub->add_option("SCENE", a->scene, "Scene file (JSON)")->required();
-    sub->add_option("-o,--output", (*a).*output, output_help)->required();
+    a->output_member = output;
+    a->output = sub->add_option("-o,--output", (*a).*output, output_help)->required();
     sub->add_flag("--check", a->check, "Exit 1 if an accuracy target of SPEC §7 is missed");
     sub->add_flag("-q,--quiet", a->quiet, "No progress and no error table");
     sub->add_flag("--timing", a->timing,
                   "Also run the cycle-accurate timing model and print its statistics "
                   "(docs/timing.md); the trace then has a per-pixel `timing` stage");
-    sub->add_option("--stats", a->stats_json, "Write the timing statistics as JSON to this file");
-    sub->add_option("--vcd", a->vcd, "Write a VCD waveform of the timing model's handshakes");
+    a->stats_option = sub->add_option("--stats", a->stats_json,
+                                      "Write the timing statistics as JSON to this file");
+    a->vcd_option =
+        sub->add_option("--vcd", a->vcd, "Write a VCD waveform of the timing model's handshakes");
     sub->add_option("--vcd-window", a->vcd_window,
                     "Cycles FIRST:LAST the VCD covers (default 0:999)");
     sub->add_option("--set", a->sets,
@@ -161,7 +193,7 @@ std::shared_ptr<RenderArgs> add_render_options(CLI::App* sub, std::string Render
     sub->add_option("--threads", a->threads,
                     "Threads evaluating scanlines (default: the hardware's concurrency, 1 if "
                     "unknown); output is bit-identical for any count")
-        ->check(CLI::Range(1, 256));
+        ->check(within(kThreads));
     return a;
 }
 
@@ -174,7 +206,8 @@ void add_render_commands(CLI::App& app, std::vector<Command>& commands) {
                       "EXR with RGBA plus one channel per stage value and per-stage error, and "
                       "print the per-stage error table");
         auto a = add_render_options(sub, &RenderArgs::exr, "EXR file to write");
-        sub->add_option("--trace", a->trace, "Also write the stage trace to this file");
+        a->trace_option =
+            sub->add_option("--trace", a->trace, "Also write the stage trace to this file");
         commands.push_back(
             {sub, [a](std::ostream& out, std::ostream& err) { return render(*a, out, err); }});
     }
@@ -198,10 +231,11 @@ void add_render_commands(CLI::App& app, std::vector<Command>& commands) {
         sub->add_option("--image-link", o->image_link,
                         "How the Markdown links to that folder (default img)");
         sub->add_option("--divide", o->divide, "Divide the scenes' resolution by this")
-            ->check(CLI::Range(1, 64));
+            ->check(within(kDivide));
         commands.push_back({sub, [o](std::ostream& out, std::ostream& err) {
                                 timing::run_timing_study(*o, err);
-                                out << "wrote " << o->markdown << "\n";
+                                const bool to_stdout = writes_stdout({{"--markdown", o->markdown}});
+                                (to_stdout ? err : out) << "wrote " << o->markdown << "\n";
                                 return 0;
                             }});
     }

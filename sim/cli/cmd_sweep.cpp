@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/option_ranges.hpp"
 #include "sweep/sweep.hpp"
 #include "texsim/config.hpp"
 
@@ -26,8 +27,14 @@ void add_sweep_command(CLI::App& app, std::vector<Command>& commands) {
     sub->add_option("--set", o->sets,
                     "Fix a knob for every point, KNOB=VALUE (e.g. memory.latency=0); repeatable");
     sub->add_option("--divide", o->divide, "Divide the scene's resolution by this")
-        ->capture_default_str();
-    sub->add_option("--jobs", o->jobs, "Points simulated at once (threads)")->capture_default_str();
+        ->capture_default_str()
+        ->check(within(kDivide));
+    sub->add_option("--jobs", o->jobs, "Points simulated at once (threads)")
+        ->capture_default_str()
+        ->check(within(kJobs));
+    sub->add_flag("--wall-clock", o->wall_clock,
+                  "Add the sim_seconds column (each point's wall clock) to sweep.csv; without it "
+                  "the same command writes the same bytes");
     sub->add_option("--error", o->error,
                     "The plot's error axis and the front's: a CSV column STAGE_max or "
                     "STAGE_mean, or inv_psnr (1/PSNR)")

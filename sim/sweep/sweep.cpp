@@ -16,6 +16,7 @@
 #include "sweep/sweep_math.hpp"
 #include "sweep/sweep_output.hpp"
 #include "testbench/error_stats.hpp"
+#include "testbench/pending_file.hpp"
 #include "texsim/error.hpp"
 #include "texsim/scene.hpp"
 #include "timing/frame_timing.hpp"
@@ -164,7 +165,23 @@ std::vector<PointResult> run_sweep(const SweepOptions& o, std::ostream& progress
         throw InputError("--cost " + o.cost, "expected cycles_per_pixel or latency");
     if (o.divide < 1) throw InputError("--divide", "must be at least 1");
     if (o.jobs < 1) throw InputError("--jobs", "must be at least 1");
+    std::uint64_t point_count = 1;
+    for (const VariedKnob& a : axes) {
+        point_count *= a.values.size(); // each factor ≤ a knob's range: no overflow below the cap
+        if (point_count > kMaxSweepPoints) break;
+    }
+    if (point_count > kMaxSweepPoints) {
+        std::string product;
+        for (const VariedKnob& a : axes)
+            product += (product.empty() ? "" : " × ") + std::to_string(a.values.size());
+        throw InputError("--vary", "the sweep has " + product + " points, more than the cap of " +
+                                       std::to_string(kMaxSweepPoints));
+    }
+    if (o.out_dir.empty()) throw InputError("-o", "empty output folder");
     check_output_dir(o.out_dir);
+    if (std::filesystem::is_directory(o.out_dir))
+        check_outputs({{"-o", o.out_dir + "/sweep.csv"}, {"-o", o.out_dir + "/sweep.svg"}},
+                      {o.scene});
 
     Scene base = load_scene(o.scene);
     base.camera.width = std::max(1, base.camera.width / o.divide);
@@ -259,7 +276,7 @@ std::vector<PointResult> run_sweep(const SweepOptions& o, std::ostream& progress
         plot.on_front.push_back(points[i].on_front);
         plot.is_default.push_back(points[i].is_default);
     }
-    write_outputs(o.out_dir, to_csv(axes, points), plot);
+    write_outputs(o.out_dir, to_csv(axes, points, o.wall_clock), plot);
     return points;
 }
 

@@ -34,7 +34,13 @@ struct SweepOptions {
     int jobs = 1;                            // points simulated at once
     std::string error = "trilinear_e2e_max"; // the plot's error axis: a CSV error column
     std::string cost = "cycles_per_pixel";   // the plot's cost axis: cycles_per_pixel, latency
+    bool wall_clock = false; // the CSV's sim_seconds column (the one value that is not the same
+                             // bytes from run to run)
 };
+
+// At most this many points (the product of the --vary lists) in one sweep; more is refused
+// before anything runs (each point is a whole frame).
+constexpr std::uint64_t kMaxSweepPoints = 100000;
 
 struct StageError {
     std::string column; // "trilinear_e2e": the ErrorStat's name, spaces as '_'
@@ -71,7 +77,9 @@ std::vector<PointResult> run_sweep(const SweepOptions& o, std::ostream& progress
 
 // The CSV: a header row, then one row per point: the varied knobs (value names), then every
 // StageError's _count, _max and _mean, psnr_db, pixels, cycles, cycles_per_pixel,
-// latency_cycles, latency_mean_cycles, table_bits, sim_seconds, default, pareto.
-std::string to_csv(const std::vector<VariedKnob>& axes, const std::vector<PointResult>& points);
+// latency_cycles, latency_mean_cycles, table_bits, sim_seconds (only `with_seconds`), default,
+// pareto.
+std::string to_csv(const std::vector<VariedKnob>& axes, const std::vector<PointResult>& points,
+                   bool with_seconds = false);
 
 } // namespace texsim::sweep

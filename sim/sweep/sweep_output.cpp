@@ -5,12 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 #include "plot/svg_plot.hpp"
 #include "sweep/sweep.hpp"
+#include "testbench/pending_file.hpp"
 #include "texsim/error.hpp"
 
 namespace texsim::sweep {
@@ -32,24 +31,17 @@ std::string fixed3(double v) {
     return b;
 }
 
-void write_file(const std::string& path, const std::string& text, const std::string& what) {
-    std::ofstream out(path, std::ios::binary);
-    if (!out) throw InputError(path, "cannot create the " + what);
-    out << text;
-    out.close();
-    if (!out) throw InputError(path, "cannot write the " + what);
-}
-
 } // namespace
 
-std::string to_csv(const std::vector<VariedKnob>& axes, const std::vector<PointResult>& points) {
+std::string to_csv(const std::vector<VariedKnob>& axes, const std::vector<PointResult>& points,
+                   bool with_seconds) {
     std::ostringstream o;
     for (const VariedKnob& a : axes) o << a.knob->name() << ",";
     if (!points.empty())
         for (const StageError& e : points.front().errors)
             o << e.column << "_count," << e.column << "_max," << e.column << "_mean,";
     o << "psnr_db,pixels,cycles,cycles_per_pixel,latency_cycles,latency_mean_cycles,table_bits,"
-         "sim_seconds,default,pareto\n";
+      << (with_seconds ? "sim_seconds," : "") << "default,pareto\n";
     for (const PointResult& p : points) {
         for (std::size_t k = 0; k < axes.size(); ++k)
             o << axes[k].knob->value_name(p.values[k]) << ",";
@@ -63,8 +55,9 @@ std::string to_csv(const std::vector<VariedKnob>& axes, const std::vector<PointR
         }
         o << exact(p.psnr_db) << "," << p.pixels << "," << p.cycles << ","
           << exact(p.cycles_per_pixel) << "," << p.latency << "," << exact(p.latency_mean) << ","
-          << p.table_bits << "," << fixed3(p.seconds) << "," << (p.is_default ? 1 : 0) << ","
-          << (p.on_front ? 1 : 0) << "\n";
+          << p.table_bits << ",";
+        if (with_seconds) o << fixed3(p.seconds) << ",";
+        o << (p.is_default ? 1 : 0) << "," << (p.on_front ? 1 : 0) << "\n";
     }
     return o.str();
 }
@@ -132,21 +125,11 @@ void write_outputs(const std::string& dir, const std::string& csv, const SweepPl
     const bool created = !fs::exists(dir, ec);
     if (created && !fs::create_directories(dir, ec))
         throw InputError(dir, "cannot create the output folder: " + ec.message());
-    const std::string suffix = ".tmp." + std::to_string(::getpid());
-    const std::string csv_path = dir + "/sweep.csv", svg_path = dir + "/sweep.svg";
-    const std::string csv_tmp = csv_path + suffix, svg_tmp = svg_path + suffix;
     try {
-        write_file(csv_tmp, csv, "sweep table");
-        write_file(svg_tmp, to_svg(plot), "sweep plot");
-        if (std::rename(svg_tmp.c_str(), svg_path.c_str()) != 0)
-            throw InputError(svg_path, "cannot rename the sweep plot into place");
-        if (std::rename(csv_tmp.c_str(), csv_path.c_str()) != 0) {
-            std::remove(svg_path.c_str());
-            throw InputError(csv_path, "cannot rename the sweep table into place");
-        }
+        // The output rules of every command (testbench/pending_file.hpp): a sweep.csv that is
+        // a symlink is written through, never replaced.
+        texsim::write_outputs({{dir + "/sweep.svg", to_svg(plot)}, {dir + "/sweep.csv", csv}});
     } catch (...) {
-        std::remove(csv_tmp.c_str());
-        std::remove(svg_tmp.c_str());
         if (created) fs::remove_all(dir, ec);
         throw;
     }

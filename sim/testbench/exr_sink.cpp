@@ -2,9 +2,9 @@
 // scanline at a time (memory does not grow with the frame).
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
+#include <cstdlib>
+#include <ctime>
 #include <functional>
-#include <unistd.h>
 
 #include <OpenImageIO/imageio.h>
 
@@ -155,12 +155,13 @@ std::vector<ExrChannel> make_channels(const Pipeline& p) {
 } // namespace
 
 struct ExrSink::Impl {
-    std::string path, tmp;
+    std::string path;
+    std::unique_ptr<PendingFile> file; // where OpenImageIO writes (pending_file.hpp)
     std::vector<ExrChannel> channels;
     std::unique_ptr<OIIO::ImageOutput> out;
     std::vector<float> row;
     int width = 0, x = 0;
-    bool closed = false, done = false; // sealed, published
+    bool closed = false; // sealed
 };
 
 std::vector<std::string> ExrSink::channel_names(const Pipeline& p) {
@@ -169,18 +170,28 @@ std::vector<std::string> ExrSink::channel_names(const Pipeline& p) {
     return n;
 }
 
+std::string ExrSink::date_time() {
+    const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+    if (!epoch) return "";
+    const std::string text = epoch;
+    if (text.empty() || text.size() > 15 ||
+        text.find_first_not_of("0123456789") != std::string::npos)
+        throw InputError("SOURCE_DATE_EPOCH",
+                         "bad value '" + text.substr(0, 40) +
+                             "' (expected seconds since 1970, at most 15 digits)");
+    const std::time_t t = static_cast<std::time_t>(std::stoll(text));
+    std::tm utc{};
+    char buf[64];
+    if (!::gmtime_r(&t, &utc) || std::strftime(buf, sizeof buf, "%Y:%m:%d %H:%M:%S", &utc) == 0)
+        throw InputError("SOURCE_DATE_EPOCH",
+                         "bad value '" + text + "' (not a representable date)");
+    return buf;
+}
+
 ExrSink::ExrSink(const Pipeline& p, const std::string& path) : impl_(std::make_unique<Impl>()) {
-    check_writable(path, true);
     Impl& m = *impl_;
     m.path = path;
-    // The temporary keeps the .exr ending so that OpenImageIO picks the EXR writer.
-    const std::filesystem::path fp(path);
-    std::string tmp_name = ".";
-    tmp_name += fp.stem().string();
-    tmp_name += ".tmp";
-    tmp_name += std::to_string(::getpid());
-    tmp_name += ".exr";
-    m.tmp = (fp.parent_path() / tmp_name).string();
+    m.file = std::make_unique<PendingFile>(path);
     m.channels = make_channels(p);
     m.width = p.scene().camera.width;
     OIIO::ImageSpec spec(m.width, p.scene().camera.height, int(m.channels.size()),
@@ -194,18 +205,18 @@ ExrSink::ExrSink(const Pipeline& p, const std::string& path) : impl_(std::make_u
     spec.attribute("compression", "zip");
     spec.attribute("texsim:scene", p.scene().file);
     spec.attribute("texsim:config", hash_hex(config_hash(p.scene().hardware)));
+    // OpenImageIO stamps the current time (capDate) unless DateTime is set.
+    spec.attribute("DateTime", date_time());
     m.out = OIIO::ImageOutput::create("exr");
-    if (!m.out || !m.out->open(m.tmp, spec))
+    if (!m.out || !m.out->open(m.file->tmp(), spec))
         throw InputError(path,
                          "cannot write EXR: " + (m.out ? m.out->geterror() : OIIO::geterror()));
     m.row.assign(std::size_t(m.width) * m.channels.size(), 0.0f);
 }
 
 ExrSink::~ExrSink() {
-    if (impl_ && !impl_->done) {
-        if (impl_->out && !impl_->closed) impl_->out->close();
-        std::remove(impl_->tmp.c_str());
-    }
+    // Closed before the PendingFile removes an unpublished temporary.
+    if (impl_ && impl_->out && !impl_->closed) impl_->out->close();
 }
 
 void ExrSink::pixel(const PixelResult& px) {
@@ -227,12 +238,7 @@ void ExrSink::seal() {
 }
 
 void ExrSink::publish() {
-    Impl& m = *impl_;
-    if (m.done) return;
-    std::error_code ec;
-    std::filesystem::rename(m.tmp, m.path, ec);
-    if (ec) throw InputError(m.path, "cannot move the finished EXR into place: " + ec.message());
-    m.done = true;
+    impl_->file->publish();
 }
 
 } // namespace texsim

@@ -155,18 +155,4 @@ void run_frame(const Pipeline& p, const std::vector<FrameSink*>& sinks, std::ost
     for (FrameSink* s : sinks) s->publish();
 }
 
-void check_writable(const std::string& path, bool regular_only) {
-    namespace fs = std::filesystem;
-    const fs::path p(path);
-    const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-    std::error_code ec;
-    if (!fs::is_directory(dir, ec)) throw InputError(path, "output folder does not exist");
-    if (fs::is_directory(p, ec)) throw InputError(path, "output path is a folder");
-    if (regular_only && fs::exists(p, ec) && !fs::is_regular_file(p, ec))
-        throw InputError(path, "output path exists and is not a regular file");
-    if (::access(dir.c_str(), W_OK) != 0) throw InputError(path, "output folder is not writable");
-    if (fs::exists(p, ec) && ::access(p.c_str(), W_OK) != 0)
-        throw InputError(path, "output file is not writable");
-}
-
 } // namespace texsim

@@ -71,6 +71,9 @@ public:
     void seal() override;
     void publish() override;
     static std::vector<std::string> channel_names(const Pipeline& p);
+    // The header's DateTime: SOURCE_DATE_EPOCH as "YYYY:MM:DD HH:MM:SS" (UTC), or empty when it
+    // is not set, so that the same command writes the same bytes; InputError on a bad value.
+    static std::string date_time();
 
 private:
     struct Impl;
@@ -92,21 +95,20 @@ public:
               const std::vector<PixelCycles>* timing = nullptr);
     void pixel(const PixelResult& px) override;
     void seal() override { writer_.seal(); }
-    void publish() override { writer_.publish(); }
+    void publish() override {
+        writer_.publish();
+        file_.publish();
+    }
     static trace::Header make_header(const Pipeline& p, bool with_timing = false);
 
 private:
     trace::Header header_;
+    PendingFile file_; // streamed in place to a pipe or a device (pending_file.hpp)
     trace::Writer writer_;
     const std::vector<PixelCycles>* timing_;
     std::vector<std::uint64_t> bits_;
     std::size_t stage_ids_[16]{};
     std::optional<VolumeTraceWriter> volume_trace_; // the volume path's records (volume_trace.hpp)
 };
-
-// Checks before any work that `path` can be created (its folder exists and is writable).
-// With regular_only, an existing path must be a regular file (EXRs are written to a
-// temporary beside it and renamed, which a device or a pipe cannot take).
-void check_writable(const std::string& path, bool regular_only);
 
 } // namespace texsim

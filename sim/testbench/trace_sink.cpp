@@ -161,7 +161,9 @@ trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
 
 TraceSink::TraceSink(const Pipeline& p, const std::string& path,
                      const std::vector<PixelCycles>* timing)
-    : header_(make_header(p, timing != nullptr)), writer_(path, header_), timing_(timing) {
+    : header_(make_header(p, timing != nullptr)), file_(path, InPlace::stream),
+      writer_(trace::Writer::Destination{path, file_.tmp(), !file_.writes_in_place()}, header_),
+      timing_(timing) {
     static const char* names[kSlotCount] = {"pixel",      "persp",       "tex.lod",    "tex.addr",
                                             "tex.tri",    "shape.lod",   "shape.addr", "shape.tri",
                                             "inside.tri", "outside.tri", "contour",    "timing",

@@ -21,8 +21,10 @@ namespace texsim::timing {
 
 class VcdWriter {
 public:
-    // Opens PATH.tmp.<pid>; seal() completes it, publish() renames it onto PATH. InputError if
-    // it cannot be created, written or renamed; destroyed unpublished, it removes the temporary.
+    // Opens a PendingFile's temporary (PATH.tmp.<pid>, the output rules of
+    // testbench/pending_file.hpp); seal() completes it, publish() moves it onto PATH. InputError
+    // if it cannot be created, written or published; destroyed unpublished, it removes the
+    // temporary.
     explicit VcdWriter(const std::string& path);
     ~VcdWriter();
     VcdWriter(const VcdWriter&) = delete;

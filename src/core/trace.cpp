@@ -280,7 +280,12 @@ struct Writer::Impl {
     }
 };
 
-Writer::Writer(const std::string& path, Header h) : impl_(std::make_unique<Impl>()) {
+// No file: the Writer picks one itself (PATH.tmp.<pid>, or PATH in place if it is no regular file).
+Writer::Writer(const std::string& path, Header h)
+    : Writer(Destination{path, "", true}, std::move(h)) {}
+
+Writer::Writer(const Destination& d, Header h) : impl_(std::make_unique<Impl>()) {
+    const std::string& path = d.name;
     if (const std::string e = check_header(h); !e.empty())
         throw std::logic_error("trace::Writer(" + path + "): " + e);
     if (path.empty()) throw InputError("trace", "empty output path");
@@ -304,9 +309,11 @@ Writer::Writer(const std::string& path, Header h) : impl_(std::make_unique<Impl>
     }
 
     struct stat st {};
-    m.direct = ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
+    const bool managed = !d.file.empty();
+    m.direct = managed || (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode));
     if (m.direct) {
-        m.fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+        const int flags = managed && d.create ? O_CREAT | O_TRUNC : managed ? O_APPEND : 0;
+        m.fd = ::open((managed ? d.file : path).c_str(), O_WRONLY | O_CLOEXEC | flags, 0666);
         if (m.fd < 0) {
             const int err = errno;
             m.io_fail(err, "cannot open for writing");
