@@ -74,6 +74,12 @@ TEST_CASE("outputs: a symlink is written through its target and kept") {
     CHECK(read_all(dir.file("real.trace")) == expected);
     CHECK(listing(dir.path()) == std::set<std::string>{"s.json", "real.trace", "link.trace"});
 
+    // A link loop has no target: refused by name (it used to be renamed over).
+    fs::create_symlink("loop", dir.file("loop"));
+    expect_refused({"trace", scene, "-o", dir.file("loop")}, {"loop", "symbolic links"},
+                   dir.path());
+    fs::remove(dir.file("loop"));
+
     // A dangling link creates its target; the EXR goes through a link the same way.
     fs::create_symlink("new.exr", dir.file("dangling.exr"));
     REQUIRE(run_texsim({"render", scene, "-o", dir.file("dangling.exr"), "-q"}).status == 0);
@@ -382,4 +388,22 @@ TEST_CASE("outputs: timing-study checks its outputs and inputs before it simulat
     CHECK(b.err.find("baseline") == std::string::npos);
     CHECK(listing(dir.file("img")).empty());
     CHECK_FALSE(fs::exists(dir.file("study.md")));
+}
+
+TEST_CASE("outputs: running out of memory is exit 2 with a plain message and no output") {
+    TempDir dir;
+    // The timing model of a 16384 × 16384 frame needs gigabytes; 1.5 GB of address space is
+    // not enough (it used to end in "internal error: std::bad_alloc").
+    const std::string err = dir.file("err.txt");
+    fs::create_directory(dir.file("out"));
+    const std::string command =
+        "ulimit -v 1500000; exec '" + std::string(TEXSIM_BINARY) + "' render '" +
+        source_path("scenes/regress/plane_checker.json") + "' -o '" + dir.file("out/x.exr") +
+        "' --timing --resolution 16384x16384 --threads 1 2>'" + err + "' >/dev/null";
+    const int status = std::system(command.c_str()); // sh -c, with its ulimit
+    CHECK(shell_status(status) == 2);
+    const std::string message = read_all(err);
+    CHECK(message.find("out of memory") != std::string::npos);
+    CHECK(message.find("internal error") == std::string::npos);
+    CHECK(listing(dir.file("out")).empty());
 }

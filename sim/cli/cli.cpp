@@ -1,6 +1,7 @@
 #include "cli/cli.hpp"
 
 #include <exception>
+#include <new>
 #include <ostream>
 
 #include "cli/commands.hpp"
@@ -58,6 +59,11 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
             return c.action(out, err);
         } catch (const InputError& e) {
             err << "texsim " << c.app->get_name() << ": error: " << e.what() << "\n";
+            return 2;
+        } catch (const std::bad_alloc&) {
+            // Resource exhaustion, not a bug in texsim: said plainly.
+            err << "texsim " << c.app->get_name()
+                << ": error: out of memory (the run needs more than this machine has)\n";
             return 2;
         } catch (const std::exception& e) {
             err << "texsim " << c.app->get_name() << ": internal error: " << e.what() << "\n";
