@@ -163,6 +163,14 @@ TEST_CASE("outputs: a FIFO and a character device are written in place, never re
     CHECK(listing(dir.path()) == std::set<std::string>{"s.json", "a.exr", "pipe"});
 }
 
+TEST_CASE("outputs: an EXR copied into a full device fails before any other output is placed") {
+    TempDir dir;
+    const std::string scene = dir.write("s.json", kScene);
+    expect_refused({"render", scene, "-o", "/dev/full", "--stats", dir.file("s.json.stats"),
+                    "--vcd", dir.file("w.vcd"), "--trace", dir.file("t.trace")},
+                   {"/dev/full"}, dir.path());
+}
+
 TEST_CASE("outputs: two outputs naming one file are refused before any work") {
     TempDir dir;
     const std::string scene = dir.write("s.json", kScene);
@@ -380,6 +388,11 @@ TEST_CASE("outputs: timing-study checks its outputs and inputs before it simulat
     expect_refused({"timing-study", scene, twin, "--markdown", dir.file("study.md"), "--images",
                     dir.file("img")},
                    {"same file"}, dir.path());
+    // A Markdown that cannot be written leaves no SVG behind (it is published first).
+    expect_refused({"timing-study", scene, "--markdown", "/dev/full", "--images", dir.file("img"),
+                    "--divide", "8"},
+                   {"/dev/full"}, dir.path());
+    CHECK(listing(dir.file("img")).empty());
     const std::string bad = dir.write("bad.json", "{");
     const ProcessResult b = run_texsim({"timing-study", scene, bad, "--markdown",
                                         dir.file("study.md"), "--images", dir.file("img")});

@@ -241,4 +241,8 @@ void ExrSink::publish() {
     impl_->file->publish();
 }
 
+bool ExrSink::publishes_by_copy() const {
+    return impl_->file->publishes_by_copy();
+}
+
 } // namespace texsim

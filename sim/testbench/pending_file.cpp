@@ -318,6 +318,9 @@ void write_outputs(const std::vector<OutputText>& files) {
         out.close();
         if (!out) throw InputError(f.path, "cannot write the file");
     }
+    // Copies into devices first (they can fail), as run_frame does.
+    for (auto& p : pending)
+        if (p->publishes_by_copy()) p->publish();
     for (auto& p : pending) p->publish();
 }
 

@@ -74,6 +74,8 @@ public:
     const std::string& tmp() const { return tmp_; }
     // The writer must open tmp() without creating or truncating it (a pipe, a device).
     bool writes_in_place() const { return place_.in_place && !temporary_; }
+    // publish() copies the temporary into an in-place output (it can fail: a full device).
+    bool publishes_by_copy() const { return place_.in_place && temporary_; }
     // Renames the temporary onto the target, or copies it into the in-place output; InputError
     // naming the path if that fails.
     void publish();

@@ -152,7 +152,11 @@ void run_frame(const Pipeline& p, const std::vector<FrameSink*>& sinks, std::ost
     // Two phases: a sink that fails to seal (the trace's last write on /dev/full, say) throws
     // before anything is published, and every temporary is removed by its owner.
     for (FrameSink* s : sinks) s->seal();
-    for (FrameSink* s : sinks) s->publish();
+    // Copies into devices first: /dev/full fails there, before any file is renamed into place.
+    for (FrameSink* s : sinks)
+        if (s->publishes_by_copy()) s->publish();
+    for (FrameSink* s : sinks)
+        if (!s->publishes_by_copy()) s->publish();
 }
 
 } // namespace texsim

@@ -26,6 +26,9 @@ public:
     virtual void seal() {}
     // Every sink is sealed: move the output into place.
     virtual void publish() {}
+    // The output is copied into a device or a pipe when published (pending_file.hpp): the
+    // publish that can fail on a full device, so run_frame does these before any rename.
+    virtual bool publishes_by_copy() const { return false; }
 };
 
 // An output finished before the frame (the timing model's VCD and statistics) that is
@@ -35,6 +38,7 @@ public:
     explicit PendingFileSink(PendingFile& f) : file_(f) {}
     void pixel(const PixelResult&) override {}
     void publish() override { file_.publish(); }
+    bool publishes_by_copy() const override { return file_.publishes_by_copy(); }
 
 private:
     PendingFile& file_;
@@ -70,6 +74,7 @@ public:
     void end_row(int y) override;
     void seal() override;
     void publish() override;
+    bool publishes_by_copy() const override;
     static std::vector<std::string> channel_names(const Pipeline& p);
     // The header's DateTime: SOURCE_DATE_EPOCH as "YYYY:MM:DD HH:MM:SS" (UTC), or empty when it
     // is not set, so that the same command writes the same bytes; InputError on a bad value.
