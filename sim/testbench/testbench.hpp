@@ -26,6 +26,9 @@ public:
     virtual void seal() {}
     // Every sink is sealed: move the output into place.
     virtual void publish() {}
+    // The output is copied into a device or a pipe when published (pending_file.hpp): the
+    // publish that can fail on a full device, so run_frame does these before any rename.
+    virtual bool publishes_by_copy() const { return false; }
 };
 
 // An output finished before the frame (the timing model's VCD and statistics) that is
@@ -35,6 +38,7 @@ public:
     explicit PendingFileSink(PendingFile& f) : file_(f) {}
     void pixel(const PixelResult&) override {}
     void publish() override { file_.publish(); }
+    bool publishes_by_copy() const override { return file_.publishes_by_copy(); }
 
 private:
     PendingFile& file_;
@@ -70,7 +74,11 @@ public:
     void end_row(int y) override;
     void seal() override;
     void publish() override;
+    bool publishes_by_copy() const override;
     static std::vector<std::string> channel_names(const Pipeline& p);
+    // The header's DateTime: SOURCE_DATE_EPOCH as "YYYY:MM:DD HH:MM:SS" (UTC), or empty when it
+    // is not set, so that the same command writes the same bytes; InputError on a bad value.
+    static std::string date_time();
 
 private:
     struct Impl;
@@ -92,21 +100,20 @@ public:
               const std::vector<PixelCycles>* timing = nullptr);
     void pixel(const PixelResult& px) override;
     void seal() override { writer_.seal(); }
-    void publish() override { writer_.publish(); }
+    void publish() override {
+        writer_.publish();
+        file_.publish();
+    }
     static trace::Header make_header(const Pipeline& p, bool with_timing = false);
 
 private:
     trace::Header header_;
+    PendingFile file_; // streamed in place to a pipe or a device (pending_file.hpp)
     trace::Writer writer_;
     const std::vector<PixelCycles>* timing_;
     std::vector<std::uint64_t> bits_;
     std::size_t stage_ids_[16]{};
     std::optional<VolumeTraceWriter> volume_trace_; // the volume path's records (volume_trace.hpp)
 };
-
-// Checks before any work that `path` can be created (its folder exists and is writable).
-// With regular_only, an existing path must be a regular file (EXRs are written to a
-// temporary beside it and renamed, which a device or a pipe cannot take).
-void check_writable(const std::string& path, bool regular_only);
 
 } // namespace texsim
