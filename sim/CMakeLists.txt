@@ -1,13 +1,80 @@
-# Testbench, timing model and command line (SPEC §5, §6).
-file(GLOB_RECURSE TEXSIM_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM TEXSIM_SIM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp)
-add_library(texsim_sim STATIC ${TEXSIM_SIM_SOURCES})
-target_include_directories(texsim_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
-                                      # the stages' lane code (src/*/…-inl.h) that the fast
-                                      # path composes over batches
-                                      PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(texsim_sim PUBLIC texsim_model CLI11::CLI11 OpenImageIO::OpenImageIO
-                                 embree)
+# Testbench, timing model and command line (SPEC §5, §6), one library per layer, each
+# depending only on the ones below it; a new source file is added here by name.
+#
+#   texsim_geometry   the free forms' surfaces and their ray intersection (Embree)
+#   texsim_testbench  the texture unit composed for a scene (Pipeline), the walk over pixels,
+#                     the goldens' lookups, the sinks (statistics, EXR, trace)
+#   texsim_plot       SVG plots
+#   texsim_timing     the cycle-accurate timing model over the testbench's lookups
+#   texsim_tools      sweeps, the benchmark and the command line's subcommands
+#   texsim            the executable (cli/main.cpp)
+
+add_library(texsim_geometry STATIC
+  geometry/geometry.cpp
+  geometry/heightnet.cpp
+  geometry/quadrics.cpp
+  geometry/transform.cpp)
+target_include_directories(texsim_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(texsim_geometry PUBLIC texsim_model PRIVATE embree)
+
+add_library(texsim_testbench STATIC
+  testbench/fast_sampler.cpp
+  testbench/pipeline.cpp
+  testbench/pipeline_shade.cpp
+  testbench/freeform.cpp
+  testbench/volume_path.cpp
+  testbench/shading.cpp
+  testbench/golden_lookup.cpp
+  testbench/run_frame.cpp
+  testbench/pending_file.cpp
+  testbench/error_stats.cpp
+  testbench/exr_sink.cpp
+  testbench/trace_sink.cpp
+  testbench/volume_trace.cpp)
+target_include_directories(texsim_testbench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                            # the stages' lane code (src/*/…-inl.h) that the fast
+                                            # path composes over batches
+                                            PRIVATE ${PROJECT_SOURCE_DIR}/src)
+# OpenImageIO writes the EXR (exr_sink.cpp); no header of the testbench names it.
+target_link_libraries(texsim_testbench PUBLIC texsim_model texsim_geometry
+                                       PRIVATE OpenImageIO::OpenImageIO)
+
+add_library(texsim_plot STATIC plot/svg_plot.cpp)
+target_include_directories(texsim_plot PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(texsim_plot PUBLIC texsim_model)
+
+add_library(texsim_timing STATIC
+  timing/pipe_stage.cpp
+  timing/stage_timing.cpp
+  timing/tag_check.cpp
+  timing/texel_cache.cpp
+  timing/texture_memory.cpp
+  timing/timing_model.cpp
+  timing/frame_timing.cpp
+  timing/timing_stats.cpp
+  timing/vcd_writer.cpp
+  timing/timing_study.cpp)
+target_link_libraries(texsim_timing PUBLIC texsim_testbench texsim_plot)
+
+add_library(texsim_tools STATIC
+  sweep/sweep_math.cpp
+  sweep/sweep.cpp
+  sweep/sweep_output.cpp
+  bench/oiio_lookups.cpp
+  bench/bench.cpp
+  cli/cli.cpp
+  cli/cmd_bench.cpp
+  cli/cmd_config.cpp
+  cli/cmd_diff.cpp
+  cli/cmd_info.cpp
+  cli/cmd_render.cpp
+  cli/cmd_sweep.cpp)
+target_link_libraries(texsim_tools PUBLIC texsim_timing CLI11::CLI11
+                                   PRIVATE OpenImageIO::OpenImageIO)
+
+# Everything above, for the tests.
+add_library(texsim_sim INTERFACE)
+target_link_libraries(texsim_sim INTERFACE texsim_tools)
 
 add_executable(texsim cli/main.cpp)
-target_link_libraries(texsim PRIVATE texsim_sim)
+target_link_libraries(texsim PRIVATE texsim_tools)

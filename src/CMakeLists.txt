@@ -1,9 +1,40 @@
 # The texture unit's stages (bit-exact and golden) and their shared core: fixed point,
 # configuration, scenes, traces. One folder per stage (SPEC §2).
-file(GLOB_RECURSE TEXSIM_MODEL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# A pixel's path in folder order; a new source file is added here by name.
+set(TEXSIM_MODEL_SOURCES
+    # the shared core: configuration, scenes (strict JSON), traces
+    core/config.cpp
+    core/strict_json.cpp
+    core/scene.cpp
+    core/scene_volume.cpp
+    core/trace.cpp
+    core/trace_diff.cpp
+    # the SIMD target (the lane code's dispatch)
+    lanes/simd.cpp
+    # the stages, each with its golden
+    perspective/perspective_setup.cpp
+    perspective/perspective_unit.cpp
+    lod/lod_setup.cpp
+    lod/lod_unit.cpp
+    lod/surface_lod.cpp
+    address/texture.cpp
+    address/glyphs.cpp
+    address/address.cpp
+    address/address_unit.cpp
+    trilinear/trilinear.cpp
+    contour/contour.cpp
+    contour/contour_golden.cpp
+    # free forms and volumes
+    volume/cordic_sqrt.cpp
+    volume/mapping.cpp
+    volume/volume_texture.cpp
+    volume/phantom.cpp
+    volume/ray_march.cpp)
+list(TRANSFORM TEXSIM_MODEL_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 add_library(texsim_model STATIC ${TEXSIM_MODEL_SOURCES})
 target_include_directories(texsim_model PUBLIC ${PROJECT_SOURCE_DIR}/include
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(texsim_model PUBLIC TEXSIM_VERSION="${PROJECT_VERSION}")
+# OpenImageIO reads the image textures inside the model; no public header names it.
 target_link_libraries(texsim_model PUBLIC nlohmann_json::nlohmann_json glm::glm texsim_highway
-                                   OpenImageIO::OpenImageIO)
+                                   PRIVATE OpenImageIO::OpenImageIO)

@@ -8,7 +8,8 @@ file(GLOB TEXSIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${TEXSIM_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE texsim_doctest_main texsim_sim doctest::doctest)
+  target_link_libraries(${name} PRIVATE texsim_doctest_main texsim_sim doctest::doctest
+                                        OpenImageIO::OpenImageIO)
   target_compile_definitions(${name} PRIVATE
     TEXSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TEXSIM_BINARY="$<TARGET_FILE:texsim>")
