@@ -26,7 +26,7 @@
 #include "texsim/fixed.hpp"
 #include "texsim/lod.hpp"
 #include "texsim/perspective.hpp"
-#include "texsim/scene.hpp"
+#include "texsim/sampler.hpp"
 #include "texsim/texture.hpp"
 
 namespace texsim {

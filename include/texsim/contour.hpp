@@ -13,7 +13,7 @@
 #include "texsim/config.hpp"
 #include "texsim/fixed.hpp"
 #include "texsim/lod.hpp"
-#include "texsim/scene.hpp"
+#include "texsim/texel.hpp"
 #include "texsim/trilinear.hpp"
 
 namespace texsim {

@@ -13,20 +13,12 @@
 #include <glm/vec3.hpp>
 
 #include "texsim/config.hpp"
+#include "texsim/sampler.hpp"      // Wrap, Filter, TextureBinding
 #include "texsim/scene_volume.hpp" // 3D textures, materials, chains, lights
+#include "texsim/texel.hpp"        // Rgba8
 #include "texsim/volume.hpp"
 
 namespace texsim {
-
-using Rgba8 = std::array<std::uint8_t, 4>; // R, G, B, T (transparency/alpha), 0..255
-// A colour as one 32-bit word, channel 0 in the low byte (how the lane code holds a texel).
-constexpr std::uint32_t pack_rgba8(const Rgba8& c) {
-    return std::uint32_t(c[0]) | std::uint32_t(c[1]) << 8 | std::uint32_t(c[2]) << 16 |
-           std::uint32_t(c[3]) << 24;
-}
-constexpr Rgba8 unpack_rgba8(std::uint32_t c) {
-    return {std::uint8_t(c), std::uint8_t(c >> 8), std::uint8_t(c >> 16), std::uint8_t(c >> 24)};
-}
 
 struct Camera {
     glm::dvec3 position{0, 0, 0};
@@ -48,21 +40,6 @@ struct TextureDesc {
     int squares = 8; // Checker: squares along each side
     std::array<Rgba8, 2> colors{Rgba8{255, 255, 255, 255}, Rgba8{0, 0, 0, 255}}; // Checker
     std::string text = "A"; // ContourGlyphs: the glyphs drawn, left to right
-};
-
-enum class Wrap { Repeat, MirroredRepeat, ClampToEdge, ClampToBorder };
-enum class Filter { Nearest, Bilinear, Trilinear };
-
-// How an object samples a texture (a Vulkan sampler, roughly).
-struct TextureBinding {
-    std::size_t texture = 0; // index into Scene::textures
-    Wrap wrap_s = Wrap::Repeat;
-    Wrap wrap_t = Wrap::Repeat;
-    Filter filter = Filter::Trilinear;
-    double lod_bias = 0;  // levels, added to lambda
-    double min_lod = -16; // clamps on lambda after the bias
-    double max_lod = 15.99609375;
-    Rgba8 border{0, 0, 0, 0}; // ClampToBorder colour
 };
 
 // A contour texture (SPEC §4.5): the distance-like T channel of `shape` cuts the surface into
@@ -146,8 +123,6 @@ struct Scene {
 
 Scene load_scene(const std::string& path);
 
-const char* to_string(Wrap w);
-const char* to_string(Filter f);
 const char* to_string(TextureKind k);
 const char* to_string(ObjectKind k);
 

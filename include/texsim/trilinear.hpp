@@ -16,7 +16,7 @@
 
 #include "texsim/config.hpp"
 #include "texsim/fixed.hpp"
-#include "texsim/scene.hpp"
+#include "texsim/texel.hpp"
 
 namespace texsim {
 
