@@ -51,7 +51,7 @@ std::vector<Modulation> parse_modulations(const JsonNode& list, bool binding_lev
 VolumeBinding parse_volume_binding(const JsonNode& node, std::size_t depth,
                                    const VolumeSceneDesc& s,
                                    const std::map<std::string, std::size_t>& textures2d) {
-    JsonObject o(node);
+    JsonObject o(node, {"ref", "mapping", "wrap", "modulate"});
     VolumeBinding b;
     b.texture = find_name(o.at("ref"), s.textures, textures2d);
     if (auto n = o.get("mapping"))
@@ -79,7 +79,7 @@ VolumeBinding parse_volume_binding(const JsonNode& node, std::size_t depth,
 Modulation parse_modulation(const JsonNode& node, bool binding_level, std::size_t depth,
                             const VolumeSceneDesc& s,
                             const std::map<std::string, std::size_t>& textures2d) {
-    JsonObject o(node);
+    JsonObject o(node, {"target", "texture", "op", "channel", "amount"});
     Modulation m;
     const JsonNode target = o.at("target");
     m.target = ModTarget(target.choice({"color", "transparency", "ambient", "diffuse", "specular",
@@ -123,6 +123,16 @@ std::vector<Modulation> parse_modulations(const JsonNode& list, bool binding_lev
 
 } // namespace
 
+const std::vector<const char*>& volume_scene_keys() {
+    static const std::vector<const char*> keys = {"transfer_functions", "lights"};
+    return keys;
+}
+
+const std::vector<const char*>& object_shading_keys() {
+    static const std::vector<const char*> keys = {"material", "modulate", "volume"};
+    return keys;
+}
+
 bool is_binding_target(ModTarget t) {
     return t == ModTarget::OffsetU || t == ModTarget::OffsetV || t == ModTarget::OffsetW;
 }
@@ -137,7 +147,7 @@ bool is_volume_texture(const JsonNode& texture) {
 }
 
 void parse_volume_texture(const std::string& name, const JsonNode& texture, VolumeSceneDesc& s) {
-    JsonObject o(texture);
+    JsonObject o(texture, {"type", "size", "densities", "squares", "colors", "seed"});
     VolumeTextureDesc d;
     d.name = name;
     d.kind = VolumeTextureKind(o.at("type").choice(kVolumeKinds));
@@ -180,12 +190,12 @@ void parse_volume_scene_keys(JsonObject& top, VolumeSceneDesc& s) {
     if (auto n = top.get("transfer_functions")) {
         JsonObject tfs(*n);
         for (const std::string& name : tfs.keys()) {
-            JsonObject tf(tfs.at(name));
+            JsonObject tf(tfs.at(name), {"points"});
             TransferFunctionDesc d;
             d.name = name;
             const JsonNode points = tf.at("points");
             for (const JsonNode& p : points.array(1, 256)) {
-                JsonObject po(p);
+                JsonObject po(p, {"scalar", "color"});
                 TransferPointDesc pt;
                 const JsonNode sc = po.at("scalar");
                 pt.scalar = int(sc.integer(0, 255));
@@ -202,7 +212,7 @@ void parse_volume_scene_keys(JsonObject& top, VolumeSceneDesc& s) {
     }
     if (auto n = top.get("lights")) {
         for (const JsonNode& l : n->array(1, kMaxLights)) {
-            JsonObject lo(l);
+            JsonObject lo(l, {"direction", "color"});
             LightDesc d;
             const JsonNode dir = lo.at("direction");
             const auto v = dir.vec3(-1e6, 1e6);
@@ -230,7 +240,7 @@ ObjectShading parse_object_shading(JsonObject& object, bool free_form, bool box,
     };
     if (auto n = object.get("material")) {
         need_free_form(*n);
-        JsonObject m(*n);
+        JsonObject m(*n, {"ambient", "diffuse", "specular", "shininess"});
         MaterialDesc d;
         if (auto k = m.get("ambient")) d.ambient = factor8(*k);
         if (auto k = m.get("diffuse")) d.diffuse = factor8(*k);
@@ -249,7 +259,7 @@ ObjectShading parse_object_shading(JsonObject& object, bool free_form, bool box,
         if (sh.material || !sh.modulate.empty())
             n->fail("a ray-marched volume takes its colour from the transfer function: no "
                     "'material' or 'modulate' beside it");
-        JsonObject v(*n);
+        JsonObject v(*n, {"texture", "transfer_function", "samples_per_voxel"});
         MarchDesc d;
         d.texture = find_name(v.at("texture"), s.textures, textures2d);
         const JsonNode tf = v.at("transfer_function");

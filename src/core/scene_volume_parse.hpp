@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "core/strict_json.hpp"
 #include "texsim/scene_volume.hpp"
@@ -17,6 +18,9 @@ bool is_volume_texture(const JsonNode& texture);
 void parse_volume_texture(const std::string& name, const JsonNode& texture, VolumeSceneDesc& s);
 // The top-level keys `transfer_functions` and `lights` (call after the textures).
 void parse_volume_scene_keys(JsonObject& top, VolumeSceneDesc& s);
+const std::vector<const char*>& volume_scene_keys(); // those keys, for the known-key list
+// An object's keys parse_object_shading reads: `material`, `modulate`, `volume`.
+const std::vector<const char*>& object_shading_keys();
 // An object's `material`, `modulate` and `volume` keys. `free_form`: the object has an object
 // space (these need one); `box`: it is a Box (a ray-marched volume needs its closed faces);
 // `textures2d`: the 2D texture names (for a clear message when one is referenced here).
