@@ -48,6 +48,8 @@ struct TextureDesc {
     int squares = 8; // Checker: squares along each side
     std::array<Rgba8, 2> colors{Rgba8{255, 255, 255, 255}, Rgba8{0, 0, 0, 255}}; // Checker
     std::string text = "A"; // ContourGlyphs: the glyphs drawn, left to right
+    // For errors while the texture is built: "scene.json: textures.NAME" ("" outside a scene).
+    std::string where;
 };
 
 enum class Wrap { Repeat, MirroredRepeat, ClampToEdge, ClampToBorder };

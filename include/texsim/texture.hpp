@@ -34,14 +34,29 @@ MipLevel box_filter(const MipLevel& fine);
 MipChain build_mip_chain(std::string name, MipLevel level0);
 // Sizes of every level of a w × h chain (the rule above), level 0 first.
 std::vector<std::array<int, 2>> mip_sizes(int width, int height);
-// From the scene's description: loads the image (InputError naming the file on failure) or
-// runs the generator. MipColors gives each level its own flat colour (palette in docs).
+// From the scene's description: loads the image or runs the generator; an InputError names
+// desc.where (the scene file and JSON path) and the image file. MipColors gives each level its
+// own flat colour (palette in docs).
 MipChain make_texture(const TextureDesc& desc);
+
+// Limits on an image file, checked on its header before any pixel is allocated or read
+// (docs/scenes.md, "Input limits"): 1 … kMaxImageSide texels a side, flat (not deep), 2D, and
+// width × height × the bytes of one pixel in the file's own format (channels × bytes per
+// channel) at most kMaxImageBytes (1 GiB; a 16384² RGBA8 image is exactly that).
+constexpr int kMaxImageSide = 16384;
+constexpr std::uint64_t kMaxImageBytes = std::uint64_t(1) << 30;
+
+// Opens `file` and checks its type (a regular file) and header against the limits above;
+// InputError otherwise. `where` ("scene.json: textures.t.file") names what chose the file;
+// with none, the error names the file alone.
+void check_image_header(const std::string& file, const std::string& where = "");
 
 // An image file as level 0: any format OpenImageIO reads, converted to 8 bits per channel by
 // OpenImageIO (no colour-space conversion). 1 channel: gray → RGB, T = 255; 2: gray, alpha;
-// 3: RGB, T = 255; 4+: RGB and the alpha channel (channel 3 if the file names none).
-MipLevel load_image(const std::string& file);
+// 3: RGB, T = 255; 4+: RGB and the alpha channel (channel 3 if the file names none). The
+// header checks above come first; any read error OpenImageIO reports (a truncated file
+// included) is an InputError, never a partly black texture.
+MipLevel load_image(const std::string& file, const std::string& where = "");
 // Checker of `squares` × `squares` squares, colors[0] at the top left: texel (i, j) is in square
 // (⌊i·n/w⌋, ⌊j·n/h⌋), colour colors[(sx + sy) & 1].
 MipLevel make_checker(int width, int height, int squares, const std::array<Rgba8, 2>& colors);

@@ -162,8 +162,11 @@ void add_info_command(CLI::App& app, std::vector<Command>& commands) {
     sub->add_option("SCENE", *scene, "Scene file (JSON)")->required();
     commands.push_back({sub, [=](std::ostream& out, std::ostream&) {
                             const Scene s = load_scene(*scene);
+                            // Built (textures read) before anything is printed: a texture
+                            // that fails to read leaves stdout empty.
+                            const Pipeline pipeline(s, PipelineOptions{false});
                             print_scene(out, s);
-                            print_pipeline(out, Pipeline(s, PipelineOptions{false}));
+                            print_pipeline(out, pipeline);
                             return 0;
                         }});
 }

@@ -9,6 +9,7 @@
 #include <map>
 #include <vector>
 
+#include "core/strict_json.hpp"
 #include "texsim/error.hpp"
 
 namespace texsim {
@@ -93,8 +94,9 @@ MipLevel make_glyph_texture(const std::string& text, int width, int height) {
     for (char c : text) {
         const auto it = font().find(c);
         if (it == font().end())
-            throw InputError("", std::string("contour glyph texture: no glyph for '") + c +
-                                     "' (have \"" + glyph_charset() + "\")");
+            throw InputError("", "contour glyph texture: no glyph for '" +
+                                     printable(std::string_view(&c, 1)) + "' (have \"" +
+                                     glyph_charset() + "\")");
         glyphs.push_back(&it->second);
     }
     const int n = int(glyphs.size());

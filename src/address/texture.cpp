@@ -3,10 +3,15 @@
 #include "texsim/texture.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <memory>
+
+#include <sys/stat.h>
 
 #include <OpenImageIO/imageio.h>
 
+#include "core/strict_json.hpp"
 #include "texsim/error.hpp"
 
 namespace texsim {
@@ -86,25 +91,75 @@ MipLevel make_checker(int width, int height, int squares, const std::array<Rgba8
     return l;
 }
 
-MipLevel load_image(const std::string& file) {
+namespace {
+
+[[noreturn]] void fail_image(const std::string& file, const std::string& where,
+                             const std::string& what) {
+    if (where.empty()) throw InputError(printable_path(file), "cannot read image: " + what);
+    throw InputError(where, "cannot read image '" + printable_path(file) + "': " + what);
+}
+
+// OpenImageIO's message, first line only (a truncated TIFF gives one line per missing strip).
+std::string oiio_message(std::string msg, const char* fallback) {
+    if (const auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
+    return msg.empty() ? fallback : printable(msg, 200);
+}
+
+// The file opened, its header within the limits (texture.hpp).
+std::unique_ptr<OIIO::ImageInput> open_image(const std::string& file, const std::string& where) {
+    // OpenImageIO tries every format plugin on a file it cannot identify; on a folder some of
+    // them (libheif) loop allocating, and on a pipe or a device they block, so only a regular
+    // file is handed to it.
+    struct stat st {};
+    if (::stat(file.c_str(), &st) != 0)
+        fail_image(file, where, errno == ENOENT ? "no such file" : std::strerror(errno));
+    if (S_ISDIR(st.st_mode)) fail_image(file, where, "it is a folder, not a file");
+    if (!S_ISREG(st.st_mode)) fail_image(file, where, "not a regular file");
     // Straight (unassociated) alpha: the file's values as stored, not premultiplied on read.
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
     auto in = OIIO::ImageInput::open(file, &config);
-    if (!in) {
-        std::string msg = OIIO::geterror();
-        throw InputError(file, "cannot read image" + (msg.empty() ? "" : ": " + msg));
-    }
+    if (!in)
+        fail_image(file, where, oiio_message(OIIO::geterror(), "not an image OpenImageIO reads"));
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.deep) fail_image(file, where, "a deep image (several samples per texel)");
+    if (spec.width < 1 || spec.height < 1 || spec.width > kMaxImageSide ||
+        spec.height > kMaxImageSide || spec.depth != 1)
+        fail_image(file, where,
+                   "size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
+                       std::to_string(spec.depth) + "; 2D images of 1 to " +
+                       std::to_string(kMaxImageSide) + " texels a side are supported");
+    if (spec.nchannels < 1) fail_image(file, where, "no channels");
+    const std::uint64_t bytes =
+        std::uint64_t(spec.width) * std::uint64_t(spec.height) * spec.pixel_bytes(true);
+    if (bytes > kMaxImageBytes)
+        fail_image(file, where,
+                   std::to_string(spec.width) + "x" + std::to_string(spec.height) + " texels of " +
+                       std::to_string(spec.nchannels) + " channels, " +
+                       std::to_string(spec.pixel_bytes(true)) + " bytes a texel: " +
+                       std::to_string(bytes) + " bytes, more than the limit of " +
+                       std::to_string(kMaxImageBytes) + " (1 GiB)");
+    return in;
+}
+
+} // namespace
+
+void check_image_header(const std::string& file, const std::string& where) {
+    open_image(file, where)->close();
+}
+
+MipLevel load_image(const std::string& file, const std::string& where) {
+    auto in = open_image(file, where);
     const OIIO::ImageSpec& spec = in->spec();
     const int w = spec.width, h = spec.height, nch = spec.nchannels;
-    if (w < 1 || h < 1 || w > 16384 || h > 16384 || nch < 1)
-        throw InputError(file, "image size " + std::to_string(w) + "x" + std::to_string(h) + "x" +
-                                   std::to_string(nch) + " outside 1..16384 texels per side");
-    std::vector<std::uint8_t> data(std::size_t(w) * h * nch);
-    if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::UINT8, data.data())) {
-        std::string msg = in->geterror();
-        throw InputError(file, "cannot decode image" + (msg.empty() ? "" : ": " + msg));
-    }
+    // Not zeroed: OpenImageIO writes every byte, or reports an error and the buffer is dropped
+    // (pages of a failed read are never touched).
+    const auto data = std::make_unique_for_overwrite<std::uint8_t[]>(std::size_t(w) * h * nch);
+    // A truncated file can read "successfully" with the missing rows black; OpenImageIO then
+    // still records the error, so has_error() is checked as well as the result.
+    const bool ok = in->read_image(0, 0, 0, nch, OIIO::TypeDesc::UINT8, data.get());
+    if (!ok || in->has_error())
+        fail_image(file, where, "cannot decode: " + oiio_message(in->geterror(), "read error"));
     in->close();
     int alpha = spec.alpha_channel;
     if (alpha < 0 || alpha >= nch) alpha = nch == 2 ? 1 : nch >= 4 ? 3 : -1;
@@ -124,7 +179,7 @@ MipLevel load_image(const std::string& file) {
 MipChain make_texture(const TextureDesc& desc) {
     switch (desc.kind) {
     case TextureKind::Image:
-        return build_mip_chain(desc.name, load_image(desc.file));
+        return build_mip_chain(desc.name, load_image(desc.file, desc.where));
     case TextureKind::Checker:
         return build_mip_chain(desc.name,
                                make_checker(desc.width, desc.height, desc.squares, desc.colors));
@@ -143,9 +198,16 @@ MipChain make_texture(const TextureDesc& desc) {
         return chain;
     }
     case TextureKind::ContourGlyphs:
-        return build_mip_chain(desc.name, make_glyph_texture(desc.text, desc.width, desc.height));
+        try {
+            return build_mip_chain(desc.name,
+                                   make_glyph_texture(desc.text, desc.width, desc.height));
+        } catch (const InputError& e) {
+            if (desc.where.empty()) throw;
+            throw InputError(desc.where, e.what());
+        }
     }
-    throw InputError(desc.name, "unknown texture kind");
+    throw InputError(desc.where.empty() ? printable(desc.name) : desc.where,
+                     "unknown texture kind");
 }
 
 } // namespace texsim

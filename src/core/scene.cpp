@@ -10,13 +10,20 @@
 #include "core/scene_volume_parse.hpp"
 #include "core/strict_json.hpp"
 #include "texsim/error.hpp"
+#include "texsim/texture.hpp"
 
 namespace texsim {
 
 namespace {
 
 constexpr double kCoordLimit = 1e6; // world coordinates, |x| ≤ 1e6
-constexpr int kMaxTextureSize = 16384;
+constexpr int kMaxTextureSize = kMaxImageSide;
+
+// OpenImageIO's message, first line only (a truncated file gives one line per missing strip).
+std::string oiio_message(std::string msg) {
+    if (const auto nl = msg.find('\n'); nl != std::string::npos) msg.resize(nl);
+    return msg.empty() ? "not an image OpenImageIO reads" : printable(msg, 200);
+}
 
 std::string resolve(const std::string& scene_file, const std::string& rel) {
     const std::filesystem::path p(rel);
@@ -42,7 +49,7 @@ std::array<int, 2> size2(const JsonNode& n, int lo, int hi) {
 }
 
 Camera parse_camera(const JsonNode& node) {
-    JsonObject o(node);
+    JsonObject o(node, {"position", "look_at", "up", "fov_y_deg", "resolution"});
     Camera c;
     c.position = vec3(o.at("position"));
     c.look_at = vec3(o.at("look_at"));
@@ -74,39 +81,21 @@ void require_regular_file(const JsonNode& node, const std::string& path, const c
     else if (!std::filesystem::is_regular_file(st))
         why = "not a regular file";
     if (!why.empty())
-        throw InputError(node.file() + ": " + node.path(),
-                         std::string("cannot read ") + what + " '" + path + "': " + why);
-}
-
-void check_image_file(const JsonNode& node, const std::string& path) {
-    require_regular_file(node, path, "image");
-    auto in = OIIO::ImageInput::open(path);
-    if (!in) {
-        std::string why = OIIO::geterror();
-        if (why.empty()) why = "cannot open";
-        throw InputError(node.file() + ": " + node.path(),
-                         "cannot read image '" + path + "': " + why);
-    }
-    const auto& spec = in->spec();
-    if (spec.width < 1 || spec.height < 1 || spec.width > kMaxTextureSize ||
-        spec.height > kMaxTextureSize || spec.depth != 1) {
-        throw InputError(node.file() + ": " + node.path(),
-                         "image '" + path + "' is " + std::to_string(spec.width) + "x" +
-                             std::to_string(spec.height) + "x" + std::to_string(spec.depth) +
-                             "; 2D images of 1 to 16384 texels a side are supported");
-    }
-    in->close();
+        throw InputError(node.where(), std::string("cannot read ") + what + " '" +
+                                           printable_path(path) + "': " + why);
 }
 
 TextureDesc parse_texture(const std::string& name, const JsonNode& node) {
-    JsonObject o(node);
+    JsonObject o(node, {"type", "file", "size", "squares", "colors", "text"});
     TextureDesc t;
     t.name = name;
+    t.where = node.where();
     t.kind = TextureKind(o.at("type").choice({"image", "checker", "mip_colors", "contour_glyphs"}));
     if (t.kind == TextureKind::Image) {
         const JsonNode f = o.at("file");
         t.file = resolve(node.file(), f.string());
-        check_image_file(f, t.file);
+        t.where = f.where();
+        check_image_header(t.file, t.where); // the pixels are read when the pipeline is built
     } else {
         const auto sz = size2(o.at("size"), 1, kMaxTextureSize);
         t.width = sz[0];
@@ -123,6 +112,11 @@ TextureDesc parse_texture(const std::string& name, const JsonNode& node) {
         if (auto n = o.get("text")) {
             t.text = n->string();
             if (t.text.empty() || t.text.size() > 64) n->fail("expected 1 to 64 glyphs");
+            for (const char c : t.text)
+                if (glyph_charset().find(c) == std::string::npos)
+                    n->fail("no glyph for '" + printable(std::string_view(&c, 1)) + "' (have \"" +
+                            glyph_charset() + "\")");
+            t.where = n->where();
         }
     }
     o.finish();
@@ -134,7 +128,7 @@ Wrap parse_wrap(const JsonNode& n) {
 }
 
 TextureBinding parse_binding(const JsonNode& node, const std::map<std::string, std::size_t>& ids) {
-    JsonObject o(node);
+    JsonObject o(node, {"ref", "wrap", "filter", "lod_bias", "min_lod", "max_lod", "border_color"});
     TextureBinding b;
     const JsonNode ref = o.at("ref");
     const auto it = ids.find(ref.string());
@@ -161,7 +155,7 @@ TextureBinding parse_binding(const JsonNode& node, const std::map<std::string, s
 }
 
 ContourLayer parse_layer(const JsonNode& node, const std::map<std::string, std::size_t>& ids) {
-    JsonObject o(node);
+    JsonObject o(node, {"texture", "color"});
     ContourLayer l;
     if (auto n = o.get("texture")) l.texture = parse_binding(*n, ids);
     if (auto n = o.get("color")) l.color = color(*n);
@@ -180,7 +174,7 @@ void parse_plane_keys(JsonObject& o, Object& ob) {
 }
 
 Placement parse_placement(const JsonNode& node) {
-    JsonObject o(node);
+    JsonObject o(node, {"translate", "rotate_deg", "scale"});
     Placement p;
     if (auto n = o.get("translate")) p.translate = vec3(*n);
     if (auto n = o.get("rotate_deg")) {
@@ -200,27 +194,27 @@ constexpr int kMaxHeightSamples = 4096;
 
 HeightField heights_from_image(const JsonNode& node, const std::string& path, double scale) {
     require_regular_file(node, path, "height image");
+    const std::string name = printable_path(path);
     auto in = OIIO::ImageInput::open(path);
-    if (!in) {
-        std::string why = OIIO::geterror();
-        if (why.empty()) why = "cannot open";
-        throw InputError(node.file() + ": " + node.path(),
-                         "cannot read height image '" + path + "': " + why);
-    }
+    if (!in)
+        throw InputError(node.where(), "cannot read height image '" + name +
+                                           "': " + oiio_message(OIIO::geterror()));
     const OIIO::ImageSpec spec = in->spec();
-    if (spec.width < 2 || spec.height < 2 || spec.width > kMaxHeightSamples ||
-        spec.height > kMaxHeightSamples || spec.depth != 1) {
-        throw InputError(node.file() + ": " + node.path(),
-                         "height image '" + path + "' is " + std::to_string(spec.width) + "x" +
-                             std::to_string(spec.height) +
-                             "; 2 to 4096 samples a side are supported");
+    if (spec.deep || spec.nchannels < 1 || spec.width < 2 || spec.height < 2 ||
+        spec.width > kMaxHeightSamples || spec.height > kMaxHeightSamples || spec.depth != 1) {
+        throw InputError(node.where(),
+                         "height image '" + name + "' is " + std::to_string(spec.width) + "x" +
+                             std::to_string(spec.height) + (spec.deep ? " deep" : "") +
+                             "; flat 2D images of 2 to 4096 samples a side are "
+                             "supported");
     }
-    // The first channel, as OpenImageIO converts it to float: 0 … 1 for integer formats.
+    // The first channel, as OpenImageIO converts it to float: 0 … 1 for integer formats. A
+    // truncated file can read "successfully" with rows missing; has_error() tells.
     std::vector<float> px(std::size_t(spec.width) * std::size_t(spec.height));
-    if (!in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, px.data())) {
-        throw InputError(node.file() + ": " + node.path(),
-                         "cannot read height image '" + path + "': " + in->geterror());
-    }
+    const bool ok = in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, px.data());
+    if (!ok || in->has_error())
+        throw InputError(node.where(), "cannot read height image '" + name +
+                                           "': " + oiio_message(in->geterror()));
     in->close();
     HeightField h;
     h.width = spec.width;
@@ -229,10 +223,9 @@ HeightField heights_from_image(const JsonNode& node, const std::string& path, do
     for (std::size_t i = 0; i < px.size(); ++i) {
         const double z = scale * double(px[i]);
         if (!std::isfinite(z) || std::fabs(z) > 1) {
-            throw InputError(node.file() + ": " + node.path(),
-                             "height image '" + path + "' sample " + std::to_string(i) +
-                                 " times height_scale is " + std::to_string(z) +
-                                 "; heights must lie in [-1, 1]");
+            throw InputError(node.where(), "height image '" + name + "' sample " +
+                                               std::to_string(i) + " times height_scale is " +
+                                               std::to_string(z) + "; heights must lie in [-1, 1]");
         }
         h.z.push_back(z);
     }
@@ -300,7 +293,11 @@ void parse_free_form_keys(JsonObject& o, Object& ob) {
 
 Object parse_object(const JsonNode& node, const std::map<std::string, std::size_t>& ids,
                     const VolumeSceneDesc& volume) {
-    JsonObject o(node);
+    std::vector<std::string> known = {
+        "type",      "origin",  "u_axis",       "v_axis",  "radii", "radius",  "half_height",
+        "placement", "mapping", "height_scale", "heights", "color", "texture", "contour"};
+    for (const char* k : object_shading_keys()) known.emplace_back(k);
+    JsonObject o(node, std::move(known));
     Object ob;
     ob.kind = ObjectKind(o.at("type").choice(
         {"plane", "sphere", "ellipsoid", "cylinder", "cone", "paraboloid", "box", "heightnet"}));
@@ -312,7 +309,7 @@ Object parse_object(const JsonNode& node, const std::map<std::string, std::size_
     if (auto n = o.get("texture")) ob.texture = parse_binding(*n, ids);
     if (auto n = o.get("contour")) {
         if (is_free_form(ob.kind)) n->fail("contour textures are supported on planes only");
-        JsonObject c(*n);
+        JsonObject c(*n, {"shape", "inside", "outside"});
         ContourBinding cb;
         cb.shape = parse_binding(c.at("shape"), ids);
         if (auto m = c.get("inside")) cb.inside = parse_layer(*m, ids);
@@ -332,7 +329,10 @@ Scene load_scene(const std::string& path) {
     const nlohmann::json j = read_json_file(path);
     Scene s;
     s.file = path;
-    JsonObject top(JsonNode(j, path, ""));
+    std::vector<std::string> known = {"camera",  "textures",   "objects",
+                                      "effects", "background", "hardware"};
+    for (const char* k : volume_scene_keys()) known.emplace_back(k);
+    JsonObject top(JsonNode(j, path, ""), std::move(known)); // unknown keys first
     s.camera = parse_camera(top.at("camera"));
 
     std::map<std::string, std::size_t> ids;
@@ -354,7 +354,7 @@ Scene load_scene(const std::string& path) {
         s.objects.push_back(parse_object(o, ids, s.volume));
 
     if (auto n = top.get("effects")) {
-        JsonObject e(*n);
+        JsonObject e(*n, {"mipmap", "contour"});
         if (auto m = e.get("mipmap")) s.effects.mipmap = m->boolean();
         if (auto m = e.get("contour")) s.effects.contour = m->boolean();
         e.finish();
@@ -363,8 +363,7 @@ Scene load_scene(const std::string& path) {
     if (auto n = top.get("hardware")) {
         if (n->raw().is_string()) {
             const std::string cfg = resolve(path, n->string());
-            if (!std::filesystem::exists(cfg))
-                n->fail("hardware configuration file '" + cfg + "' does not exist");
+            require_regular_file(*n, cfg, "hardware configuration file");
             s.hardware = load_config_file(cfg);
         } else {
             s.hardware = config_from_json(n->raw(), path, "hardware");
