@@ -118,8 +118,13 @@ std::uint64_t config_hash(const HardwareConfig& c);
 std::string hash_hex(std::uint64_t h); // 16 lowercase hex digits
 
 nlohmann::json to_json(const HardwareConfig& c);
+// The rules between knobs, which their ranges alone do not ensure: the texel cache holds at
+// least as many lines (cache.size_kib · 1024 / cache.line_bytes) as it has ways. InputError
+// naming `where` otherwise. Every configuration read from JSON is checked.
+void check_config_consistency(const HardwareConfig& c, const std::string& where);
 // Strict: unknown groups or keys, wrong types and out-of-range values throw InputError naming
-// `file` and the JSON path (prefix + "persp.newton_steps").
+// `file` and the JSON path (prefix + "persp.newton_steps"), and so does a configuration that
+// breaks a rule of check_config_consistency (naming prefix + "cache.ways").
 HardwareConfig config_from_json(const nlohmann::json& j, const std::string& file,
                                 const std::string& path_prefix);
 HardwareConfig load_config_file(const std::string& path);

@@ -58,6 +58,7 @@ void apply_sets(Scene& scene, const std::vector<std::string>& sets) {
                                           "of `texsim config`)");
         scene.hardware.*(k->member) = parse_knob_value(*k, s.substr(eq + 1), "--set " + s);
     }
+    if (!sets.empty()) check_config_consistency(scene.hardware, "--set");
 }
 
 } // namespace

@@ -195,10 +195,14 @@ std::vector<PointResult> run_sweep(const SweepOptions& o, std::ostream& progress
     std::vector<PointResult> points(combos.size());
     for (std::size_t i = 0; i < combos.size(); ++i) {
         HardwareConfig c = base.hardware;
+        std::string point; // "cache.ways=8, cache.size_kib=1", for an inconsistent point
         for (std::size_t k = 0; k < axes.size(); ++k) {
             points[i].values.push_back(axes[k].values[combos[i][k]]);
             c.*(axes[k].knob->member) = points[i].values.back();
+            point += (k ? ", " : "") + axes[k].knob->name() + "=" +
+                     axes[k].knob->value_name(points[i].values.back());
         }
+        check_config_consistency(c, "--vary (sweep point " + point + ")"); // before any runs
         configs.push_back(c);
     }
 

@@ -1,5 +1,6 @@
 #include "texsim/config.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <iomanip>
 #include <ostream>
@@ -101,19 +102,40 @@ nlohmann::json to_json(const HardwareConfig& c) {
     return j;
 }
 
+void check_config_consistency(const HardwareConfig& c, const std::string& where) {
+    // The texel cache needs one complete set: at least as many lines as ways.
+    const std::int64_t lines = c.cache_size_kib * 1024 / c.cache_line_bytes;
+    if (lines < c.cache_ways)
+        throw InputError(where, std::to_string(c.cache_size_kib) + " KiB (cache.size_kib) of " +
+                                    std::to_string(c.cache_line_bytes) +
+                                    "-byte lines (cache.line_bytes) is " + std::to_string(lines) +
+                                    " line(s), fewer than the " + std::to_string(c.cache_ways) +
+                                    " ways (cache.ways): a set needs a line for each way");
+}
+
 HardwareConfig config_from_json(const nlohmann::json& j, const std::string& file,
                                 const std::string& path_prefix) {
     HardwareConfig c;
-    JsonObject top(JsonNode(j, file, path_prefix));
-    for (const std::string& group : top.keys()) {
-        bool known = false;
-        for (const auto& k : knobs()) known = known || k.group == group;
-        if (!known) {
-            throw InputError(file + ": " +
-                                 (path_prefix.empty() ? group : path_prefix + "." + group),
-                             "unknown configuration group");
+    std::vector<std::string> groups;
+    for (const auto& k : knobs())
+        if (std::find(groups.begin(), groups.end(), k.group) == groups.end())
+            groups.emplace_back(k.group);
+    const JsonNode root(j, file, path_prefix);
+    if (j.is_object()) {
+        for (const auto& item : j.items()) {
+            if (std::find(groups.begin(), groups.end(), item.key()) != groups.end()) continue;
+            const std::string near = nearest_key(item.key(), groups);
+            throw InputError(root.child(item.key()).where(),
+                             "unknown configuration group" +
+                                 (near.empty() ? "" : " (did you mean '" + near + "'?)"));
         }
-        JsonObject g(top.at(group));
+    }
+    JsonObject top(root, groups);
+    for (const std::string& group : top.keys()) {
+        std::vector<std::string> keys;
+        for (const auto& k : knobs())
+            if (k.group == group) keys.emplace_back(k.key);
+        JsonObject g(top.at(group), std::move(keys));
         for (const auto& k : knobs()) {
             if (k.group != group) continue;
             const auto v = g.get(std::string(k.key));
@@ -136,6 +158,8 @@ HardwareConfig config_from_json(const nlohmann::json& j, const std::string& file
         g.finish();
     }
     top.finish();
+    check_config_consistency(
+        c, file + ": " + (path_prefix.empty() ? "cache.ways" : path_prefix + ".cache.ways"));
     return c;
 }
 
