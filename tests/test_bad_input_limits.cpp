@@ -308,7 +308,7 @@ TEST_CASE("limits: a truncated TIFF is an error naming the scene, the JSON path 
     }
 }
 
-TEST_CASE("limits: a truncated height image is an error naming the scene and the image") {
+TEST_CASE("limits: a truncated or oversized height image names the scene and the image") {
     TempDir dir;
     const std::string cut = write_truncated_tiff(dir, "heights.tif");
     std::string scene_text = read_all(texsim::testing::source_path("scenes/heightnet.json"));
@@ -318,6 +318,9 @@ TEST_CASE("limits: a truncated height image is an error naming the scene and the
     const std::string scene = dir.write("scene.json", scene_text);
     const ProcessResult r = expect_refused({"info", scene}, {scene, "heights", cut}, dir.path());
     CHECK(r.err.find("Read error") != std::string::npos);
+    // Within 4096 samples a side but 2 GiB of pixels (128 channels): refused by the header.
+    write_tiff_claiming(cut, 4096, 4096, 128, OIIO::TypeDesc::UINT8);
+    expect_refused({"info", scene}, {scene, "heights", cut, "more than the limit"}, dir.path());
 }
 
 TEST_CASE("strict JSON: a key given twice is an error naming its path") {

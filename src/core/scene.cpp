@@ -208,6 +208,14 @@ HeightField heights_from_image(const JsonNode& node, const std::string& path, do
                              "; flat 2D images of 2 to 4096 samples a side are "
                              "supported");
     }
+    // OpenImageIO reads whole pixels before it picks the first channel.
+    const std::uint64_t bytes =
+        std::uint64_t(spec.width) * std::uint64_t(spec.height) * spec.pixel_bytes(true);
+    if (bytes > kMaxImageBytes)
+        throw InputError(node.where(), "height image '" + name + "' holds " +
+                                           std::to_string(bytes) + " bytes of pixels, more than " +
+                                           "the limit of " + std::to_string(kMaxImageBytes) +
+                                           " (1 GiB)");
     // The first channel, as OpenImageIO converts it to float: 0 … 1 for integer formats. A
     // truncated file can read "successfully" with rows missing; has_error() tells.
     std::vector<float> px(std::size_t(spec.width) * std::size_t(spec.height));
