@@ -224,6 +224,32 @@ TEST_CASE("outputs: an output that is one of the run's inputs is refused") {
     expect_refused({"render", image_scene, "-o", dir.file("tex.png")}, {"tex.png", "inputs"},
                    dir.path());
     CHECK(read_all(dir.file("tex.png")) == png_before);
+    // The hardware configuration file the scene names.
+    const std::string hw_text = R"({"persp": {"newton_steps": 2}})";
+    const std::string hw = dir.write("hw.json", hw_text);
+    const std::string hw_scene = dir.write(
+        "hw_scene.json", replaced_once(kScene, "\n}", ",\n  \"hardware\": \"hw.json\"\n}"));
+    REQUIRE(run_texsim({"trace", hw_scene, "-o", dir.file("ok.trace"), "-q"}).status == 0);
+    fs::remove(dir.file("ok.trace"));
+    expect_refused({"render", hw_scene, "-o", dir.file("a.exr"), "--trace", hw},
+                   {"hw.json", "inputs"}, dir.path());
+    CHECK(read_all(hw) == hw_text);
+    // A height net's height image.
+    write_rgba8_image(dir.file("heights.png"), 4, 4, std::vector<unsigned char>(64, 100));
+    const std::string heights_before = read_all(dir.file("heights.png"));
+    const std::string net_scene = dir.write(
+        "net.json",
+        replaced_once(
+            kScene,
+            R"({"type": "plane", "origin": [-2, 0, 0], "u_axis": [4, 0, 0], "v_axis": [0, 0, 4],)",
+            R"({"type": "heightnet", "heights": "heights.png", "placement": {"translate": [0, 0, 4]}, "mapping": "linear",)"));
+    const ProcessResult ok = run_texsim({"trace", net_scene, "-o", dir.file("ok.trace"), "-q"});
+    INFO("stderr: " << ok.err);
+    REQUIRE(ok.status == 0);
+    fs::remove(dir.file("ok.trace"));
+    expect_refused({"trace", net_scene, "-o", dir.file("heights.png")}, {"heights.png", "inputs"},
+                   dir.path());
+    CHECK(read_all(dir.file("heights.png")) == heights_before);
 }
 
 TEST_CASE("outputs: an output name of 255 bytes works; 256 is refused by name") {

@@ -83,6 +83,7 @@ struct Placement {
 struct HeightField {
     int width = 0, height = 0;
     std::vector<double> z;
+    std::string file; // the image the heights were read from ("" when given inline)
 };
 
 struct Object {
@@ -113,7 +114,8 @@ struct Effects {
 };
 
 struct Scene {
-    std::string file; // the scene file as given
+    std::string file;          // the scene file as given
+    std::string hardware_file; // the hardware configuration file it names ("" when inline)
     Camera camera;
     std::vector<TextureDesc> textures;
     std::vector<Object> objects;

@@ -290,9 +290,11 @@ void parse_free_form_keys(JsonObject& o, Object& ob) {
         double scale = 1;
         if (auto n = o.get("height_scale")) scale = n->number(-kCoordLimit, kCoordLimit);
         const JsonNode h = o.at("heights");
-        if (h.raw().is_string())
-            ob.heights = heights_from_image(h, resolve(h.file(), h.string()), scale);
-        else if (h.raw().is_array())
+        if (h.raw().is_string()) {
+            const std::string file = resolve(h.file(), h.string());
+            ob.heights = heights_from_image(h, file, scale);
+            ob.heights.file = file;
+        } else if (h.raw().is_array())
             ob.heights = heights_inline(h, scale);
         else
             h.fail("expected an image file name or an array of rows of samples");
@@ -373,6 +375,7 @@ Scene load_scene(const std::string& path) {
             const std::string cfg = resolve(path, n->string());
             require_regular_file(*n, cfg, "hardware configuration file");
             s.hardware = load_config_file(cfg);
+            s.hardware_file = cfg;
         } else {
             s.hardware = config_from_json(n->raw(), path, "hardware");
         }
