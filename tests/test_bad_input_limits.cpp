@@ -35,14 +35,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kScene = R"({
-  "camera": {"position": [0, 1, 0], "look_at": [0, 0.5, 10], "fov_y_deg": 60,
-             "resolution": [16, 12]},
-  "textures": {"t": {"type": "checker", "size": [32, 32], "squares": 4}},
-  "objects": [{"type": "plane", "origin": [-2, 0, 0], "u_axis": [4, 0, 0], "v_axis": [0, 0, 4],
-               "texture": {"ref": "t", "wrap": "repeat", "filter": "trilinear"}}],
-  "hardware": {"persp": {"newton_steps": 2}}
-})";
+const std::string& kScene = texsim::testing::kSmallScene;
 
 const std::string kChecker = R"({"type": "checker", "size": [32, 32], "squares": 4})";
 const std::string kHardware = R"("hardware": {"persp": {"newton_steps": 2}})";

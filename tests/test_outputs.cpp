@@ -23,13 +23,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kScene = R"({
-  "camera": {"position": [0, 1, 0], "look_at": [0, 0.5, 10], "fov_y_deg": 60,
-             "resolution": [16, 12]},
-  "textures": {"t": {"type": "checker", "size": [32, 32], "squares": 4}},
-  "objects": [{"type": "plane", "origin": [-2, 0, 0], "u_axis": [4, 0, 0], "v_axis": [0, 0, 4],
-               "texture": {"ref": "t", "wrap": "repeat", "filter": "trilinear"}}]
-})";
+const std::string& kScene = texsim::testing::kSmallScene;
 
 bool is_symlink(const std::string& p) {
     std::error_code ec;
@@ -228,7 +222,8 @@ TEST_CASE("outputs: an output that is one of the run's inputs is refused") {
     const std::string hw_text = R"({"persp": {"newton_steps": 2}})";
     const std::string hw = dir.write("hw.json", hw_text);
     const std::string hw_scene = dir.write(
-        "hw_scene.json", replaced_once(kScene, "\n}", ",\n  \"hardware\": \"hw.json\"\n}"));
+        "hw_scene.json", replaced_once(kScene, R"("hardware": {"persp": {"newton_steps": 2}})",
+                                       R"("hardware": "hw.json")"));
     REQUIRE(run_texsim({"trace", hw_scene, "-o", dir.file("ok.trace"), "-q"}).status == 0);
     fs::remove(dir.file("ok.trace"));
     expect_refused({"render", hw_scene, "-o", dir.file("a.exr"), "--trace", hw},

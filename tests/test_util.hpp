@@ -21,6 +21,17 @@
 
 namespace texsim::testing {
 
+// A small scene for the process tests: 16 × 12 pixels, one checkered plane, an inline hardware
+// configuration.
+inline const std::string kSmallScene = R"({
+  "camera": {"position": [0, 1, 0], "look_at": [0, 0.5, 10], "fov_y_deg": 60,
+             "resolution": [16, 12]},
+  "textures": {"t": {"type": "checker", "size": [32, 32], "squares": 4}},
+  "objects": [{"type": "plane", "origin": [-2, 0, 0], "u_axis": [4, 0, 0], "v_axis": [0, 0, 4],
+               "texture": {"ref": "t", "wrap": "repeat", "filter": "trilinear"}}],
+  "hardware": {"persp": {"newton_steps": 2}}
+})";
+
 class TempDir {
 public:
     TempDir() {
