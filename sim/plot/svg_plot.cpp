@@ -4,11 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
-#include <unistd.h>
-
-#include "texsim/error.hpp"
 
 namespace texsim::plot {
 
@@ -223,24 +219,6 @@ std::string to_svg(const LinePlot& p) {
     }
     o << "</svg>\n";
     return o.str();
-}
-
-void write_svg(const LinePlot& plot, const std::string& path) {
-    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary);
-        if (!out) throw InputError(path, "cannot create the plot file");
-        out << to_svg(plot);
-        out.close();
-        if (!out) {
-            std::remove(tmp.c_str());
-            throw InputError(path, "cannot write the plot file");
-        }
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        throw InputError(path, "cannot rename the plot file into place");
-    }
 }
 
 } // namespace texsim::plot

@@ -40,7 +40,6 @@ struct LinePlot {
 
 // The SVG document (deterministic: same plot, same bytes).
 std::string to_svg(const LinePlot& plot);
-// Writes it to PATH (through a temporary file renamed onto it); InputError on failure.
-void write_svg(const LinePlot& plot, const std::string& path);
+// Callers write it as one of their run's outputs (docs/outputs.md).
 
 } // namespace texsim::plot
