@@ -267,8 +267,10 @@ TEST_CASE("limits: an image header beyond 1 GiB of pixels is refused before any 
     write_tiff_claiming(wide, 16384, 16384, 64, OIIO::TypeDesc::UINT8);
     const std::string deep16 = dir.file("rgba16.tif");
     write_tiff_claiming(deep16, 16384, 16384, 4, OIIO::TypeDesc::UINT16);
-    for (const auto& [file, pixel] : {std::pair{wide, std::string("64 channels, 64 bytes")},
-                                      std::pair{deep16, std::string("4 channels, 8 bytes")}}) {
+    for (const auto& c : {std::pair{wide, std::string("64 channels, 64 bytes")},
+                          std::pair{deep16, std::string("4 channels, 8 bytes")}}) {
+        const std::string& file = c.first;
+        const std::string& pixel = c.second;
         CAPTURE(file);
         const std::string scene = dir.write("scene.json", image_scene(file));
         expect_scene_refused(dir, scene,

@@ -25,6 +25,19 @@ namespace {
 
 const std::string& kScene = texsim::testing::kSmallScene;
 
+// Whether this build has AddressSanitizer (gcc defines __SANITIZE_ADDRESS__, clang tells by
+// __has_feature).
+#if defined(__SANITIZE_ADDRESS__)
+#define TEXSIM_HAS_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TEXSIM_HAS_ASAN 1
+#endif
+#endif
+#ifndef TEXSIM_HAS_ASAN
+#define TEXSIM_HAS_ASAN 0
+#endif
+
 bool is_symlink(const std::string& p) {
     std::error_code ec;
     return fs::is_symlink(fs::symlink_status(p, ec));
@@ -368,10 +381,11 @@ TEST_CASE("outputs: numeric options reject NaN, infinities and values outside th
          "--divide"},
         {{"diff", scene, scene, "--max", "-1"}, "--max"},
     };
-    for (const auto& [args, option] : cases) {
+    for (const auto& c : cases) {
+        const auto& args = c.first;
         CAPTURE(args[0]);
         CAPTURE(args[args.size() - 1]);
-        expect_refused(args, {option}, dir.path());
+        expect_refused(args, {c.second}, dir.path());
     }
 }
 
@@ -424,14 +438,19 @@ TEST_CASE("outputs: timing-study checks its outputs and inputs before it simulat
     CHECK_FALSE(fs::exists(dir.file("study.md")));
 }
 
-TEST_CASE("outputs: running out of memory is exit 2 with a plain message and no output") {
+// Not under AddressSanitizer: its operator new reports and aborts when memory runs out, it never
+// throws std::bad_alloc, so the behaviour tested here cannot happen there (the Release and
+// clang builds run it).
+TEST_CASE("outputs: running out of memory is exit 2 with a plain message and no output" *
+          doctest::skip(TEXSIM_HAS_ASAN != 0)) {
     TempDir dir;
     // The timing model of a 16384 × 16384 frame needs gigabytes; 1.5 GB of address space is
     // not enough (it used to end in "internal error: std::bad_alloc").
     const std::string err = dir.file("err.txt");
     fs::create_directory(dir.file("out"));
+    const std::string limit = "ulimit -v 1500000; ";
     const std::string command =
-        "ulimit -v 1500000; exec '" + std::string(TEXSIM_BINARY) + "' render '" +
+        limit + "exec '" + std::string(TEXSIM_BINARY) + "' render '" +
         source_path("scenes/regress/plane_checker.json") + "' -o '" + dir.file("out/x.exr") +
         "' --timing --resolution 16384x16384 --threads 1 2>'" + err + "' >/dev/null";
     const int status = std::system(command.c_str()); // sh -c, with its ulimit
