@@ -314,6 +314,18 @@ struct NumeratorArrays {
         b.count = count;
         return b;
     }
+    // A Numerators' batch: its arrays read in place, or the affine ones made here.
+    FastSampler::Batch batch(const FastSampler::Numerators& n, const int* x, int y, int count) {
+        if (n.affine) return batch([&](int k) { return n.at(k); }, x, y, count);
+        FastSampler::Batch b;
+        b.u = n.u;
+        b.v = n.v;
+        b.w = n.w;
+        b.x = x;
+        b.y = y;
+        b.count = count;
+        return b;
+    }
 };
 
 } // namespace
@@ -321,7 +333,7 @@ struct NumeratorArrays {
 void FastSampler::colour_batch(const Numerators& n, const int* x, int y, int count,
                                const Results& out) const {
     NumeratorArrays arrays;
-    Batch b = arrays.batch([&](int k) { return n.at(k); }, x, y, count);
+    Batch b = arrays.batch(n, x, y, count);
     std::uint32_t colour[kBatch];
     b.color = colour;
     b.t_unrounded = out.t_unrounded;
@@ -335,7 +347,7 @@ void FastSampler::colour_batch(const Numerators& n, const int* x, int y, int cou
 void FastSampler::stage_batch(const Numerators& n, const int* x, int y, int count,
                               StageSample* out) const {
     NumeratorArrays arrays;
-    Batch b = arrays.batch([&](int k) { return n.at(k); }, x, y, count);
+    Batch b = arrays.batch(n, x, y, count);
     b.stages = out;
     HWY_DYNAMIC_DISPATCH(sample_kernel)(tables_->constants, b);
 }
