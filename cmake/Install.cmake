@@ -15,6 +15,8 @@ foreach(layer geometry unit testbench plot timing verify tools c)
 endforeach()
 
 install(TARGETS texsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The image I/O module (src/image_io/image_io.hpp), found by texsim at ../lib/texsim.
+install(TARGETS texsim_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/texsim)
 install(TARGETS ${TEXSIM_INSTALLED_LIBRARIES} EXPORT texsimTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # <texsim/*.hpp> (and the C API's <texsim/texsim.h>), and the layers' headers under texsim/sim
@@ -31,7 +33,6 @@ configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/texsimConfig.cmake.in
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/texsimConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/texsimConfig.cmake ${PROJECT_BINARY_DIR}/texsimConfigVersion.cmake
-              ${CMAKE_CURRENT_LIST_DIR}/openimageio_debian.cmake
         DESTINATION ${TEXSIM_CMAKE_DIR})
 
 # pkg-config: the prefix is the one given at install time (cmake --install --prefix DIR), so

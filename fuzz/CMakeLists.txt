@@ -16,7 +16,9 @@ target_include_directories(texsim_model_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/includ
 target_compile_definitions(texsim_model_fuzz PUBLIC TEXSIM_VERSION="${PROJECT_VERSION}")
 target_compile_options(texsim_model_fuzz PRIVATE ${TEXSIM_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
 target_link_libraries(texsim_model_fuzz PUBLIC nlohmann_json::nlohmann_json glm::glm texsim_highway
-                                        OpenImageIO::OpenImageIO zstd::libzstd_shared)
+                                        zstd::libzstd_shared ${CMAKE_DL_LIBS})
+# Scenes naming image files read them through the image I/O module (src/image_io).
+add_dependencies(texsim_model_fuzz texsim_oiio)
 
 foreach(name fuzz_scene fuzz_trace)
   add_executable(${name} ${name}.cpp)

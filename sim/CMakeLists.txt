@@ -47,8 +47,10 @@ add_library(texsim_testbench STATIC
   testbench/trace_sink.cpp
   testbench/volume_trace.cpp)
 target_include_directories(texsim_testbench PUBLIC ${TEXSIM_SIM_INCLUDE})
-# OpenImageIO writes the EXR (exr_sink.cpp); no header of the testbench names it.
-target_link_libraries(texsim_testbench PUBLIC texsim_unit PRIVATE OpenImageIO::OpenImageIO)
+# The EXR is written through the image I/O module (src/image_io); no header of the testbench
+# names it.
+target_link_libraries(texsim_testbench PUBLIC texsim_unit)
+target_include_directories(texsim_testbench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 add_library(texsim_plot STATIC plot/svg_plot.cpp)
 target_include_directories(texsim_plot PUBLIC ${TEXSIM_SIM_INCLUDE})
@@ -89,8 +91,7 @@ add_library(texsim_tools STATIC
   cli/cmd_render.cpp
   cli/cmd_sweep.cpp
   cli/cmd_verify.cpp)
-target_link_libraries(texsim_tools PUBLIC texsim_timing texsim_verify CLI11::CLI11
-                                   PRIVATE OpenImageIO::OpenImageIO)
+target_link_libraries(texsim_tools PUBLIC texsim_timing texsim_verify CLI11::CLI11)
 # The manifest loader reads JSON as strictly as the scene loader (src/core/strict_json.hpp).
 target_include_directories(texsim_tools PRIVATE ${PROJECT_SOURCE_DIR}/src)
 

@@ -10,6 +10,8 @@ set(TEXSIM_MODEL_SOURCES
     core/trace.cpp
     core/trace_diff.cpp
     core/zstd_stream.cpp
+    # image files, through the OpenImageIO module loaded on first use
+    image_io/image_io.cpp
     # the SIMD target (the lane code's dispatch)
     lanes/simd.cpp
     # the stages, each with its golden
@@ -37,7 +39,19 @@ target_include_directories(texsim_model PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURC
                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(texsim_model PUBLIC TEXSIM_VERSION="${PROJECT_VERSION}")
-# OpenImageIO reads the image textures inside the model, zstd (de)compresses .zst traces; no
-# public header names either.
+# zstd (de)compresses .zst traces; no public header names it. OpenImageIO is not linked: image
+# files are read and written by the module below, loaded on first use (image_io/image_io.hpp).
 target_link_libraries(texsim_model PUBLIC nlohmann_json::nlohmann_json glm::glm texsim_highway
-                                   PRIVATE OpenImageIO::OpenImageIO zstd::libzstd_shared)
+                                   PRIVATE zstd::libzstd_shared ${CMAKE_DL_LIBS})
+
+# The image I/O module, libtexsim_oiio.so: the only code that links OpenImageIO (the tests
+# aside). Built into BUILD/lib/texsim and installed into LIBDIR/texsim, so that an executable in
+# BUILD/sim, BUILD/tests or PREFIX/bin finds it at ../lib/texsim.
+add_library(texsim_oiio MODULE image_io/oiio_module.cpp)
+target_include_directories(texsim_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(texsim_oiio PRIVATE OpenImageIO::OpenImageIO)
+set_target_properties(texsim_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/texsim)
+set_source_files_properties(image_io/image_io.cpp PROPERTIES COMPILE_DEFINITIONS
+  "TEXSIM_IMAGE_IO_INSTALLED=\"${CMAKE_INSTALL_FULL_LIBDIR}/texsim/libtexsim_oiio.so\";TEXSIM_IMAGE_IO_BUILT=\"${PROJECT_BINARY_DIR}/lib/texsim/libtexsim_oiio.so\"")
+# Whatever reads an image needs the module built.
+add_dependencies(texsim_model texsim_oiio)

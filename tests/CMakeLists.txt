@@ -16,7 +16,7 @@ set(TEXSIM_UNIT_TESTS
   test_volume_mapping test_volume_texture)
 set(TEXSIM_E2E_TESTS
   test_bad_input test_bad_input_limits test_bench test_composed test_contour_render
-  test_freeform test_freeform_scene test_hard_cases test_outputs test_render test_scene
+  test_freeform test_freeform_scene test_hard_cases test_image_io test_outputs test_render test_scene
   test_signals test_regress test_sweep test_threads test_timing_frame test_trace_zstd test_verifier
   test_volume_scene)
 set(TEXSIM_SLOW_TESTS test_bad_input_limits test_outputs)
@@ -52,6 +52,9 @@ endforeach()
 foreach(name ${TEXSIM_E2E_TESTS})
   texsim_add_doctest(${name} e2e)
 endforeach()
+# The image I/O module's loader, in-process and by path (src/image_io/image_io.hpp).
+target_include_directories(test_image_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_compile_definitions(test_image_io PRIVATE TEXSIM_IMAGE_IO_MODULE="$<TARGET_FILE:texsim_oiio>")
 
 # Regression: each scene of scenes/regress/ traced (with the timing model: its per-pixel issue
 # and retire cycles are in the trace, so a timing change is caught) and diffed against its

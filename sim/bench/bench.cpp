@@ -12,10 +12,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <OpenImageIO/oiioversion.h>
-
 #include "bench/oiio_lookups.hpp"
 #include "cli/commands.hpp"
+#include "image_io/image_io.hpp"
 #include "testbench/testbench.hpp"
 #include "texsim/error.hpp"
 #include "texsim/scene.hpp"
@@ -277,7 +276,8 @@ int run_bench(const BenchOptions& o, std::ostream& out, std::ostream& progress) 
     }
     out << "\nlookups/s: per thread, per second of CPU time; wall: all threads, per second of wall "
            "time\n";
-    out << "OpenImageIO " << OIIO_VERSION_STRING << " TextureSystem: " << mega(oiio_rate)
+    out << "OpenImageIO " << image_io::module().library_version
+        << " TextureSystem: " << mega(oiio_rate)
         << " lookups/s per thread; functional model (shade) " << times(one_thread / oiio_rate)
         << " of it per thread (SPEC §7 target 20x)\n";
     return 0;

@@ -4,72 +4,60 @@
 #include <random>
 #include <stdexcept>
 
-#include <OpenImageIO/imageio.h>
-#include <OpenImageIO/texture.h>
-#include <OpenImageIO/ustring.h>
+#include "image_io/image_io.hpp"
 
 namespace texsim::bench {
 
 namespace {
 
-using OIIO::TextureOpt;
+using image_io::TextureOptions;
 
-TextureOpt::Wrap oiio_wrap(Wrap w) {
+image_io::TextureWrap oiio_wrap(Wrap w) {
     switch (w) {
     case Wrap::Repeat:
-        return TextureOpt::WrapPeriodic;
+        return image_io::TextureWrap::Periodic;
     case Wrap::MirroredRepeat:
-        return TextureOpt::WrapMirror;
+        return image_io::TextureWrap::Mirror;
     case Wrap::ClampToEdge:
-        return TextureOpt::WrapClamp;
+        return image_io::TextureWrap::Clamp;
     case Wrap::ClampToBorder:
-        return TextureOpt::WrapBlack;
+        return image_io::TextureWrap::Black;
     }
-    return TextureOpt::WrapDefault;
+    return image_io::TextureWrap::Periodic;
 }
 
-TextureOpt make_opt(const TextureBinding& b, bool mipmap) {
-    TextureOpt opt;
-    opt.swrap = oiio_wrap(b.wrap_s);
-    opt.twrap = oiio_wrap(b.wrap_t);
-    opt.interpmode =
-        b.filter == Filter::Nearest ? TextureOpt::InterpClosest : TextureOpt::InterpBilinear;
-    opt.mipmode = !mipmap                         ? TextureOpt::MipModeNoMIP
-                  : b.filter == Filter::Trilinear ? TextureOpt::MipModeTrilinear
-                                                  : TextureOpt::MipModeOneLevel;
+TextureOptions make_opt(const TextureBinding& b, bool mipmap) {
+    TextureOptions opt;
+    opt.wrap_s = oiio_wrap(b.wrap_s);
+    opt.wrap_t = oiio_wrap(b.wrap_t);
+    opt.interp = b.filter == Filter::Nearest ? image_io::TextureInterp::Closest
+                                             : image_io::TextureInterp::Bilinear;
+    opt.mip = !mipmap                         ? image_io::TextureMip::None
+              : b.filter == Filter::Trilinear ? image_io::TextureMip::Trilinear
+                                              : image_io::TextureMip::OneLevel;
     return opt;
+}
+
+bool same(const TextureOptions& a, const TextureOptions& b) {
+    return a.wrap_s == b.wrap_s && a.wrap_t == b.wrap_t && a.interp == b.interp && a.mip == b.mip;
 }
 
 } // namespace
 
 void write_mip_tiff(const std::string& path, const MipChain& chain) {
-    auto out = OIIO::ImageOutput::create(path);
-    if (!out) throw std::runtime_error("OpenImageIO: cannot create " + path);
-    const bool mipmap = out->supports("mipmap") != 0;
-    for (int L = 0; L < chain.levels_count(); ++L) {
-        const MipLevel& l = chain.levels[std::size_t(L)];
-        OIIO::ImageSpec spec(l.width, l.height, 4, OIIO::TypeDesc::UINT8);
-        spec.tile_width = 16;
-        spec.tile_height = 16;
-        spec.channelnames = {"R", "G", "B", "A"};
-        spec.alpha_channel = 3;
-        spec.attribute("textureformat", "Plain Texture");
-        const auto mode = L == 0   ? OIIO::ImageOutput::Create
-                          : mipmap ? OIIO::ImageOutput::AppendMIPLevel
-                                   : OIIO::ImageOutput::AppendSubimage;
-        if (!out->open(path, spec, mode) ||
-            !out->write_image(OIIO::TypeDesc::UINT8, l.texels.data()))
-            throw std::runtime_error("OpenImageIO: " + out->geterror());
-    }
-    if (!out->close()) throw std::runtime_error("OpenImageIO: " + out->geterror());
+    std::vector<image_io::Rgba8Level> levels;
+    for (const MipLevel& l : chain.levels)
+        levels.push_back({l.width, l.height, l.texels.data()->data()});
+    std::string error;
+    if (!image_io::module().write_mip_tiff(path, levels, error))
+        throw std::runtime_error("OpenImageIO: " + error);
 }
 
 struct OiioLookups::Impl {
     std::filesystem::path dir;
-    OIIO::TextureSystem* ts = nullptr;
-    OIIO::TextureSystem::Perthread* thread_info = nullptr;
-    std::vector<OIIO::TextureSystem::TextureHandle*> handles;
-    std::vector<TextureOpt> options;
+    std::vector<TextureOptions> options;
+    std::vector<image_io::TextureLookup> lookups;
+    std::unique_ptr<image_io::TextureLookups> oiio;
 };
 
 OiioLookups::OiioLookups(const Pipeline& p) : impl_(std::make_unique<Impl>()) {
@@ -77,25 +65,17 @@ OiioLookups::OiioLookups(const Pipeline& p) : impl_(std::make_unique<Impl>()) {
     impl_->dir = std::filesystem::temp_directory_path() /
                  ("texsim-bench-" + std::to_string(rd()) + std::to_string(rd()));
     std::filesystem::create_directories(impl_->dir);
-    // The shared TextureSystem (see tests/test_oiio_crosscheck.cpp on create(false)).
-    impl_->ts = OIIO::TextureSystem::create(true);
-    impl_->ts->attribute("automip", 0);
-    impl_->ts->attribute("autotile", 0);
-    impl_->thread_info = impl_->ts->get_perthread_info();
+    std::vector<std::string> files;
     for (std::size_t i = 0; i < p.textures().size(); ++i) {
-        const std::string file = (impl_->dir / ("t" + std::to_string(i) + ".tif")).string();
-        write_mip_tiff(file, p.textures()[i]);
-        impl_->handles.push_back(
-            impl_->ts->get_texture_handle(OIIO::ustring(file), impl_->thread_info));
+        files.push_back((impl_->dir / ("t" + std::to_string(i) + ".tif")).string());
+        write_mip_tiff(files.back(), p.textures()[i]);
     }
 
     // Lookups share the TextureOpt of their (wrap, filter): one per distinct combination.
-    const auto option_index = [&](const TextureOpt& o) {
-        std::vector<TextureOpt>& all = impl_->options;
+    const auto option_index = [&](const TextureOptions& o) {
+        std::vector<TextureOptions>& all = impl_->options;
         for (std::size_t k = 0; k < all.size(); ++k)
-            if (all[k].swrap == o.swrap && all[k].twrap == o.twrap &&
-                all[k].interpmode == o.interpmode && all[k].mipmode == o.mipmode)
-                return k;
+            if (same(all[k], o)) return k;
         all.push_back(o);
         return all.size() - 1;
     };
@@ -107,16 +87,16 @@ OiioLookups::OiioLookups(const Pipeline& p) : impl_(std::make_unique<Impl>()) {
         const PerspectiveGolden g = perspective_golden_exact(b.persp, x, y);
         const PerspectiveGolden gx = perspective_golden_exact(b.persp, x + 1, y);
         const PerspectiveGolden gy = perspective_golden_exact(b.persp, x, y + 1);
-        OiioLookup l;
+        image_io::TextureLookup l;
         l.texture = std::uint32_t(b.binding.texture);
-        l.binding = std::uint32_t(option_index(make_opt(b.binding, scene.effects.mipmap)));
+        l.options = std::uint32_t(option_index(make_opt(b.binding, scene.effects.mipmap)));
         l.s = float(g.u / tw);
         l.t = float(g.v / th);
         l.dsdx = float((gx.u - g.u) / tw);
         l.dtdx = float((gx.v - g.v) / th);
         l.dsdy = float((gy.u - g.u) / tw);
         l.dtdy = float((gy.v - g.v) / th);
-        lookups_.push_back(l);
+        impl_->lookups.push_back(l);
     };
     for (int y = 0; y < h; ++y) {
         std::vector<PerspectiveNumerators> rows = p.start_row(0, y);
@@ -130,26 +110,26 @@ OiioLookups::OiioLookups(const Pipeline& p) : impl_(std::make_unique<Impl>()) {
                 if (*b) add(**b, x, y);
         }
     }
+    std::string error;
+    impl_->oiio = image_io::module().texture_lookups(files, impl_->options, error);
+    if (!impl_->oiio) throw std::runtime_error("OpenImageIO TextureSystem: " + error);
 }
 
 OiioLookups::~OiioLookups() {
-    impl_->ts->invalidate_all(true);
-    impl_->ts->close_all();
-    OIIO::TextureSystem::destroy(impl_->ts);
+    impl_->oiio.reset();
     std::error_code ec;
     std::filesystem::remove_all(impl_->dir, ec);
 }
 
+std::size_t OiioLookups::size() const {
+    return impl_->lookups.size();
+}
+
 double OiioLookups::run_once() const {
     double sum = 0;
-    float r[4];
-    for (const OiioLookup& l : lookups_) {
-        TextureOpt opt = impl_->options[l.binding]; // texture() may modify its options
-        if (!impl_->ts->texture(impl_->handles[l.texture], impl_->thread_info, opt, l.s, l.t,
-                                l.dsdx, l.dtdx, l.dsdy, l.dtdy, 4, r))
-            throw std::runtime_error("OpenImageIO texture(): " + impl_->ts->geterror());
-        sum += double(r[0]);
-    }
+    std::string error;
+    if (!impl_->oiio->run(impl_->lookups, sum, error))
+        throw std::runtime_error("OpenImageIO texture(): " + error);
     return sum;
 }
 

@@ -16,13 +16,6 @@
 
 namespace texsim::bench {
 
-// One lookup: texture chain index, (s, t) and the derivatives along x and y.
-struct OiioLookup {
-    std::uint32_t texture = 0;
-    std::uint32_t binding = 0; // index into OiioLookups' options
-    float s = 0, t = 0, dsdx = 0, dtdx = 0, dsdy = 0, dtdy = 0;
-};
-
 class OiioLookups {
 public:
     // Writes the textures under a fresh temporary folder (removed by the destructor) and
@@ -32,14 +25,13 @@ public:
     OiioLookups(const OiioLookups&) = delete;
     OiioLookups& operator=(const OiioLookups&) = delete;
 
-    std::size_t size() const { return lookups_.size(); }
+    std::size_t size() const;
     // Runs every lookup once on the calling thread; returns a checksum of the results.
     double run_once() const;
 
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
-    std::vector<OiioLookup> lookups_;
 };
 
 // Every level of `chain` into one tiled UINT8 TIFF (16×16 tiles, textureformat "Plain

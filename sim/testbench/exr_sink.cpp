@@ -6,8 +6,7 @@
 #include <ctime>
 #include <functional>
 
-#include <OpenImageIO/imageio.h>
-
+#include "image_io/image_io.hpp"
 #include "testbench/testbench.hpp"
 #include "testbench/volume_trace.hpp"
 #include "texsim/error.hpp"
@@ -158,10 +157,9 @@ struct ExrSink::Impl {
     std::string path;
     std::unique_ptr<PendingFile> file; // where OpenImageIO writes (pending_file.hpp)
     std::vector<ExrChannel> channels;
-    std::unique_ptr<OIIO::ImageOutput> out;
+    std::unique_ptr<image_io::ExrWriter> out;
     std::vector<float> row;
     int width = 0, x = 0;
-    bool closed = false; // sealed
 };
 
 std::vector<std::string> ExrSink::channel_names(const Pipeline& p) {
@@ -194,29 +192,26 @@ ExrSink::ExrSink(const Pipeline& p, const std::string& path) : impl_(std::make_u
     m.file = std::make_unique<PendingFile>(path);
     m.channels = make_channels(p);
     m.width = p.scene().camera.width;
-    OIIO::ImageSpec spec(m.width, p.scene().camera.height, int(m.channels.size()),
-                         OIIO::TypeDesc::FLOAT);
-    spec.channelnames.clear();
-    for (const ExrChannel& c : m.channels) {
-        spec.channelnames.push_back(c.name);
-        spec.channelformats.push_back(c.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-    }
+    image_io::ExrSpec spec;
+    spec.width = m.width;
+    spec.height = p.scene().camera.height;
+    for (const ExrChannel& c : m.channels) spec.channels.push_back({c.name, c.half});
     spec.alpha_channel = 3;
-    spec.attribute("compression", "zip");
-    spec.attribute("texsim:scene", p.scene().file);
-    spec.attribute("texsim:config", hash_hex(config_hash(p.scene().hardware)));
-    // OpenImageIO stamps the current time (capDate) unless DateTime is set.
-    spec.attribute("DateTime", date_time());
-    m.out = OIIO::ImageOutput::create("exr");
-    if (!m.out || !m.out->open(m.file->tmp(), spec))
-        throw InputError(path,
-                         "cannot write EXR: " + (m.out ? m.out->geterror() : OIIO::geterror()));
+    spec.compression = "zip";
+    spec.attributes = {{"texsim:scene", p.scene().file},
+                       {"texsim:config", hash_hex(config_hash(p.scene().hardware))},
+                       // OpenImageIO stamps the current time (capDate) unless DateTime is set.
+                       {"DateTime", date_time()}};
+    std::string error;
+    m.out = image_io::module().create_exr(m.file->tmp(), spec, error);
+    if (!m.out) throw InputError(path, "cannot write EXR: " + error);
     m.row.assign(std::size_t(m.width) * m.channels.size(), 0.0f);
 }
 
 ExrSink::~ExrSink() {
-    // Closed before the PendingFile removes an unpublished temporary.
-    if (impl_ && impl_->out && !impl_->closed) impl_->out->close();
+    // Closed (by the writer's destructor) before the PendingFile removes an unpublished
+    // temporary.
+    if (impl_) impl_->out.reset();
 }
 
 void ExrSink::pixel(const PixelResult& px) {
@@ -227,14 +222,15 @@ void ExrSink::pixel(const PixelResult& px) {
 
 void ExrSink::end_row(int y) {
     Impl& m = *impl_;
-    if (!m.out->write_scanline(y, 0, OIIO::TypeDesc::FLOAT, m.row.data()))
-        throw InputError(m.path, "cannot write EXR scanline: " + m.out->geterror());
+    std::string error;
+    if (!m.out->write_scanline(y, m.row.data(), error))
+        throw InputError(m.path, "cannot write EXR scanline: " + error);
 }
 
 void ExrSink::seal() {
     Impl& m = *impl_;
-    m.closed = true;
-    if (!m.out->close()) throw InputError(m.path, "cannot finish EXR: " + m.out->geterror());
+    std::string error;
+    if (!m.out->close(error)) throw InputError(m.path, "cannot finish EXR: " + error);
 }
 
 void ExrSink::publish() {

@@ -9,9 +9,8 @@
 
 #include <sys/stat.h>
 
-#include <OpenImageIO/imageio.h>
-
 #include "core/strict_json.hpp"
+#include "image_io/image_io.hpp"
 #include "texsim/error.hpp"
 #include "texsim/scene.hpp"
 
@@ -107,7 +106,8 @@ std::string oiio_message(std::string msg, const char* fallback) {
 }
 
 // The file opened, its header within the limits (texture.hpp).
-std::unique_ptr<OIIO::ImageInput> open_image(const std::string& file, const std::string& where) {
+std::unique_ptr<image_io::ImageReader> open_image(const std::string& file,
+                                                  const std::string& where) {
     // OpenImageIO tries every format plugin on a file it cannot identify; on a folder some of
     // them (libheif) loop allocating, and on a pipe or a device they block, so only a regular
     // file is handed to it.
@@ -117,12 +117,10 @@ std::unique_ptr<OIIO::ImageInput> open_image(const std::string& file, const std:
     if (S_ISDIR(st.st_mode)) fail_image(file, where, "it is a folder, not a file");
     if (!S_ISREG(st.st_mode)) fail_image(file, where, "not a regular file");
     // Straight (unassociated) alpha: the file's values as stored, not premultiplied on read.
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(file, &config);
-    if (!in)
-        fail_image(file, where, oiio_message(OIIO::geterror(), "not an image OpenImageIO reads"));
-    const OIIO::ImageSpec& spec = in->spec();
+    std::string error;
+    auto in = image_io::module().open(file, /*unassociated_alpha=*/true, error);
+    if (!in) fail_image(file, where, oiio_message(error, "not an image OpenImageIO reads"));
+    const image_io::ImageHeader& spec = in->header();
     if (spec.deep) fail_image(file, where, "a deep image (several samples per texel)");
     if (spec.width < 1 || spec.height < 1 || spec.width > kMaxImageSide ||
         spec.height > kMaxImageSide || spec.depth != 1)
@@ -130,38 +128,35 @@ std::unique_ptr<OIIO::ImageInput> open_image(const std::string& file, const std:
                    "size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
                        std::to_string(spec.depth) + "; 2D images of 1 to " +
                        std::to_string(kMaxImageSide) + " texels a side are supported");
-    if (spec.nchannels < 1) fail_image(file, where, "no channels");
+    if (spec.channels < 1) fail_image(file, where, "no channels");
     const std::uint64_t bytes =
-        std::uint64_t(spec.width) * std::uint64_t(spec.height) * spec.pixel_bytes(true);
+        std::uint64_t(spec.width) * std::uint64_t(spec.height) * spec.pixel_bytes;
     if (bytes > kMaxImageBytes)
-        fail_image(file, where,
-                   std::to_string(spec.width) + "x" + std::to_string(spec.height) + " texels of " +
-                       std::to_string(spec.nchannels) + " channels, " +
-                       std::to_string(spec.pixel_bytes(true)) + " bytes a texel: " +
-                       std::to_string(bytes) + " bytes, more than the limit of " +
-                       std::to_string(kMaxImageBytes) + " (1 GiB)");
+        fail_image(
+            file, where,
+            std::to_string(spec.width) + "x" + std::to_string(spec.height) + " texels of " +
+                std::to_string(spec.channels) + " channels, " + std::to_string(spec.pixel_bytes) +
+                " bytes a texel: " + std::to_string(bytes) + " bytes, more than the limit of " +
+                std::to_string(kMaxImageBytes) + " (1 GiB)");
     return in;
 }
 
 } // namespace
 
 void check_image_header(const std::string& file, const std::string& where) {
-    open_image(file, where)->close();
+    open_image(file, where);
 }
 
 MipLevel load_image(const std::string& file, const std::string& where) {
     auto in = open_image(file, where);
-    const OIIO::ImageSpec& spec = in->spec();
-    const int w = spec.width, h = spec.height, nch = spec.nchannels;
+    const image_io::ImageHeader& spec = in->header();
+    const int w = spec.width, h = spec.height, nch = spec.channels;
     // Not zeroed: OpenImageIO writes every byte, or reports an error and the buffer is dropped
     // (pages of a failed read are never touched).
     const auto data = std::make_unique_for_overwrite<std::uint8_t[]>(std::size_t(w) * h * nch);
-    // A truncated file can read "successfully" with the missing rows black; OpenImageIO then
-    // still records the error, so has_error() is checked as well as the result.
-    const bool ok = in->read_image(0, 0, 0, nch, OIIO::TypeDesc::UINT8, data.get());
-    if (!ok || in->has_error())
-        fail_image(file, where, "cannot decode: " + oiio_message(in->geterror(), "read error"));
-    in->close();
+    std::string error;
+    if (!in->read_uint8(nch, data.get(), error))
+        fail_image(file, where, "cannot decode: " + oiio_message(error, "read error"));
     int alpha = spec.alpha_channel;
     if (alpha < 0 || alpha >= nch) alpha = nch == 2 ? 1 : nch >= 4 ? 3 : -1;
     MipLevel l;

@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <map>
 
-#include <OpenImageIO/imageio.h>
 #include <glm/geometric.hpp>
 
 #include "core/scene_volume_parse.hpp"
 #include "core/strict_json.hpp"
+#include "image_io/image_io.hpp"
 #include "texsim/error.hpp"
 #include "texsim/texture.hpp"
 
@@ -195,12 +195,13 @@ constexpr int kMaxHeightSamples = 4096;
 HeightField heights_from_image(const JsonNode& node, const std::string& path, double scale) {
     require_regular_file(node, path, "height image");
     const std::string name = printable_path(path);
-    auto in = OIIO::ImageInput::open(path);
+    std::string error;
+    auto in = image_io::module().open(path, /*unassociated_alpha=*/false, error);
     if (!in)
-        throw InputError(node.where(), "cannot read height image '" + name +
-                                           "': " + oiio_message(OIIO::geterror()));
-    const OIIO::ImageSpec spec = in->spec();
-    if (spec.deep || spec.nchannels < 1 || spec.width < 2 || spec.height < 2 ||
+        throw InputError(node.where(),
+                         "cannot read height image '" + name + "': " + oiio_message(error));
+    const image_io::ImageHeader spec = in->header();
+    if (spec.deep || spec.channels < 1 || spec.width < 2 || spec.height < 2 ||
         spec.width > kMaxHeightSamples || spec.height > kMaxHeightSamples || spec.depth != 1) {
         throw InputError(node.where(),
                          "height image '" + name + "' is " + std::to_string(spec.width) + "x" +
@@ -210,20 +211,17 @@ HeightField heights_from_image(const JsonNode& node, const std::string& path, do
     }
     // OpenImageIO reads whole pixels before it picks the first channel.
     const std::uint64_t bytes =
-        std::uint64_t(spec.width) * std::uint64_t(spec.height) * spec.pixel_bytes(true);
+        std::uint64_t(spec.width) * std::uint64_t(spec.height) * spec.pixel_bytes;
     if (bytes > kMaxImageBytes)
         throw InputError(node.where(), "height image '" + name + "' holds " +
                                            std::to_string(bytes) + " bytes of pixels, more than " +
                                            "the limit of " + std::to_string(kMaxImageBytes) +
                                            " (1 GiB)");
-    // The first channel, as OpenImageIO converts it to float: 0 … 1 for integer formats. A
-    // truncated file can read "successfully" with rows missing; has_error() tells.
+    // The first channel, as OpenImageIO converts it to float: 0 … 1 for integer formats.
     std::vector<float> px(std::size_t(spec.width) * std::size_t(spec.height));
-    const bool ok = in->read_image(0, 0, 0, 1, OIIO::TypeDesc::FLOAT, px.data());
-    if (!ok || in->has_error())
-        throw InputError(node.where(), "cannot read height image '" + name +
-                                           "': " + oiio_message(in->geterror()));
-    in->close();
+    if (!in->read_float(1, px.data(), error))
+        throw InputError(node.where(),
+                         "cannot read height image '" + name + "': " + oiio_message(error));
     HeightField h;
     h.width = spec.width;
     h.height = spec.height;
