@@ -15,6 +15,7 @@ packages=(
   libzstd-dev zstd                    # .zst traces; the zstd CLI checks them independently
   slurmctld slurmd slurm-client munge # texsim regress --slurm; the slurm test starts its own
   gtkwave                             # opens the timing model's VCD waveforms; vcd2fst checks them
+  python3-openvdb dcmtk               # tests write the .vdb and DICOM volume files they load
 )
 
 if [ "$(id -u)" -eq 0 ]; then sudo=""; else sudo="sudo"; fi

@@ -31,6 +31,7 @@ set(TEXSIM_MODEL_SOURCES
     volume/cordic_sqrt.cpp
     volume/mapping.cpp
     volume/volume_texture.cpp
+    volume/volume_file.cpp
     volume/phantom.cpp
     volume/ray_march.cpp)
 list(TRANSFORM TEXSIM_MODEL_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)

@@ -18,7 +18,7 @@ set(TEXSIM_E2E_TESTS
   test_bad_input test_bad_input_limits test_bench test_composed test_contour_render
   test_freeform test_freeform_scene test_hard_cases test_image_io test_outputs test_render test_scene
   test_signals test_regress test_sweep test_threads test_timing_frame test_trace_zstd test_verifier
-  test_volume_scene)
+  test_volume_file test_volume_scene)
 set(TEXSIM_SLOW_TESTS test_bad_input_limits test_outputs)
 
 function(texsim_add_doctest name label)

@@ -24,11 +24,13 @@ namespace texsim {
 
 using Rgba8 = std::array<std::uint8_t, 4>; // R, G, B, T (transparency/alpha), 0..255
 
-// Procedural object-arrays. An axis of size 1 is unused (1D and 2D arrays).
+// Object-arrays: procedural, or measured data from files. An axis of size 1 is unused (1D and
+// 2D arrays).
 enum class VolumeTextureKind : std::uint8_t {
     Phantom,       // the 3D Shepp–Logan head phantom (make_shepp_logan_3d), grey in all channels
     VolumeChecker, // squares³ cells alternating between two colours
     VolumeNoise,   // value noise: every voxel a hash of (seed, i, j, k), grey in all channels
+    File,          // a scalar volume from files (load_volume_file), grey in all channels
 };
 enum class PhantomSet : std::uint8_t { YuYeWang, KakSlaney };
 
@@ -40,6 +42,11 @@ struct VolumeTextureDesc {
     int squares = 4; // VolumeChecker: cells along each axis of size > 1, 1 … size
     std::array<Rgba8, 2> colors{Rgba8{255, 255, 255, 255}, Rgba8{0, 0, 0, 255}};
     std::uint32_t seed = 1; // VolumeNoise
+    // File: one 3D image (an OpenVDB grid), or with `slices` one 2D image per W slice in order
+    // (a DICOM series); paths resolved against the scene's folder. `size` is the files'.
+    std::vector<std::string> files;
+    bool slices = false;
+    std::string where; // the scene key, for messages
 };
 
 struct TransferPointDesc {

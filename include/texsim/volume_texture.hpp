@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "texsim/config.hpp"
@@ -119,6 +120,20 @@ double shepp_logan_3d_density(double x, double y, double z, PhantomDensities d);
 // hundredths (max: 2.0 for Kak–Slaney, 1.0 for Yu–Ye–Wang); the value goes into all four
 // channels.
 Volume make_shepp_logan_3d(int nx, int ny, int nz, PhantomDensities d = PhantomDensities::YuYeWang);
+
+// Measured object-arrays from files, read by OpenImageIO (any format it reads): `files` is one
+// 3D image (an OpenVDB grid: its first grid, the active voxels' bounding box), or with
+// `slices` one 2D image per W slice, in order (a DICOM series), all of one size. The first
+// channel, converted to 8 bits by OpenImageIO as for 2D image textures (floats 0 … 1 → 0 …
+// 255 rounded, integer formats rescaled), goes into all four channels. volume_file_size reads
+// the headers only (the scene loader's check); both throw InputError naming `where` and the
+// file, for a missing or unreadable file, a 2D image given as a volume (or a volume as a
+// slice), slices of different sizes, or more than kMaxVolumeFileAxis voxels along an axis.
+constexpr int kMaxVolumeFileAxis = 512;
+std::array<int, 3> volume_file_size(const std::vector<std::string>& files, bool slices,
+                                    const std::string& where);
+Volume load_volume_file(const std::vector<std::string>& files, bool slices,
+                        const std::string& where);
 
 // Front-to-back compositing of premultiplied RGBA in u8.8 (raw 0 … 255·256). Per sample with
 // colour c and opacity a (8 bits, 255 = opaque), transmittance T = 255·256 − A:

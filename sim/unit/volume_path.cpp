@@ -98,6 +98,8 @@ Volume make_volume_texture(const VolumeTextureDesc& d) {
                 }
         return v;
     }
+    case VolumeTextureKind::File:
+        return load_volume_file(d.files, d.slices, d.where);
     }
     throw std::logic_error("unknown volume texture kind");
 }

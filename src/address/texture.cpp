@@ -3,11 +3,8 @@
 #include "texsim/texture.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cstring>
 #include <memory>
-
-#include <sys/stat.h>
 
 #include "core/strict_json.hpp"
 #include "image_io/image_io.hpp"
@@ -108,14 +105,8 @@ std::string oiio_message(std::string msg, const char* fallback) {
 // The file opened, its header within the limits (texture.hpp).
 std::unique_ptr<image_io::ImageReader> open_image(const std::string& file,
                                                   const std::string& where) {
-    // OpenImageIO tries every format plugin on a file it cannot identify; on a folder some of
-    // them (libheif) loop allocating, and on a pipe or a device they block, so only a regular
-    // file is handed to it.
-    struct stat st {};
-    if (::stat(file.c_str(), &st) != 0)
-        fail_image(file, where, errno == ENOENT ? "no such file" : std::strerror(errno));
-    if (S_ISDIR(st.st_mode)) fail_image(file, where, "it is a folder, not a file");
-    if (!S_ISREG(st.st_mode)) fail_image(file, where, "not a regular file");
+    if (const std::string why = image_io::not_a_regular_file(file); !why.empty())
+        fail_image(file, where, why);
     // Straight (unassociated) alpha: the file's values as stored, not premultiplied on read.
     std::string error;
     auto in = image_io::module().open(file, /*unassociated_alpha=*/true, error);

@@ -25,12 +25,6 @@ std::string oiio_message(std::string msg) {
     return msg.empty() ? "not an image OpenImageIO reads" : printable(msg, 200);
 }
 
-std::string resolve(const std::string& scene_file, const std::string& rel) {
-    const std::filesystem::path p(rel);
-    if (p.is_absolute()) return rel;
-    return (std::filesystem::path(scene_file).parent_path() / p).lexically_normal().string();
-}
-
 glm::dvec3 vec3(const JsonNode& n) {
     const auto a = n.vec3(-kCoordLimit, kCoordLimit);
     return {a[0], a[1], a[2]};
@@ -67,20 +61,8 @@ Camera parse_camera(const JsonNode& node) {
     return c;
 }
 
-// OpenImageIO tries every format plugin on a file it cannot identify; on a folder some of them
-// (libheif) loop allocating, and on a pipe or a device they block, so only a regular file is
-// handed to it.
 void require_regular_file(const JsonNode& node, const std::string& path, const char* what) {
-    std::error_code ec;
-    const std::filesystem::file_status st = std::filesystem::status(path, ec);
-    std::string why;
-    if (ec || !std::filesystem::exists(st))
-        why = "no such file";
-    else if (std::filesystem::is_directory(st))
-        why = "it is a folder, not a file";
-    else if (!std::filesystem::is_regular_file(st))
-        why = "not a regular file";
-    if (!why.empty())
+    if (const std::string why = image_io::not_a_regular_file(path); !why.empty())
         throw InputError(node.where(), std::string("cannot read ") + what + " '" +
                                            printable_path(path) + "': " + why);
 }
@@ -446,6 +428,12 @@ const char* to_string(ObjectKind k) {
 
 bool is_free_form(ObjectKind k) {
     return k != ObjectKind::Plane;
+}
+
+std::string resolve(const std::string& scene_file, const std::string& rel) {
+    const std::filesystem::path p(rel);
+    if (p.is_absolute()) return rel;
+    return (std::filesystem::path(scene_file).parent_path() / p).lexically_normal().string();
 }
 
 } // namespace texsim

@@ -7,6 +7,8 @@
 #include <glm/geometric.hpp>
 
 #include "core/scene_volume_parse.hpp"
+#include "texsim/error.hpp"
+#include "texsim/volume_texture.hpp"
 
 namespace texsim {
 
@@ -19,7 +21,7 @@ constexpr std::size_t kMaxModulations = 8; // per list
 constexpr std::size_t kMaxLights = 8;
 
 constexpr std::initializer_list<const char*> kVolumeKinds = {"phantom", "volume_checker",
-                                                             "volume_noise"};
+                                                             "volume_noise", "volume_file"};
 
 Rgba8 color8(const JsonNode& n) {
     const auto e = n.array(3, 4);
@@ -40,7 +42,7 @@ std::size_t find_name(const JsonNode& ref, const std::vector<VolumeTextureDesc>&
         if (textures[i].name == name) return i;
     if (textures2d.count(name))
         ref.fail("a 2D texture; this binding takes a 3D texture (phantom, volume_checker, "
-                 "volume_noise)");
+                 "volume_noise, volume_file)");
     ref.fail("no 3D texture of this name in 'textures'");
 }
 
@@ -147,18 +149,46 @@ bool is_volume_texture(const JsonNode& texture) {
 }
 
 void parse_volume_texture(const std::string& name, const JsonNode& texture, VolumeSceneDesc& s) {
-    JsonObject o(texture, {"type", "size", "densities", "squares", "colors", "seed"});
+    JsonObject o(texture,
+                 {"type", "size", "densities", "squares", "colors", "seed", "file", "slices"});
     VolumeTextureDesc d;
     d.name = name;
+    d.where = texture.where();
     d.kind = VolumeTextureKind(o.at("type").choice(kVolumeKinds));
-    const JsonNode size = o.at("size");
-    const auto e = size.array(3, 3);
-    std::int64_t voxels = 1;
-    for (std::size_t k = 0; k < 3; ++k) {
-        d.size[k] = int(e[k].integer(1, kMaxVolumeAxis));
-        voxels *= d.size[k];
+    if (d.kind == VolumeTextureKind::File) {
+        // Measured data: the size is the files'; their headers are read now, the voxels when
+        // the pipeline is built.
+        if (auto n = o.get("size")) n->fail("'size' is the file's own; it is not given here");
+        const auto file = o.get("file");
+        const auto slices = o.get("slices");
+        if (bool(file) == bool(slices)) texture.fail("give either 'file' or 'slices'");
+        if (file) {
+            d.files = {resolve(file->file(), file->string())};
+            d.where = file->where();
+        } else {
+            for (const JsonNode& f : slices->array(1, kMaxVolumeAxis))
+                d.files.push_back(resolve(f.file(), f.string()));
+            d.slices = true;
+            d.where = slices->where();
+        }
+        d.size = volume_file_size(d.files, d.slices, d.where);
+        std::int64_t voxels = std::int64_t(d.size[0]) * d.size[1] * d.size[2];
+        if (voxels > kMaxVoxels)
+            throw InputError(d.where, "the volume has " + std::to_string(voxels) +
+                                          " voxels, more than 2^24");
+    } else {
+        for (const char* key : {"file", "slices"})
+            if (auto n = o.get(key))
+                n->fail(std::string("'") + key + "' applies to volume_file only");
+        const JsonNode size = o.at("size");
+        const auto e = size.array(3, 3);
+        std::int64_t voxels = 1;
+        for (std::size_t k = 0; k < 3; ++k) {
+            d.size[k] = int(e[k].integer(1, kMaxVolumeAxis));
+            voxels *= d.size[k];
+        }
+        if (voxels > kMaxVoxels) size.fail("more than 2^24 voxels");
     }
-    if (voxels > kMaxVoxels) size.fail("more than 2^24 voxels");
     if (auto n = o.get("densities")) {
         if (d.kind != VolumeTextureKind::Phantom) n->fail("'densities' applies to phantom only");
         d.densities = PhantomSet(n->choice({"yu_ye_wang", "kak_slaney"}));
@@ -327,6 +357,8 @@ const char* to_string(VolumeTextureKind k) {
         return "volume_checker";
     case VolumeTextureKind::VolumeNoise:
         return "volume_noise";
+    case VolumeTextureKind::File:
+        return "volume_file";
     }
     return "?";
 }

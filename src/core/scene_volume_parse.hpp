@@ -12,7 +12,11 @@
 
 namespace texsim {
 
-// textures.NAME whose `type` is a 3D texture kind (phantom, volume_checker, volume_noise).
+// A path given in a scene file: relative paths are relative to the scene's folder (scene.cpp).
+std::string resolve(const std::string& scene_file, const std::string& rel);
+
+// textures.NAME whose `type` is a 3D texture kind (phantom, volume_checker, volume_noise,
+// volume_file).
 bool is_volume_texture(const JsonNode& texture);
 // Appends textures.NAME (a 3D texture) to s.textures.
 void parse_volume_texture(const std::string& name, const JsonNode& texture, VolumeSceneDesc& s);

@@ -4,9 +4,12 @@
 #include "texsim/error.hpp"
 
 #include <dlfcn.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <system_error>
@@ -65,6 +68,15 @@ const Module* load() {
 }
 
 } // namespace
+
+std::string not_a_regular_file(const std::string& path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0)
+        return errno == ENOENT ? "no such file" : std::strerror(errno);
+    if (S_ISDIR(st.st_mode)) return "it is a folder, not a file";
+    if (!S_ISREG(st.st_mode)) return "not a regular file";
+    return "";
+}
 
 const Module& module() {
     static std::once_flag once;

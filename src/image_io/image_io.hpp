@@ -13,6 +13,7 @@
 // OpenImageIO's message in `error`; they never throw.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -22,11 +23,15 @@
 namespace texsim::image_io {
 
 // Bumped whenever anything below changes.
-inline constexpr int kAbi = 1;
+inline constexpr int kAbi = 2;
 
-// An image file's header as OpenImageIO reports it (subimage 0, MIP level 0).
+// An image file's header as OpenImageIO reports it (subimage 0, MIP level 0). The data window
+// (what read_* returns) starts at (x, y, z); the full window is the image's own extent, which
+// for an OpenVDB grid is the active voxels' bounding box inside a tile-aligned data window.
 struct ImageHeader {
-    int width = 0, height = 0, depth = 0; // texels
+    int width = 0, height = 0, depth = 0; // the data window, texels
+    int x = 0, y = 0, z = 0;              // its origin
+    std::array<int, 3> full_origin{}, full_size{};
     int channels = 0;
     int alpha_channel = -1;        // -1: none named
     bool deep = false;             // several samples per texel
@@ -37,7 +42,8 @@ class ImageReader {
 public:
     virtual ~ImageReader() = default;
     virtual const ImageHeader& header() const = 0;
-    // Channels [0, channels) of every texel, row-major from the top row, converted by
+    // Channels [0, channels) of every texel of the data window, row-major from the top row
+    // (and slice by slice for a volume), converted by
     // OpenImageIO to 8-bit unsigned (0 … 255) or float (0 … 1 for integer formats). A read
     // that reports success but recorded an error (a truncated file) fails.
     virtual bool read_uint8(int channels, std::uint8_t* dst, std::string& error) = 0;
@@ -113,6 +119,11 @@ struct Module {
                                                        const std::vector<TextureOptions>& options,
                                                        std::string& error) = nullptr;
 };
+
+// Why `path` is not handed to OpenImageIO, or "" if it may be: OpenImageIO tries every format
+// plugin on a file it cannot identify, and on a folder some of them (libheif) loop allocating,
+// on a pipe or a device they block; so only a regular file is opened.
+std::string not_a_regular_file(const std::string& path);
 
 // The module, loaded on the first call (thread-safe). InputError naming every place looked in
 // if it cannot be loaded, or if it is from another build.

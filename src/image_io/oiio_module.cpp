@@ -17,6 +17,11 @@ public:
         header_.width = s.width;
         header_.height = s.height;
         header_.depth = s.depth;
+        header_.x = s.x;
+        header_.y = s.y;
+        header_.z = s.z;
+        header_.full_origin = {s.full_x, s.full_y, s.full_z};
+        header_.full_size = {s.full_width, s.full_height, s.full_depth};
         header_.channels = s.nchannels;
         header_.alpha_channel = s.alpha_channel;
         header_.deep = s.deep;
