@@ -25,3 +25,102 @@ add_test(NAME rtl.dpi_scoreboard.bad_scene
                  sh $<TARGET_FILE:tb_scoreboard>
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(rtl.dpi_scoreboard.bad_scene PROPERTIES LABELS rtl)
+
+# --- The RTL stages (docs/rtl.md) ---------------------------------------------------------------
+# rtl_roms writes each stage's ROMs from the model's tables (the C API), at build time.
+add_executable(rtl_roms tools/rtl_roms.cpp)
+target_link_libraries(rtl_roms PRIVATE texsim_c texsim_testbench)
+
+# The planar regression scenes: every plane lookup of each goes through the RTL.
+set(RTL_COSIM_SCENES plane_checker plane_mips plane_contour two_ellipsoids)
+set(rtl_scene_paths "")
+foreach(s ${RTL_COSIM_SCENES})
+  list(APPEND rtl_scene_paths ${PROJECT_SOURCE_DIR}/scenes/regress/${s}.json)
+endforeach()
+
+# One build of the perspective stage and its co-simulation harness at one knob setting:
+#   rtl_perspective(NAME CONFIG PLANT KNOB=VALUE...)
+# CONFIG: a configuration JSON whose knobs the parameters stand for ("-": the defaults); the
+# harness refuses to run when a parameter differs from the model's knob. PLANT: −1, or the bit
+# of N_u the planted data fault inverts (the build then also leaves its output register out, a
+# planted handshake fault). Its ROM file and test run in build/rtl/NAME.
+function(rtl_perspective name config plant)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/${name})
+  file(MAKE_DIRECTORY ${dir})
+  set(gargs "-GPLANT_BIT=${plant}")
+  if(NOT plant EQUAL -1)
+    list(APPEND gargs -GPLANT_NO_OUTPUT_REGISTER=1)
+  endif()
+  set(defs "")
+  foreach(kv ${ARGN})
+    string(REPLACE "=" ";" pair ${kv})
+    list(GET pair 0 k)
+    list(GET pair 1 v)
+    list(APPEND gargs "-G${k}=${v}")
+    list(APPEND defs "RTL_${k}=${v}")
+  endforeach()
+  set(config_arg -)
+  set(config_dep "")
+  if(NOT config STREQUAL "-")
+    set(config_arg ${PROJECT_SOURCE_DIR}/${config})
+    set(config_dep ${config_arg})
+  endif()
+  add_custom_command(OUTPUT ${dir}/perspective_seeds.hex
+                     COMMAND rtl_roms ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json
+                             ${config_arg} ${dir}/perspective_seeds.hex
+                     DEPENDS rtl_roms ${config_dep}
+                     COMMENT "rtl_roms: the perspective seed ROM (${name})")
+  add_custom_target(rtl_roms_${name} DEPENDS ${dir}/perspective_seeds.hex)
+  set(target perspective_cosim_${name})
+  add_executable(${target} tb/perspective_cosim.cpp)
+  verilate(${target} SOURCES perspective/texsim_perspective.sv TOP_MODULE texsim_perspective
+           PREFIX Vtexsim_perspective DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/verilated_${name}
+           VERILATOR_ARGS -Wall ${gargs})
+  target_compile_definitions(${target} PRIVATE ${defs})
+  target_link_libraries(${target} PRIVATE texsim_c texsim_timing)
+  target_compile_options(${target} PRIVATE -Wno-error -Wno-unused-parameter)
+  add_dependencies(${target} rtl_roms_${name})
+  set(test_config "")
+  if(NOT config STREQUAL "-")
+    set(test_config --config ${config_arg})
+  endif()
+  set(${name}_cosim_command $<TARGET_FILE:${target}> ${test_config} ${rtl_scene_paths}
+      PARENT_SCOPE)
+  set(${name}_cosim_dir ${dir} PARENT_SCOPE)
+endfunction()
+
+# The default knobs (include/texsim/config.hpp), another setting of every perspective knob, and
+# the defaults with one planted bit.
+set(RTL_DEFAULT_KNOBS COEF_BITS=32 SEED_INDEX_BITS=7 SEED_BITS=10 NEWTON_STEPS=2
+                      RECIP_FRAC_BITS=32 UV_FRAC_BITS=8 MUL_LATENCY=3)
+rtl_perspective(default - -1 ${RTL_DEFAULT_KNOBS})
+rtl_perspective(alt rtl/configs/alt.json -1 COEF_BITS=40 SEED_INDEX_BITS=5 SEED_BITS=12
+                NEWTON_STEPS=3 RECIP_FRAC_BITS=36 UV_FRAC_BITS=6 MUL_LATENCY=2)
+rtl_perspective(planted - 9 ${RTL_DEFAULT_KNOBS})
+
+foreach(name default alt)
+  add_test(NAME rtl.cosim.perspective.${name} COMMAND ${${name}_cosim_command}
+           WORKING_DIRECTORY ${${name}_cosim_dir})
+  set_tests_properties(rtl.cosim.perspective.${name} PROPERTIES LABELS rtl
+                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
+endforeach()
+# The planted faults are caught and named: bit 9 of N_u inverted, a pixel and the field
+# perspective.u; the output register left out, a pixel handed on in another cycle than the
+# timing model's (under backpressure only).
+add_test(NAME rtl.cosim.perspective.planted_fault_caught
+         COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field perspective.u: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
+                 sh ${planted_cosim_command}
+         WORKING_DIRECTORY ${planted_cosim_dir})
+set_tests_properties(rtl.cosim.perspective.planted_fault_caught PROPERTIES LABELS rtl)
+# The same fault through the traces: texsim diff names the pixel, stage and field.
+add_test(NAME rtl.cosim.perspective.planted_fault_traced
+         COMMAND sh -c "\"$1\" --trace planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage persp.o0.texture field u: A=' diff.txt"
+                 sh $<TARGET_FILE:perspective_cosim_planted> $<TARGET_FILE:texsim>
+         WORKING_DIRECTORY ${planted_cosim_dir})
+set_tests_properties(rtl.cosim.perspective.planted_fault_traced PROPERTIES LABELS rtl)
+# Without the fault the two traces are equal.
+add_test(NAME rtl.cosim.perspective.traces_equal
+         COMMAND sh -c "\"$1\" --trace default ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt"
+                 sh $<TARGET_FILE:perspective_cosim_default> $<TARGET_FILE:texsim>
+         WORKING_DIRECTORY ${default_cosim_dir})
+set_tests_properties(rtl.cosim.perspective.traces_equal PROPERTIES LABELS rtl)

@@ -11,7 +11,8 @@ packages=(
   libembree-dev libtbb-dev
   libglm-dev nlohmann-json3-dev libcli11-dev doctest-dev
   libhwy-dev                          # Google Highway: the stages' SIMD lanes, runtime dispatch
-  verilator                           # rtl/: the DPI-C scoreboard (and the RTL) under Verilator
+  verilator                           # rtl/: the DPI-C scoreboard and the RTL co-simulation
+  yosys                               # rtl/: area of the RTL stages (scripts/rtl_area.sh)
   libzstd-dev zstd                    # .zst traces; the zstd CLI checks them independently
   slurmctld slurmd slurm-client munge # texsim regress --slurm; the slurm test starts its own
   gtkwave                             # opens the timing model's VCD waveforms; vcd2fst checks them

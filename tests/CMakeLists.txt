@@ -91,7 +91,7 @@ endforeach()
 
 # The C API from plain C (include/texsim/texsim.h): linked by the C++ linker, for the model.
 add_executable(test_capi test_capi.c)
-target_link_libraries(test_capi PRIVATE texsim_c)
+target_link_libraries(test_capi PRIVATE texsim_c m)
 set_target_properties(test_capi PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON
                                            LINKER_LANGUAGE CXX)
 add_test(NAME capi.stages_from_c COMMAND test_capi ${PROJECT_SOURCE_DIR})

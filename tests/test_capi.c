@@ -2,6 +2,7 @@
  * composing to the pixel's colour on every pixel of a regression scene, and properties of each
  * stage derived from its definition (docs/stage_*.md), not from the code.
  * Usage: test_capi SOURCE_DIR */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -147,6 +148,52 @@ static void stages(const char* dir) {
     texsim_model_destroy(m);
 }
 
+/* What an RTL stage is loaded with: the knobs, the seed ROM and the plane's rows, checked
+ * against their definitions (docs/stage_perspective.md, docs/configuration.md's defaults). */
+static void rtl_exports(const char* dir) {
+    char* scene = path_of(dir, "scenes/regress/plane_checker.json");
+    texsim_model* m = NULL;
+    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
+    free(scene);
+    if (!m) return;
+    int64_t k = 0, bits = 0;
+    EXPECT(texsim_knob(m, "persp.seed_index_bits", &k) == TEXSIM_OK && k == 7);
+    EXPECT(texsim_knob(m, "persp.seed_bits", &bits) == TEXSIM_OK && bits == 10);
+    EXPECT(texsim_knob(m, "persp.no_such_knob", &k) == TEXSIM_BAD_ARGUMENT);
+    EXPECT(strstr(texsim_last_error(), "persp.no_such_knob") != NULL);
+
+    /* Entry i is 1/midpoint of its interval of Wn, to half an LSB of u1.10. */
+    uint64_t seeds[256];
+    int32_t count = 0;
+    EXPECT(texsim_perspective_seeds(m, seeds, 256, &count) == TEXSIM_OK && count == 128);
+    for (int i = 0; i < count && i < 256; ++i) {
+        const double mid = 0.5 + (i + 0.5) / 256.0;
+        EXPECT(fabs(ldexp((double)seeds[i], -10) - 1.0 / mid) <= ldexp(1.0, -11));
+    }
+    EXPECT(texsim_perspective_seeds(m, NULL, 0, &count) == TEXSIM_OK && count == 128);
+
+    /* The rows are what the accumulators evaluate, and W = N_w·2^−(exp_w + scale_exp) is the
+     * divide's w_mant·2^w_exp exactly (N_w fits Wn's 32 bits at the defaults). */
+    texsim_perspective_plane pl;
+    EXPECT(texsim_perspective_setup(m, 0, TEXSIM_TEXTURE, &pl) == TEXSIM_OK);
+    EXPECT(texsim_perspective_setup(m, 0, TEXSIM_SHAPE, &pl) == TEXSIM_BAD_ARGUMENT);
+    EXPECT(texsim_perspective_setup(m, 0, TEXSIM_TEXTURE, &pl) == TEXSIM_OK);
+    const int xs[] = {0, 17, 63}, ys[] = {0, 30, 47};
+    for (int a = 0; a < 3; ++a) {
+        texsim_numerators n;
+        texsim_perspective_out p;
+        EXPECT(texsim_numerators_at(m, 0, TEXSIM_TEXTURE, xs[a], ys[a], &n) == TEXSIM_OK);
+        EXPECT(n.n_u == pl.a[0] * xs[a] + pl.b[0] * ys[a] + pl.c[0]);
+        EXPECT(n.n_v == pl.a[1] * xs[a] + pl.b[1] * ys[a] + pl.c[1]);
+        EXPECT(n.n_w == pl.a[2] * xs[a] + pl.b[2] * ys[a] + pl.c[2]);
+        EXPECT(texsim_perspective(m, 0, TEXSIM_TEXTURE, &n, &p) == TEXSIM_OK);
+        if (n.n_w > 0)
+            EXPECT(ldexp((double)p.w_mant_raw, p.w_exp - 40) ==
+                   ldexp((double)n.n_w, -(pl.exp[2] + pl.scale_exp)));
+    }
+    texsim_model_destroy(m);
+}
+
 int main(int argc, char** argv) {
     if (argc != 2) {
         fprintf(stderr, "usage: test_capi SOURCE_DIR\n");
@@ -155,6 +202,7 @@ int main(int argc, char** argv) {
     EXPECT(texsim_api_version() == TEXSIM_API_VERSION);
     errors(argv[1]);
     stages(argv[1]);
+    rtl_exports(argv[1]);
     if (failures) fprintf(stderr, "%d checks failed\n", failures);
     return failures ? 1 : 0;
 }

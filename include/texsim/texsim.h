@@ -23,7 +23,7 @@
 extern "C" {
 #endif
 
-#define TEXSIM_API_VERSION 1
+#define TEXSIM_API_VERSION 2
 
 typedef enum texsim_status {
     TEXSIM_OK = 0,
@@ -50,6 +50,10 @@ const char* texsim_last_error(void);
 texsim_status texsim_model_create(const char* scene_path, const char* config_path,
                                   texsim_model** out);
 void texsim_model_destroy(texsim_model* model);
+
+/* The value of hardware knob `name` ("persp.newton_steps", docs/configuration.md; a knob with
+ * named choices gives its index), as the model was made with. */
+texsim_status texsim_knob(const texsim_model* model, const char* name, int64_t* out);
 
 /* The frame's size and the scene's objects. */
 typedef struct texsim_scene_info {
@@ -80,6 +84,22 @@ texsim_status texsim_numerators_at(const texsim_model* model, int32_t object,
                                    texsim_numerators* out);
 texsim_status texsim_perspective(const texsim_model* model, int32_t object, texsim_binding binding,
                                  const texsim_numerators* in, texsim_perspective_out* out);
+
+/* What an RTL perspective stage is loaded with (rtl/, docs/rtl.md): the plane's rows
+ * N_r = a[r]·x + b[r]·y + c[r] (rows u, v, w; raw, LSB 2^−exp[r]) and its scale (W's exponent
+ * leaves it out), as the model's setup made them for this lookup. */
+typedef struct texsim_perspective_plane {
+    int64_t a[3], b[3], c[3];
+    int32_t exp[3];
+    int32_t scale_exp;
+} texsim_perspective_plane;
+texsim_status texsim_perspective_setup(const texsim_model* model, int32_t object,
+                                       texsim_binding binding, texsim_perspective_plane* out);
+/* The perspective unit's reciprocal seed table, the ROM an RTL divide reads: entry i raw
+ * u1.persp.seed_bits (docs/stage_perspective.md). Writes min(capacity, 2^seed_index_bits)
+ * entries to out and the table's size to *count. */
+texsim_status texsim_perspective_seeds(const texsim_model* model, uint64_t* out, int32_t capacity,
+                                       int32_t* count);
 
 /* LOD: from the perspective stage's W and the pixel. */
 typedef struct texsim_lod_out {

@@ -5,7 +5,9 @@
 #include <exception>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "texsim/config.hpp"
 #include "texsim/error.hpp"
 #include "texsim/scene.hpp"
 #include "unit/pipeline.hpp"
@@ -140,6 +142,14 @@ void texsim_model_destroy(texsim_model* model) {
     delete model;
 }
 
+texsim_status texsim_knob(const texsim_model* model, const char* name, int64_t* out) {
+    if (!model || !name || !out) return fail(TEXSIM_BAD_ARGUMENT, "texsim_knob: null argument");
+    const texsim::KnobInfo* k = texsim::find_knob(name);
+    if (!k) return fail(TEXSIM_BAD_ARGUMENT, std::string("texsim_knob: no knob ") + name);
+    *out = model->pipeline.scene().hardware.*(k->member);
+    return TEXSIM_OK;
+}
+
 texsim_status texsim_scene(const texsim_model* model, texsim_scene_info* out) {
     if (!model || !out) return fail(TEXSIM_BAD_ARGUMENT, "texsim_scene: null argument");
     const texsim::Scene& s = model->pipeline.scene();
@@ -180,6 +190,32 @@ texsim_status texsim_perspective(const texsim_model* model, int32_t object, texs
     *out = {int32_t(p.u.raw()),      int32_t(p.v.raw()),
             int64_t(p.w_mant.raw()), p.w_exp,
             int64_t(p.recip.raw()),  p.flags};
+    return TEXSIM_OK;
+}
+
+texsim_status texsim_perspective_setup(const texsim_model* model, int32_t object,
+                                       texsim_binding binding, texsim_perspective_plane* out) {
+    const texsim::BoundTexture* t = binding_of(model, object, binding);
+    if (!t) return TEXSIM_BAD_ARGUMENT;
+    if (!out) return fail(TEXSIM_BAD_ARGUMENT, "texsim_perspective_setup: null out");
+    for (int r = 0; r < 3; ++r) {
+        out->a[r] = t->persp.a[std::size_t(r)];
+        out->b[r] = t->persp.b[std::size_t(r)];
+        out->c[r] = t->persp.c[std::size_t(r)];
+        out->exp[r] = t->persp.exp[std::size_t(r)];
+    }
+    out->scale_exp = t->persp.scale_exp;
+    return TEXSIM_OK;
+}
+
+texsim_status texsim_perspective_seeds(const texsim_model* model, uint64_t* out, int32_t capacity,
+                                       int32_t* count) {
+    if (!model || !count || (capacity > 0 && !out))
+        return fail(TEXSIM_BAD_ARGUMENT, "texsim_perspective_seeds: null argument");
+    const std::vector<std::uint64_t>& seeds = model->persp.seed_table();
+    *count = int32_t(seeds.size());
+    for (std::size_t i = 0; i < seeds.size() && int64_t(i) < int64_t(capacity); ++i)
+        out[i] = seeds[i];
     return TEXSIM_OK;
 }
 
