@@ -112,15 +112,16 @@ add_test(NAME rtl.cosim.perspective.planted_fault_caught
                  sh ${planted_cosim_command}
          WORKING_DIRECTORY ${planted_cosim_dir})
 set_tests_properties(rtl.cosim.perspective.planted_fault_caught PROPERTIES LABELS rtl)
-# The same fault through the traces: texsim diff names the pixel, stage and field.
+# The same faults through the traces and waveforms: texsim diff names the pixel, stage and
+# field; the RTL's handshake waveform differs from the timing model's.
 add_test(NAME rtl.cosim.perspective.planted_fault_traced
-         COMMAND sh -c "\"$1\" --trace planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage persp.o0.texture field u: A=' diff.txt"
+         COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage persp.o0.texture field u: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
                  sh $<TARGET_FILE:perspective_cosim_planted> $<TARGET_FILE:texsim>
          WORKING_DIRECTORY ${planted_cosim_dir})
 set_tests_properties(rtl.cosim.perspective.planted_fault_traced PROPERTIES LABELS rtl)
-# Without the fault the two traces are equal.
-add_test(NAME rtl.cosim.perspective.traces_equal
-         COMMAND sh -c "\"$1\" --trace default ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt"
+# Without the faults the two traces are equal, and so are the two waveforms, byte for byte.
+add_test(NAME rtl.cosim.perspective.traces_and_waves_equal
+         COMMAND sh -c "\"$1\" --trace default --vcd default ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
                  sh $<TARGET_FILE:perspective_cosim_default> $<TARGET_FILE:texsim>
          WORKING_DIRECTORY ${default_cosim_dir})
-set_tests_properties(rtl.cosim.perspective.traces_equal PROPERTIES LABELS rtl)
+set_tests_properties(rtl.cosim.perspective.traces_and_waves_equal PROPERTIES LABELS rtl)

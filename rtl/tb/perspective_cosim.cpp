@@ -13,7 +13,13 @@
 // traces (docs/trace_format.md), PREFIX.rtl.trace and PREFIX.model.trace, one stage
 // persp.oOBJECT.BINDING per lookup, so that `texsim diff` names a difference too.
 //
-//   perspective_cosim [--config FILE] [--seed N] [--max-report N] [--trace PREFIX] SCENE...
+// With --vcd PREFIX (one scene), the first lookup's backpressure pass writes the handshakes of
+// its first kVcdCycles cycles as two waveforms, PREFIX.rtl.vcd and PREFIX.model.vcd (the
+// timing model's PipeStage), with the signal names of the timing model's VCD (docs/timing.md):
+// texsim.clk, texsim.perspective.{valid,ready,x,y} and texsim.lod.{valid,ready,x,y}.
+//
+//   perspective_cosim [--config FILE] [--seed N] [--max-report N] [--trace PREFIX]
+//                     [--vcd PREFIX] SCENE...
 // Exit 0 when every field and cycle agrees, 1 on any difference, 2 on bad input.
 #include <algorithm>
 #include <cstdint>
@@ -38,6 +44,7 @@
 #include "timing/stage_timing.hpp"
 #include "timing/timed_fifo.hpp"
 #include "timing/transaction_pool.hpp"
+#include "timing/vcd_writer.hpp"
 
 namespace {
 
@@ -69,6 +76,7 @@ struct Options {
     std::uint32_t seed = 1;
     int max_report = 10;
     std::string trace; // PREFIX of the two traces, or empty
+    std::string vcd;   // PREFIX of the two waveforms, or empty
     std::vector<std::string> scenes;
 };
 
@@ -89,6 +97,64 @@ struct TraceRecord {
 };
 
 const char* const kBindingNames[] = {"texture", "shape", "inside", "outside"};
+
+constexpr std::uint64_t kVcdCycles = 1024;
+
+// One side's handshakes under the timing model's VCD names (sim/timing/vcd_writer.cpp): the
+// stage's input (scope perspective) and its output FIFO's consumer, the next stage's input
+// (scope lod); x, y of the pixel at each FIFO's head (0xffff: none). Two VCD times a cycle.
+class HandshakeVcd {
+public:
+    explicit HandshakeVcd(const std::string& path) : vcd_(path) {
+        vcd_.begin_scope("texsim");
+        clk_ = vcd_.add_wire("clk", 1);
+        for (const char* name : {"perspective", "lod"}) {
+            vcd_.begin_scope(name);
+            Wires w;
+            w.valid = vcd_.add_wire("valid", 1);
+            w.ready = vcd_.add_wire("ready", 1);
+            w.x = vcd_.add_wire("x", 16);
+            w.y = vcd_.add_wire("y", 16);
+            wires_.push_back(w);
+            vcd_.end_scope();
+        }
+        vcd_.end_scope();
+        vcd_.end_definitions();
+    }
+    void rise(std::uint64_t t) { vcd_.set(2 * t, clk_, 1); }
+    // Scope k (0 perspective, 1 lod) at cycle t: the handshake and the head of `fifo`.
+    void stage(std::uint64_t t, int k, bool valid, bool ready,
+               const texsim::timing::TimedFifo& fifo, int width) {
+        stage(t, k, valid, ready, fifo.has_entry(), fifo.has_entry() ? fifo.front().seq : 0, width);
+    }
+    // The same with the head given: pixel `seq`, when `head`.
+    void stage(std::uint64_t t, int k, bool valid, bool ready, bool head, std::uint64_t seq,
+               int width) {
+        const Wires& w = wires_[std::size_t(k)];
+        vcd_.set(2 * t, w.valid, valid);
+        vcd_.set(2 * t, w.ready, ready);
+        vcd_.set(2 * t, w.x, head ? seq % std::uint64_t(width) : 0xffff);
+        vcd_.set(2 * t, w.y, head ? seq / std::uint64_t(width) : 0xffff);
+    }
+    void fall(std::uint64_t t) { vcd_.set(2 * t + 1, clk_, 0); }
+    void seal() { vcd_.seal(); }
+    void publish() { vcd_.publish(); }
+
+private:
+    struct Wires {
+        int valid = 0, ready = 0, x = 0, y = 0;
+    };
+    texsim::timing::VcdWriter vcd_;
+    int clk_ = 0;
+    std::vector<Wires> wires_;
+};
+
+// The two waveforms of --vcd.
+struct Waves {
+    explicit Waves(const std::string& prefix)
+        : rtl(prefix + ".rtl.vcd"), model(prefix + ".model.vcd") {}
+    HandshakeVcd rtl, model;
+};
 
 struct Counts {
     std::uint64_t pixels = 0, field_mismatches = 0, cycle_differences = 0;
@@ -159,7 +225,16 @@ public:
                 const Run runs[] = {{"free-running", 1.0, 1.0}, {"random backpressure", 0.5, 0.5}};
                 for (const Run& r : runs) {
                     tracing_ = !opt_.trace.empty() && &r == &runs[0];
-                    run_lookup(model, object, texsim_binding(b), plane, r);
+                    const bool waves = !opt_.vcd.empty() && lookups == 1 && &r == &runs[1];
+                    if (waves) waves_ = std::make_unique<Waves>(opt_.vcd);
+                    run_lookup(model, object, texsim_binding(b), plane, r,
+                               waves ? waves_.get() : nullptr);
+                    if (waves) {
+                        waves_->rtl.seal();
+                        waves_->model.seal();
+                        waves_->rtl.publish();
+                        waves_->model.publish();
+                    }
                 }
             }
         }
@@ -198,7 +273,7 @@ private:
     }
 
     void run_lookup(texsim_model* model, int object, texsim_binding binding,
-                    const texsim_perspective_plane& plane, const Run& run) {
+                    const texsim_perspective_plane& plane, const Run& run, Waves* waves) {
         using namespace texsim::timing;
         const auto top = std::make_unique<Vtexsim_perspective>(context_.get());
         const int cb = RTL_COEF_BITS;
@@ -240,6 +315,13 @@ private:
         for (std::uint64_t t = 0; (rtl_done < n || model_done < n) && t < limit; ++t) {
             // The producer and the consumer: one draw each per cycle, for both.
             const bool o = offer(rng), k = take(rng);
+            const bool vcd = waves && t < kVcdCycles;
+            if (vcd) {
+                waves->rtl.rise(t);
+                waves->model.rise(t);
+                waves->rtl.stage(t, 1, rtl_dst.can_pop(t), k, rtl_dst, width_);
+                waves->model.stage(t, 1, model_dst.can_pop(t), k, model_dst, width_);
+            }
             if (o && rtl_next < n && rtl_src.can_push(t)) rtl_src.push({rtl_next++, t + 1}, t);
             if (o && model_next < n && model_src.can_push(t))
                 model_src.push({model_next++, t + 1}, t);
@@ -255,6 +337,7 @@ private:
             top->in_y = std::uint32_t(seq / std::uint64_t(width_));
             top->out_ready = rtl_dst.can_push(t);
             top->eval();
+            if (vcd) waves->rtl.stage(t, 0, in_valid, top->in_ready, rtl_src, width_);
             if (top->out_valid && top->out_ready) {
                 check_output(model, object, binding, *top, rtl_done);
                 rtl_out[rtl_done] = t;
@@ -264,9 +347,18 @@ private:
             top->clk = 1;
             top->eval();
 
-            // The timing model's cycle t.
-            const int did = stage.step<false, PipeStage::Work::Fixed, false>(t, pool, no_retire,
-                                                                             nullptr, nullptr);
+            // The timing model's cycle t (the head's x, y taken before the step pops it).
+            StageSignals sig;
+            CycleSignals cycle;
+            const FifoEntry head = model_src.has_entry() ? model_src.front() : FifoEntry{};
+            const bool had = model_src.has_entry();
+            const int did =
+                stage.step<true, PipeStage::Work::Fixed, false>(t, pool, no_retire, &sig, &cycle);
+            if (vcd) waves->model.stage(t, 0, sig.valid, sig.ready, had, head.seq, width_);
+            if (vcd) {
+                waves->rtl.fall(t);
+                waves->model.fall(t);
+            }
             if (did & PipeStage::kPopped) model_in[model_accepted++] = t;
             if (did & PipeStage::kPushed) model_out[model_done++] = t;
         }
@@ -380,6 +472,7 @@ private:
     texsim::trace::Header header_;
     std::size_t stage_ = 0; // the lookup's stage in header_
     bool tracing_ = false;
+    std::unique_ptr<Waves> waves_;
     std::vector<TraceRecord> records_[2]; // RTL, model
 };
 
@@ -410,20 +503,23 @@ int main(int argc, char** argv) {
             opt.max_report = int(number("--max-report", argv[++i]));
         else if (a == "--trace" && has_value)
             opt.trace = argv[++i];
+        else if (a == "--vcd" && has_value)
+            opt.vcd = argv[++i];
         else if (!a.empty() && a[0] != '-')
             opt.scenes.push_back(a);
         else {
             std::fprintf(stderr,
                          "perspective_cosim: unknown argument %s\nusage: perspective_cosim "
                          "[--config FILE] [--seed N] [--max-report N] [--trace PREFIX] "
-                         "SCENE...\n",
+                         "[--vcd PREFIX] SCENE...\n",
                          a.c_str());
             return 2;
         }
     }
-    if (opt.scenes.empty() || (!opt.trace.empty() && opt.scenes.size() != 1)) {
+    if (opt.scenes.empty() ||
+        ((!opt.trace.empty() || !opt.vcd.empty()) && opt.scenes.size() != 1)) {
         std::fprintf(stderr, "perspective_cosim: %s\n",
-                     opt.scenes.empty() ? "no scene given" : "--trace takes one scene");
+                     opt.scenes.empty() ? "no scene given" : "--trace and --vcd take one scene");
         return 2;
     }
     Cosim cosim(opt);
