@@ -31,12 +31,15 @@ set_tests_properties(rtl.dpi_scoreboard.bad_scene PROPERTIES LABELS rtl)
 add_executable(rtl_roms tools/rtl_roms.cpp)
 target_link_libraries(rtl_roms PRIVATE texsim_c texsim_testbench)
 
-# The planar regression scenes: every plane lookup of each goes through the RTL.
+# The planar regression scenes: every plane lookup of each goes through the RTL. None of them
+# saturates u or v, so rtl/scenes/plane_horizon.json (plane_checker with a texture 80 times
+# denser) adds the pixels below the horizon where u, v leave s16.8.
 set(RTL_COSIM_SCENES plane_checker plane_mips plane_contour two_ellipsoids)
 set(rtl_scene_paths "")
 foreach(s ${RTL_COSIM_SCENES})
   list(APPEND rtl_scene_paths ${PROJECT_SOURCE_DIR}/scenes/regress/${s}.json)
 endforeach()
+list(APPEND rtl_scene_paths ${PROJECT_SOURCE_DIR}/rtl/scenes/plane_horizon.json)
 
 # One build of the perspective stage and its co-simulation harness at one knob setting:
 #   rtl_perspective(NAME CONFIG PLANT KNOB=VALUE...)

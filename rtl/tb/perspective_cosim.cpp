@@ -7,7 +7,9 @@
 //   - free-running (a pixel offered every cycle, the output always taken): also latency
 //     = stage_timing().perspective and initiation interval 1 on every pixel;
 //   - seeded random backpressure: the producer offers and the consumer takes with
-//     probability 1/2 each cycle, the same draws for both.
+//     probability 1/2 each cycle, the same draws for both;
+//   - heavy backpressure: a pixel offered every cycle, taken with probability 1/4 (the stage
+//     and its FIFOs fill up).
 // A mismatch is named: scene, object, binding, pixel, field, the RTL's and the model's value.
 // With --trace PREFIX (one scene), the free-running pass's outputs are also written as two
 // traces (docs/trace_format.md), PREFIX.rtl.trace and PREFIX.model.trace, one stage
@@ -222,7 +224,9 @@ public:
                      {tr::FieldSpec{"u", 16, 8, true}, tr::FieldSpec{"v", 16, 8, true},
                       tr::FieldSpec{"w_mant", 0, 40, false}, tr::FieldSpec{"w_exp", 16, 0, true},
                       tr::FieldSpec{"recip", 2, 40, false}, tr::FieldSpec{"flags", 3, 0, false}}});
-                const Run runs[] = {{"free-running", 1.0, 1.0}, {"random backpressure", 0.5, 0.5}};
+                const Run runs[] = {{"free-running", 1.0, 1.0},
+                                    {"random backpressure", 0.5, 0.5},
+                                    {"heavy backpressure", 1.0, 0.25}};
                 for (const Run& r : runs) {
                     tracing_ = !opt_.trace.empty() && &r == &runs[0];
                     const bool waves = !opt_.vcd.empty() && lookups == 1 && &r == &runs[1];
