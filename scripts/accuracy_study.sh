@@ -43,6 +43,11 @@ products=(
   "recip|latency|final_colour_e2e_mean|--vary persp.newton_steps=0,1,2,3 --vary persp.seed_index_bits=3,5,7,10"
   "lod|cycles_per_pixel|final_colour_e2e_mean|--vary lod.lambda_frac_bits=2,3,4,6,8 --vary lod.log2_table_bits=2,4,6"
 )
+# Products on the free-form scene only (its mapping unit): what the CORDIC's precision costs in
+# cycles, at three CORDIC speeds (docs/timing.md "Free forms").
+freeform_products=(
+  "cordic|cycles_per_pixel|final_colour_e2e_mean|--vary volume.cordic_iterations=4,8,12,16,24 --vary timing.cordic_per_cycle=1,2,4"
+)
 # Columns of the one-at-a-time tables: CSV column|heading|printf format.
 columns=(
   "persp.u_e2e_max|u e2e max|%.2f"
@@ -239,10 +244,16 @@ change that moves them.
   0.113 / 0.1125): the default 16 (= \`volume.angle_frac_bits\`, the rule of docs/stage_volume.md)
   is the knee, 24 buys nothing. \`volume.angle_frac_bits\` 8 / 12 / 16: max 98 / 8.5 / 1.71, no
   gain above 16. \`volume.coord_frac_bits\` 8 / 12 / 16: max 25.2 / 2.13 / 1.71 (λ e2e max
-  23.4 / 1.81 / 0.68 LSB of λ: the curved-surface LOD is the most sensitive). None of the three
-  moves cycles or latency: **the timing model does not yet charge the mapping unit** (CORDIC
-  and square-root steps), so on the free forms the cost axis shows only the texture pipeline.
-  On the planar scenes the \`volume.*\` knobs have no effect (no free form).
+  23.4 / 1.81 / 0.68 LSB of λ: the curved-surface LOD is the most sensitive). Since issue 14
+  the timing model charges the mapping unit (docs/timing.md "Free forms"): its iterative
+  CORDIC is busy ⌈\`volume.cordic_iterations\` / \`timing.cordic_per_cycle\`⌉ cycles, its
+  square root ⌈30 / \`timing.sqrt_per_cycle\`⌉ = 8, and a spherical pixel's II is the larger.
+  At the default 2 micro-rotations a cycle 4 / 8 / 12 / 16 iterations cost the same cycles per
+  pixel (the root's 8 cycles bound the II; only the latency grows, 2 + 8 + ⌈n/2⌉) and 24 costs
+  more: the product "volume.cordic_iterations × timing.cordic_per_cycle" below is what the
+  CORDIC's precision costs in cycles at three CORDIC speeds (the final-colour error depends on
+  the iterations alone). The other two \`volume.*\` knobs move no cycle. On the planar scenes
+  the \`volume.*\` knobs have no effect (no free form).
 - **Knobs without effect.** \`contour.frac_bits\` on
   plane_checker (no contour object). \`persp.seed_bits\` from 8 bits up changes no column at all
   on plane_checker (two Newton–Raphson steps absorb the seed's error); 6 bits moves only the
@@ -313,7 +324,9 @@ EOF
     done
     echo "### Pareto fronts of two knobs"
     echo
-    for p in "${products[@]}"; do
+    scene_products=("${products[@]}")
+    [ "$name" = two_ellipsoids ] && scene_products+=("${freeform_products[@]}")
+    for p in "${scene_products[@]}"; do
       IFS='|' read -r pname cost err vary <<<"$p"
       echo "$name: product $pname" >&2
       # shellcheck disable=SC2086 # $vary is a list of options

@@ -153,6 +153,23 @@ TEST_CASE("bad input: unknown keys at every level name their JSON path") {
     }
 }
 
+TEST_CASE("bad input: camera.pixel_aspect out of range or not a number names the key") {
+    TempDir dir;
+    const std::vector<std::pair<std::string, std::string>> bad = {
+        {"0", "out of range [0.0625, 16]"},
+        {"-1", "out of range [0.0625, 16]"},
+        {"17", "out of range [0.0625, 16]"},
+        {R"("2")", "expected a number, not string (got \"2\")"},
+    };
+    for (const auto& [value, message] : bad) {
+        CAPTURE(value);
+        const std::string scene =
+            dir.write("aspect.json", replaced(kScene, R"("fov_y_deg": 60)",
+                                              R"("fov_y_deg": 60, "pixel_aspect": )" + value));
+        expect_both(dir, scene, {scene, "camera.pixel_aspect", message});
+    }
+}
+
 TEST_CASE("bad input: missing or corrupt texture files") {
     TempDir dir;
     // Missing.

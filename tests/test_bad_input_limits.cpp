@@ -319,7 +319,7 @@ TEST_CASE("strict JSON: an unknown key comes before the missing key it hides, wi
         // Nothing near: the keys that are allowed.
         {R"("fov_y_deg": 60)", R"("zoom": 60)",
          "camera.zoom: unknown key (expected one of: position, look_at, up, fov_y_deg, "
-         "resolution)"},
+         "resolution, pixel_aspect)"},
     };
     for (const Case& c : cases) {
         CAPTURE(c.to);

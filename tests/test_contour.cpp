@@ -455,3 +455,90 @@ TEST_CASE("contour: edge width on a synthetic 1D profile") {
     MESSAGE("contour edge width (1D profile, ramp 1.5 texels, 32 edge positions):\n"
             << report.str());
 }
+
+// The knobs of point 3: the stage's λ input (contour.rule) and the reading of γ'
+// (contour.gamma), on hand-computed values.
+TEST_CASE("contour: the stage's λ is the paper's by default, λ − 1 with contour.rule = footprint") {
+    // The LOD's λ is log2 of F·(the pixel's footprint), F = 2 (lod.footprint = paper) or 1
+    // (vulkan); the paper's λ is log2 of 2·footprint. The offset is what is subtracted.
+    const auto offset = [](int footprint, int rule) {
+        HardwareConfig c;
+        c.lod_footprint = footprint;
+        c.contour_rule = rule;
+        return contour_input_offset(c).to_double();
+    };
+    CHECK(offset(1, 0) == 0.0);  // paper diameter, paper rule: λ itself
+    CHECK(offset(0, 0) == -1.0); // Vulkan's λ is one level below the paper's
+    CHECK(offset(1, 1) == 1.0);  // the footprint rule: Ps = Ø/2
+    CHECK(offset(0, 1) == 0.0);
+    CHECK(HardwareConfig{}.contour_rule == 0);
+    CHECK(HardwareConfig{}.contour_gamma == 0);
+}
+
+TEST_CASE("contour: γ' as the fraction of log2 Ps or as the linear mantissa, by hand") {
+    // t = 144/256 = 0.5625 (d = 1/16), λ = −1.5: n = 1, f = 0.5.
+    //   log2_fraction: γ' = 0.5, T = 0.5 + (1/8)·1.5 = 0.6875 exactly (raw u1.16 45056);
+    //   linear: γ' = round(2^16·(√2 − 1)) / 2^16 = 27146/65536, T = 0.5 + (1/8)·(1 + γ') =
+    //   0.6767768…, rounded to 12 bits: 2772/4096 (raw 44352); the division gives
+    //   0.5 + √2/8 = 0.6767767….
+    const Blend t = Blend::from_raw(144 << 8);
+    const Lambda lam = Lambda::from_raw(-384);
+    HardwareConfig lin = config();
+    lin.contour_gamma = 1;
+    const ContourUnit log_unit(config()), lin_unit(lin);
+    const ContourOut a = log_unit.sharpen(t, lam), b = lin_unit.sharpen(t, lam);
+    CHECK(a.t.raw() == 45056);
+    CHECK(a.gamma.raw() == 32768);
+    CHECK(b.t.raw() == 44352);
+    CHECK(b.gamma.raw() == 27146);
+    for (const ContourOut& o : {a, b}) {
+        CHECK(o.shift == 1);
+        CHECK(o.magnified);
+        CHECK(o.lambda.raw() == -384);
+        CHECK(o.delta.raw() == 2 * 4096); // (t − 0.5) << 1 = 1/8, s2.16
+    }
+    CHECK(lin_unit.gamma_table().size() == 256);
+    CHECK(lin_unit.gamma_table()[0] == 0);
+    CHECK(lin_unit.gamma_table()[128] == 27146);
+    CHECK(lin_unit.gamma_table()[255] == 65182); // round(2^16·(2^(255/256) − 1)) = 65181.59
+    CHECK(log_unit.gamma_table().empty());
+    CHECK(contour_golden_shift_add(0.5625, -1.5, ContourGammaReading::Linear) ==
+          doctest::Approx(0.5 + std::sqrt(2.0) / 8).epsilon(1e-15));
+    CHECK(contour_golden_shift_add(0.5625, -1.5) == 0.6875);
+}
+
+// Every t of the Blend grid × every λ in [−16, +1] with γ' = the linear mantissa. Bound: d and
+// the shift are exact (as in the sweep above), γ' is 2^f − 1 within half its LSB (2^-17), so
+// where T does not clamp |T − 0.5| = |D|·(1 + γ') ≤ 0.5 is off by ≤ |D|·2^-17 ≤ 2^-18 before
+// the one rounding to 12 bits (≤ 2^-13): |T − exact division| ≤ 2^-13 + 2^-18 < 1 LSB.
+// (A clamp only moves T and the division toward the same bound.) The log2_fraction reading
+// is up to 0.031 off (the sweep above); the measured maxima go to docs/stage_contour.md.
+TEST_CASE("contour: exhaustive sweep of the linear γ': the shift-add is the division") {
+    HardwareConfig cfg = config();
+    cfg.contour_gamma = 1;
+    const ContourUnit unit(cfg);
+    const int g = 4, nt = 1 << (8 + g);
+    const double lsb = std::ldexp(1.0, -12);
+    double max_exact = 0, max_local = 0;
+    long samples = 0, bad_mono = 0;
+    for (int lr = kLambdaMin; lr <= kLambdaMax; ++lr) {
+        const double lv = lambda_value(lr);
+        double prev = -1;
+        for (int k = 0; k < nt; ++k) {
+            const double t = grid_t(k, g);
+            const double T = value(unit.sharpen(grid_blend(k, g), lambda_raw(lr)).t);
+            ++samples;
+            max_exact = std::max(max_exact, std::abs(T - contour_golden_exact(t, lv)));
+            max_local = std::max(max_local, std::abs(T - contour_golden_shift_add(
+                                                             t, lv, ContourGammaReading::Linear)));
+            if (T < prev) ++bad_mono;
+            prev = T;
+        }
+    }
+    MESSAGE("contour linear gamma': " << samples << " samples, max |T - exact division| = "
+                                      << max_exact << " (" << max_exact / lsb << " LSB)");
+    CHECK(samples == 4096L * 4353L);
+    CHECK(max_exact <= std::ldexp(1.0, -13) + std::ldexp(1.0, -18));
+    CHECK(std::abs(max_local - max_exact) < 1e-12); // the linear golden is the division
+    CHECK(bad_mono == 0);
+}

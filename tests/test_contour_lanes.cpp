@@ -6,6 +6,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "test_util.hpp"
 #include "texsim/contour.hpp"
@@ -20,9 +21,17 @@ std::int64_t round_half_up(std::int64_t x, int k) {
     return (x + (std::int64_t(1) << (k - 1))) >> k;
 }
 
+// γ' of the linear reading for λ's fraction f (raw, 0 … 255): round half up of
+// 2^16·(2^(f/256) − 1) (docs/stage_contour.md), the log2_fraction reading f·2^8.
+std::int64_t gamma16(std::int64_t f, bool linear) {
+    if (!linear) return f << 8;
+    return std::int64_t(std::floor(65536 * (std::exp2(double(f) / 256) - 1) + 0.5));
+}
+
 // The formulas of docs/stage_contour.md on raw integers: t raw u8.8 with G guard bits, λ raw
 // s5.8; the sharpened T raw u1.16.
-std::int64_t sharpen(int frac_bits, int guard_bits, std::uint16_t t, std::int32_t lambda) {
+std::int64_t sharpen(int frac_bits, int guard_bits, std::uint16_t t, std::int32_t lambda,
+                     bool linear = false) {
     constexpr std::int64_t kOne = std::int64_t(1) << 16;
     const int drop_t = 8 - guard_bits;
     const std::int64_t tf = drop_t > 0 ? std::int64_t(t) >> drop_t << drop_t : std::int64_t(t);
@@ -36,19 +45,19 @@ std::int64_t sharpen(int frac_bits, int guard_bits, std::uint16_t t, std::int32_
     }
     const std::int64_t neg = -std::int64_t(lambda);
     const int n = int((neg >> 8) & 31);
-    const std::int64_t g = neg & 255;
+    const std::int64_t g = gamma16(neg & 255, linear);
     const std::int64_t limit = (std::int64_t(1) << 17) - 1;
     const std::int64_t shifted = std::clamp(d * (std::int64_t(1) << n), -limit - 1, limit);
-    std::int64_t sum = shifted * 256 + g * shifted + (std::int64_t(1) << 23);
-    const int k24 = 24 - frac_bits;
-    sum = round_half_up(sum, k24) << k24;
-    return std::min(std::clamp<std::int64_t>(sum >> 8, 0, limit), kOne);
+    std::int64_t sum = shifted * 65536 + g * shifted + (std::int64_t(1) << 31);
+    const int k32 = 32 - frac_bits;
+    sum = round_half_up(sum, k32) << k32;
+    return std::min(std::clamp<std::int64_t>(sum >> 16, 0, limit), kOne);
 }
 
 texsim::Rgba8 colour(int frac_bits, int guard_bits, std::uint16_t t, std::int32_t lambda,
-                     const texsim::Rgba8& inside, const texsim::Rgba8& outside) {
-    const std::int64_t w =
-        std::min<std::int64_t>(round_half_up(sharpen(frac_bits, guard_bits, t, lambda), 8), 511);
+                     const texsim::Rgba8& inside, const texsim::Rgba8& outside, bool linear) {
+    const std::int64_t w = std::min<std::int64_t>(
+        round_half_up(sharpen(frac_bits, guard_bits, t, lambda, linear), 8), 511);
     texsim::Rgba8 c{};
     for (std::size_t i = 0; i < c.size(); ++i) {
         const std::int64_t a = outside[i], b = inside[i];
@@ -67,9 +76,12 @@ TEST_CASE("contour unit: sharpened T and colour equal the formulas, every knob a
         TestRng rng;
         for (int frac = 8; frac <= 16; ++frac) {
             for (int guard = 0; guard <= 8; ++guard) {
+                // contour.gamma = linear at three widths, log2_fraction at every one.
+                const bool linear = (frac + guard) % 4 == 0;
                 texsim::HardwareConfig cfg;
                 cfg.contour_frac_bits = frac;
                 cfg.trilinear_guard_bits = guard;
+                cfg.contour_gamma = linear ? 1 : 0;
                 const texsim::ContourUnit unit(cfg);
                 std::size_t differ = 0;
                 // T on the guard grid the trilinear unit produces (0 … 255 with G fraction bits);
@@ -85,9 +97,9 @@ TEST_CASE("contour unit: sharpened T and colour equal the formulas, every knob a
                     const texsim::ContourOut ref = unit.compute(
                         texsim::Blend::from_raw(t), texsim::Lambda::from_raw(lambda), in, out);
                     const bool same =
-                        sharpen(frac, guard, std::uint16_t(t), lambda) ==
+                        sharpen(frac, guard, std::uint16_t(t), lambda, linear) ==
                             std::int64_t(ref.t.raw()) &&
-                        colour(frac, guard, std::uint16_t(t), lambda, in, out) == ref.color;
+                        colour(frac, guard, std::uint16_t(t), lambda, in, out, linear) == ref.color;
                     if (!same && differ++ < 3)
                         MESSAGE(target << " frac " << frac << " guard " << guard << " t " << t
                                        << " lambda " << lambda);
@@ -120,7 +132,7 @@ TEST_CASE("contour unit: the layer blend over every weight and channel pair, eve
                     const std::uint16_t traw = std::uint16_t(std::min(w << 8, 0xFFFF));
                     if (w < 256)
                         differ += colour(int(cfg.contour_frac_bits), int(cfg.trilinear_guard_bits),
-                                         traw, 0, in, out) == ref
+                                         traw, 0, in, out, false) == ref
                                       ? 0
                                       : 1;
                 }
@@ -132,16 +144,18 @@ TEST_CASE("contour unit: the layer blend over every weight and channel pair, eve
 
 TEST_CASE("contour unit: a batch equals single pixels, every target") {
     // The batch gets log2 Ps as the colour path hands it on (the shape lookup's λ less
-    // lod.footprint's factor, saturated into Lambda, as Pipeline::evaluate makes it).
+    // contour_input_offset, −1, 0 or 1, saturated into Lambda, as Pipeline::evaluate makes it),
+    // with the linear γ' at offset 0.
     // Batch lengths that are not multiples of any target's lanes.
     TestRng rng;
     std::size_t differ = 0, batches = 0;
     for (int frac : {8, 11, 12, 16}) {
         for (int guard : {0, 4, 8}) {
-            for (int footprint : {0, 1}) {
+            for (int footprint : {-1, 0, 1}) { // contour_input_offset's values
                 texsim::HardwareConfig cfg;
                 cfg.contour_frac_bits = frac;
                 cfg.trilinear_guard_bits = guard;
+                cfg.contour_gamma = footprint == 0 ? 1 : 0;
                 const texsim::Lambda levels = texsim::Lambda::from_int(footprint);
                 const texsim::ContourUnit unit(cfg);
                 for (const std::string& target : texsim::simd_targets()) {
@@ -190,6 +204,6 @@ TEST_CASE("contour unit: a batch equals single pixels, every target") {
         }
     }
     texsim::force_simd_target("");
-    CHECK(batches == 4 * 3 * 2 * texsim::simd_targets().size() * 6);
+    CHECK(batches == 4 * 3 * 3 * texsim::simd_targets().size() * 6);
     CHECK(differ == 0);
 }

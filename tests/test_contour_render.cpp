@@ -70,28 +70,36 @@ std::vector<float> middle_row(const std::string& exr, const char* channel) {
     return row;
 }
 
-} // namespace
-
-TEST_CASE("a contour edge stays 1-2 pixels wide from 2x to 64x magnification") {
-    // For each magnification, 32 renders move the edge by 1/32 pixel steps; every pixel of the
-    // middle row gives T at its distance from the edge, so together they sample the edge's
-    // profile T(distance) every 1/32 pixel.
+// For each magnification, 32 renders move the edge by 1/32 pixel steps; every pixel of the
+// middle row gives T at its distance from the edge, so together they sample the edge's
+// profile T(distance) every 1/32 pixel. The texture's t ramps 0 → 1 over 1.5 texels,
+// 1.5·M pixels; sharpened by Ps texels per pixel it ramps over 1.5·M·Ps pixels: with
+// contour.rule = paper Ps is the paper's diameter 2/M (3 pixels, 10–90 %: 2.4; from M = 4: at
+// M = 2 the paper's λ is 0, an ordinary texture), with contour.rule = footprint Ps = 1/M
+// (1.5 pixels, 10–90 %: 1.2). The shift-add's log2_fraction γ' makes it up to 6.2 % narrower.
+void check_edge_width(const std::vector<std::string>& sets, double width,
+                      const std::vector<double>& magnifications) {
     TempDir dir;
     const std::string tex = write_edge_texture(dir);
     constexpr int kSteps = 32;
-    for (double m : {2.0, 4.0, 8.0, 16.0, 32.0, 64.0}) {
+    const double w1090_want = 0.8 * width;
+    for (double m : magnifications) {
         std::vector<std::pair<double, float>> profile; // (pixel centre − edge, T)
         for (int k = 0; k < kSteps; ++k) {
             const double offset = double(k) / kSteps;
             const std::string scene = dir.write("edge.json", scene_json(tex, m, offset));
             const std::string exr = dir.file("edge.exr");
-            const auto r = run_cli({"render", scene, "-o", exr, "--quiet", "--check"});
+            std::vector<std::string> args = {"render", scene, "-o", exr, "--quiet", "--check"};
+            args.insert(args.end(), sets.begin(), sets.end());
+            const auto r = run_cli(args);
             INFO("magnification " << m << ": " << r.out << r.err);
             REQUIRE(r.code == 0);
             const auto T = middle_row(exr, "contour.T");
             int partial = 0; // pixels strictly inside the ramp
             for (float v : T) partial += v > 0.0f && v < 1.0f;
-            CHECK(partial <= 2);
+            // The ramp 0 < T < 1 is at most width + 0.5 wide (checked below): an open interval
+            // of that length holds at most ⌈width + 0.5⌉ pixel centres (1.5 → 2, 3 → 4).
+            CHECK(partial <= int(std::ceil(width + 0.5)));
             CHECK(T.front() == 0.0f); // far outside: exactly the outside layer
             CHECK(T.back() == 1.0f);  // far inside
             for (int x = 0; x < kW; ++x)
@@ -111,14 +119,23 @@ TEST_CASE("a contour edge stays 1-2 pixels wide from 2x to 64x magnification") {
         const double full = last_below1 - first_above0, w1090 = at90 - at10;
         MESSAGE("magnification " << m << ": T rises 0 -> 1 over " << full << " px, 10%-90% over "
                                  << w1090 << " px");
-        // The texture's t ramps 0 → 1 over 1.5 texels; sharpened by Ps = 1/M it ramps over 1.5
-        // pixels (10–90 %: 1.2), give or take the shift-add's ≤ 6.2 % (narrower), the
-        // 8-bit texels and the 1/32-pixel sampling.
-        CHECK(full >= 1.0);
-        CHECK(full <= 2.0);
-        CHECK(w1090 >= 1.2 * (1 - 0.062) - 2.0 / kSteps);
-        CHECK(w1090 <= 1.2 + 2.0 / kSteps);
+        // Give or take the shift-add's ≤ 6.2 % (narrower), the 8-bit texels and the
+        // 1/32-pixel sampling.
+        CHECK(full >= width - 0.5);
+        CHECK(full <= width + 0.5);
+        CHECK(w1090 >= w1090_want * (1 - 0.062) - 2.0 / kSteps);
+        CHECK(w1090 <= w1090_want + 2.0 / kSteps);
         // Without sharpening the blended t would ramp over 1.5·M pixels.
         CHECK(full < 1.5 * m);
     }
+}
+
+} // namespace
+
+TEST_CASE("a contour edge is 3 pixels wide from 4x to 64x magnification (contour.rule = paper)") {
+    check_edge_width({}, 3.0, {4, 8, 16, 32, 64});
+}
+
+TEST_CASE("a contour edge stays 1-2 pixels wide from 2x to 64x (contour.rule = footprint)") {
+    check_edge_width({"--set", "contour.rule=footprint"}, 1.5, {2, 4, 8, 16, 32, 64});
 }

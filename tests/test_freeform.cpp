@@ -294,3 +294,63 @@ TEST_CASE("a free-form scene's EXR has the free-form channels") {
                           "surf.flags", "lod.lambda", "study.ellipse"})
         CHECK_MESSAGE(std::find(names.begin(), names.end(), n) != names.end(), n);
 }
+
+TEST_CASE("non-square pixels: the curved-surface LOD takes δ = max(δx, δy)") {
+    // The sphere of the test above, spherical_colatitude (s_U = s_V = 256/(2π) at the
+    // equator), seen with pixels a = δx/δy wide: a pixel is 1/f high and a/f wide at unit
+    // distance, so at D = d = 4 its footprint is 4a/f by 4/f object units. The paper's
+    // diameter takes δ = max(a, 1)/f: Ø = 4·max(a, 1)/f; the ray-differential ellipse's major
+    // axis is the footprint's larger side, the same.
+    const double f = 24.5 / std::tan(20.0 * std::numbers::pi / 180);
+    const double s_u = 256 / (2 * std::numbers::pi);
+    for (double a : {0.5, 1.0, 2.0, 3.0}) {
+        TempDir dir;
+        std::string json = one_object(R"("type": "sphere", "radius": 1)", "[-90, 0, 0]",
+                                      "spherical_colatitude", 5);
+        const std::string key = R"("fov_y_deg": 40,)";
+        json.replace(json.find(key), key.size(),
+                     R"("fov_y_deg": 40, "pixel_aspect": )" + std::to_string(a) + ",");
+        const texsim::Scene s = texsim::load_scene(dir.write("s.json", json));
+        CHECK(s.camera.pixel_aspect == a);
+        const texsim::Pipeline p(s);
+        const texsim::PixelResult px = pixel(p, 32, 24);
+        REQUIRE(px.freeform);
+        REQUIRE(px.texture);
+        const double expected = std::log2(2 * (4 * std::max(a, 1.0) / f) * s_u);
+        INFO("a = " << a << ": expected " << expected);
+        CHECK(std::fabs(px.texture->lod.lambda.to_double() - expected) <= 1.5 / 256);
+        CHECK(px.texture->lambda_e2e == doctest::Approx(expected).epsilon(1e-9));
+        CHECK(px.freeform->lambda_ellipse == doctest::Approx(expected).epsilon(1e-6));
+    }
+}
+
+TEST_CASE(
+    "scenes/anamorphic.json: pixels twice as wide, the floor and the ellipsoids one level up") {
+    // two_ellipsoids through 320×480 pixels of aspect 2 (the same field of view as 640×480):
+    // δ = max(δx, δy) = 2/f, so K_plane of the floor and k_footprint of each ellipsoid are
+    // exactly one level above the square-pixel scene's (the same f: fov_y and height agree).
+    const texsim::Scene wide = texsim::load_scene(source_path("scenes/anamorphic.json"));
+    const texsim::Scene square = texsim::load_scene(source_path("scenes/two_ellipsoids.json"));
+    CHECK(wide.camera.pixel_aspect == 2);
+    const texsim::Pipeline pw(wide), ps(square);
+    CHECK(pw.view().focal == ps.view().focal);
+    const auto& floor_w = pw.planes()[2].texture;
+    const auto& floor_s = ps.planes()[2].texture;
+    REQUIRE(floor_w);
+    REQUIRE(floor_s);
+    CHECK(floor_w->lod.k_plane_exact - floor_s->lod.k_plane_exact ==
+          doctest::Approx(1.0).epsilon(1e-12));
+    for (int object : {0, 1}) {
+        const auto* fw = pw.freeform()->setup(object);
+        const auto* fs = ps.freeform()->setup(object);
+        REQUIRE((fw && fw->texture && fs && fs->texture));
+        CHECK(fw->texture->lod.k_footprint_exact - fs->texture->lod.k_footprint_exact ==
+              doctest::Approx(1.0).epsilon(1e-12));
+    }
+    // The whole frame (a quarter of it) within every accuracy target.
+    TempDir dir;
+    const auto r = run_cli({"render", source_path("scenes/anamorphic.json"), "-o",
+                            dir.file("a.exr"), "--resolution", "80x120", "--check", "--quiet"});
+    INFO(r.out << r.err);
+    CHECK(r.code == 0);
+}

@@ -545,12 +545,12 @@ TEST_CASE("hard: extreme magnification, lambda <= -8 down to -16: level 0, flags
 // Contour with Ps → 0 (λ = −16): the shift-add sharpening saturates: T is exactly 0 or 1
 // except where t is exactly 0.5, and the colour is exactly the outside or the inside layer
 // (or their blend at 0.5). Rendered with min_lod = max_lod = −16 so that the shape's λ is −16
-// everywhere (log2 Ps = λ − 1 with the paper's footprint factor 2 saturates at −16 too). With
-// min_lod = max_lod = 1 (log2 Ps exactly 0) the contour is an ordinary texture:
+// everywhere (log2 Ps = λ: contour.rule = paper, the default). With min_lod = max_lod = 0
+// (log2 Ps exactly 0) the contour is an ordinary texture:
 // T = t exactly (continuity at λ = 0; the unit-level sweep of λ = −1/256 … +1/256 is
 // test_contour.cpp "contour: continuity at lambda = 0").
 TEST_CASE("hard: contour with Ps -> 0 (lambda = -16) saturates, lambda exactly 0 gives T = t") {
-    for (const char* lod : {R"("min_lod": -16, "max_lod": -16)", R"("min_lod": 1, "max_lod": 1)"}) {
+    for (const char* lod : {R"("min_lod": -16, "max_lod": -16)", R"("min_lod": 0, "max_lod": 0)"}) {
         const std::string lod_text = lod;
         CAPTURE(lod_text);
         const bool ps_zero = std::string(lod).find("-16") != std::string::npos;
@@ -575,6 +575,7 @@ TEST_CASE("hard: contour with Ps -> 0 (lambda = -16) saturates, lambda exactly 0
             const double T = c.out.t.to_double();
             if (ps_zero) {
                 CHECK(c.shape.lod.lambda == Lambda::lowest());
+                CHECK(c.out.lambda == Lambda::lowest());
                 CHECK(c.out.shift == 16);
                 if (t == 0.5) {
                     CHECK(T == 0.5);
@@ -586,7 +587,8 @@ TEST_CASE("hard: contour with Ps -> 0 (lambda = -16) saturates, lambda exactly 0
                     ++(t > 0.5 ? in : out);
                 }
             } else {
-                CHECK(c.shape.lod.lambda.raw() == 256); // log2 Ps = λ − 1 = 0
+                CHECK(c.shape.lod.lambda.raw() == 0); // log2 Ps = λ = 0
+                CHECK(c.out.lambda.raw() == 0);
                 CHECK(!c.out.magnified);
                 CHECK(T == t); // 8 + 4 guard bits = contour.frac_bits 12: exact
                 (t > 0.5 ? in : out) += 1;

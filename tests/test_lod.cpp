@@ -240,7 +240,11 @@ TEST_CASE("stage-local: ≤ 1 LSB on 10^6 random inputs, both distance modes and
             s.filter = Filter(rng() % 3);
             s.width = 1 + int(rng() % 8192);
             s.height = 1 + int(rng() % 8192);
-            s.inv_focal2 = UFixed<40, 0>::from_double(1 / std::pow(1 + 8000 * uni(rng), 2));
+            s.inv_focal2 = InvFocal2::from_double(1 / std::pow(1 + 8000 * uni(rng), 2));
+            // Pixel aspects 1/16 … 16: a²/f² up to the u8.40's top.
+            const double aspect = std::exp2(8 * uni(rng) - 4);
+            s.inv_focal2_x = InvFocal2::from_double(std::min(
+                aspect * aspect * s.inv_focal2.to_double(), InvFocal2::highest().to_double()));
             LodIn in;
             in.w_mant = WMantissa::from_raw((std::uint64_t(1) << 39) | (rng() >> 25));
             in.w_exp = int(rng() % 41) - 20;
@@ -287,7 +291,8 @@ TEST_CASE("exact distance: λ grows by log2(1 + (Xs²+Ys²)/f²), zero at the sc
     s.width = 401;
     s.height = 301;
     const double f = 250;
-    s.inv_focal2 = UFixed<40, 0>::from_double(1 / (f * f));
+    s.inv_focal2 = InvFocal2::from_double(1 / (f * f));
+    s.inv_focal2_x = s.inv_focal2;
     for (auto [x, y] : {std::pair{200, 150}, {0, 0}, {400, 300}, {37, 250}}) {
         LodIn in = w_one();
         in.x = x;
@@ -341,4 +346,54 @@ TEST_CASE("LOD study: the three diameters and how they differ") {
                         st.paper_exact_d, st.paper_z, st.ellipse);
         }
     }
+}
+
+TEST_CASE("non-square pixels: δ = max(δx, δy) in K_plane, the exact-D term and the study") {
+    // A wall facing the camera squarely at d = 5 (4 units of a 512-texel texture: s = 128
+    // texels per unit), 640×480, fov_y 60°: f = 240/tan 30° = 240·√3 pixel heights. A pixel
+    // a = δx/δy wide is a/f wide and 1/f high at unit distance; the paper's δ is max(a, 1)/f,
+    // so at the screen centre (D = Z = d) λ = log2(F·s·δ·d) with F = 2 (lod.footprint = paper).
+    HardwareConfig cfg;
+    cfg.lod_footprint = 1;
+    const double f = 240 * std::sqrt(3.0);
+    const Object wall = plane({-2, 2, 5}, {4, 0, 0}, {0, -4, 0});
+    for (double a : {1.0 / 16, 0.5, 1.0, 2.0, 16.0}) {
+        CAPTURE(a);
+        Camera cam = camera({0, 0, 0}, {0, 0, 1}, 60, 640, 480);
+        cam.pixel_aspect = a;
+        const View v = make_view(cam);
+        CHECK(v.focal == doctest::Approx(f).epsilon(1e-12));
+        const double want = std::log2(2 * 128.0 * std::max(a, 1.0) * 5 / f);
+        const LodSetup s = make_lod_setup(v, wall, 512, 512, 10, TextureBinding{}, cfg);
+        CHECK(s.k_plane_exact - 2 * std::log2(f / 5) == doctest::Approx(want).epsilon(1e-12));
+        const LodStudy c = lod_study(v, wall, 512, 512, cfg, 319.5, 239.5);
+        CHECK(c.paper_exact_d == doctest::Approx(want).epsilon(1e-12));
+        CHECK(c.paper_z == doctest::Approx(want).epsilon(1e-12));
+        // The Jacobian's major axis: the footprint's larger side, a/f or 1/f, times s·d.
+        CHECK(c.ellipse == doctest::Approx(want).epsilon(1e-12));
+        // Off the centre the D ≈ Z error is log2(1 + (a²·Xs² + Ys²)/f²): a pixel's column
+        // lies a·Xs pixel heights from the axis.
+        for (auto [x, y] : {std::pair{0, 0}, {639, 100}, {400, 479}}) {
+            const double xs = x + 0.5 - 320, ys = 240 - (y + 0.5);
+            const double term = std::log2(1 + (a * a * xs * xs + ys * ys) / (f * f));
+            const LodStudy st = lod_study(v, wall, 512, 512, cfg, x, y);
+            CHECK(st.paper_exact_d - st.paper_z == doctest::Approx(term).epsilon(1e-9));
+            // The datapath's exact-D term (lod.distance = exact) against the same number.
+            HardwareConfig z = cfg, exact = cfg;
+            exact.lod_distance = 1;
+            const LodUnit uz(z), ue(exact);
+            LodIn in; // W = 2^(w_exp − 1) near 2^(K/2): λ near 0 without the term
+            in.w_mant = WMantissa::from_double(0.5);
+            in.w_exp = int(std::lround(s.k_plane_exact / 2)) + 1;
+            in.x = x;
+            in.y = y;
+            const double got =
+                ue.compute(s, in).lambda.to_double() - uz.compute(s, in).lambda.to_double();
+            CHECK(std::fabs(got - term) <= 1.0 * kLsb);
+        }
+    }
+    // Square pixels: the exact-D constants are one number, 1/f², as before the aspect existed.
+    const LodSetup sq = make_lod_setup(make_view(camera({0, 0, 0}, {0, 0, 1}, 60, 640, 480)), wall,
+                                       512, 512, 10, TextureBinding{}, cfg);
+    CHECK(sq.inv_focal2.raw() == sq.inv_focal2_x.raw());
 }

@@ -134,7 +134,8 @@ TEST_CASE("properties: LOD, 10^6 inputs: monotonic in W, bounds, flags, gamma = 
             s.filter = Filter(rng() % 3);
             s.width = 1 + int(rng() % 4096);
             s.height = 1 + int(rng() % 4096);
-            s.inv_focal2 = UFixed<40, 0>::from_raw(1 + std::int64_t(rng() >> 30));
+            s.inv_focal2 = InvFocal2::from_raw(1 + std::int64_t(rng() >> 30));
+            s.inv_focal2_x = s.inv_focal2; // square pixels
             LodIn in;
             const std::uint64_t m = (std::uint64_t(1) << 39) | (rng() >> 25);
             in.w_mant = WMantissa::from_raw(m);

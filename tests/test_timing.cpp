@@ -266,3 +266,114 @@ TEST_CASE("timing: skipping idle cycles changes no cycle and no statistic") {
         }
     }
 }
+
+// Free forms (docs/timing.md "Free forms"), default knobs: volume.cordic_iterations 16,
+// timing.cordic_per_cycle 2, timing.sqrt_per_cycle 4: a CORDIC is busy C = ⌈16/2⌉ = 8 cycles,
+// a square root S = ⌈30/4⌉ = 8.
+//   mapping unit: linear L 1, II 1; cylindrical L = 2 + max(C, S) = 10, II max(C, S) = 8;
+//                 spherical L = 2 + S + C = 18, II 8
+//   curved-surface LOD: linear 3 + 3 + 1 = 7; angular 3 (the squares) + 3 + 3 + 1 = 10
+//   Phong, shininess n, one light: P = bit_width(n) − 1 + popcount(n) − 1 multiplies for the
+//   power; (5 + P)·3 + 6: n = 16 → P = 4, 33; n = 1 → 21; n = 1023 → P = 18, 75; each further
+//   light + 1 cycle, II = lights.
+namespace {
+
+TimingStats run_freeform(const HardwareConfig& cfg, int n, const FreeformWork& ff, int passes,
+                         int max_phong) {
+    TimingModel m(cfg, false, true, max_phong);
+    m.cache().warm(7);
+    int issued = 0;
+    return m.run(
+        [&](TimedPixel& x) {
+            if (issued == n) return false;
+            x.x = issued++;
+            x.y = 0;
+            x.work.lines.push_back(7);
+            x.work.filter_passes = passes;
+            x.work.freeform = ff;
+            return true;
+        },
+        {});
+}
+
+} // namespace
+
+TEST_CASE("timing: the free-form stages' latencies and IIs follow the configuration") {
+    HardwareConfig cfg;
+    const StageTiming t = stage_timing(cfg);
+    CHECK(t.cordic == 8);
+    CHECK(t.sqrt == 8);
+    CHECK(t.mapping_latency(VolumeMapping::Linear) == 1);
+    CHECK(t.mapping_interval(VolumeMapping::Linear) == 1);
+    CHECK(t.mapping_latency(VolumeMapping::Cylindrical) == 10);
+    CHECK(t.mapping_interval(VolumeMapping::Cylindrical) == 8);
+    CHECK(t.mapping_latency(VolumeMapping::Spherical) == 18);
+    CHECK(t.mapping_latency(VolumeMapping::SphericalColatitude) == 18);
+    CHECK(t.mapping_interval(VolumeMapping::Spherical) == 8);
+    CHECK(t.surface_lod_latency(VolumeMapping::Linear) == 7);
+    CHECK(t.surface_lod_latency(VolumeMapping::Cylindrical) == 10);
+    CHECK(t.phong_latency(16, 1) == 33);
+    CHECK(t.phong_latency(16, 3) == 35);
+    CHECK(t.phong_latency(1, 1) == 21);
+    CHECK(t.phong_latency(1023, 1) == 75);
+    // The CORDIC's precision: 24 iterations are C = 12 cycles (spherical L 2 + 8 + 12 = 22,
+    // II 12), 8 iterations C = 4 (L 14, II max(4, 8) = 8: the root bounds it).
+    cfg.volume_cordic_iterations = 24;
+    CHECK(stage_timing(cfg).mapping_latency(VolumeMapping::Spherical) == 22);
+    CHECK(stage_timing(cfg).mapping_interval(VolumeMapping::Spherical) == 12);
+    cfg.volume_cordic_iterations = 8;
+    CHECK(stage_timing(cfg).mapping_latency(VolumeMapping::Spherical) == 14);
+    CHECK(stage_timing(cfg).mapping_interval(VolumeMapping::Spherical) == 8);
+    // Without the interpolation multiply the LOD loses one multiply: 10 − 3.
+    cfg.lod_log2_interpolate = 0;
+    CHECK(stage_timing(cfg).surface_lod_latency(VolumeMapping::Spherical) == 7);
+}
+
+TEST_CASE("timing: N spherical free-form pixels: the mapping unit's II 8, latency 36") {
+    // ΣL = 18 (mapping) + 10 (curved LOD) + 2 + 1 + 1 + 4 = 36. The mapping unit takes pixel
+    // k at 1 + 8k (II 8), everything after it keeps up, so it retires at 1 + 8k + 36 − 1:
+    // cycles = 8(N − 1) + 36 + 1 = 8N + 29.
+    const HardwareConfig cfg;
+    FreeformWork ff;
+    ff.present = true;
+    ff.mapping = VolumeMapping::Spherical;
+    ff.surface_lod = true;
+    for (int n : {1, 2, 40}) {
+        const TimingStats s = run_freeform(cfg, n, ff, 1, 0);
+        CHECK(s.cycles == std::uint64_t(8 * n + 29));
+        CHECK(s.stage("perspective")->issue_cycles == std::uint64_t(8 * n));
+    }
+    TimingModel m(cfg, false, true, 0);
+    PixelWork w;
+    w.lines.push_back(7);
+    w.filter_passes = 1;
+    w.freeform = ff;
+    CHECK(m.unloaded_latency(w) == 36);
+    // A planar pixel through the same model: the planar latencies (31).
+    w.freeform = {};
+    CHECK(m.unloaded_latency(w) == kBilinearLatency);
+}
+
+TEST_CASE("timing: a chain's 3D lookups and Phong: 2 passes per lookup, Phong after the filter") {
+    // Linear mapping (L 1, II 1), textured (curved LOD 7), trilinear (2 passes) plus a chain of
+    // 3 lookups (2 passes each): 8 passes, filter II 8; latency 4 + 8 − 1 + 33 (Phong n = 16,
+    // one light) = 44. ΣL = 1 + 7 + 2 + 1 + 1 + 44 = 56. The filter takes pixel 0 at
+    // 1 + 1 + 7 + 2 + 1 + 1 = 13 and pixel k at 13 + 8k, retiring at 13 + 8k + 44 − 1:
+    // cycles = 8(N − 1) + 56 + 1 = 8N + 49.
+    const HardwareConfig cfg;
+    FreeformWork ff;
+    ff.present = true;
+    ff.mapping = VolumeMapping::Linear;
+    ff.surface_lod = true;
+    ff.volume_lookups = 3;
+    ff.phong_lights = 1;
+    ff.shininess = 16;
+    const int n = 30;
+    const TimingStats s = run_freeform(cfg, n, ff, 2 + 2 * 3, 33);
+    CHECK(s.cycles == std::uint64_t(8 * n + 49));
+    CHECK(s.stage("filter")->issue_cycles == std::uint64_t(8 * n));
+    CHECK(s.latency.max() >= 56);
+    // Without Phong: 8N + 49 − 33.
+    ff.phong_lights = 0;
+    CHECK(run_freeform(cfg, n, ff, 8, 0).cycles == std::uint64_t(8 * n + 16));
+}

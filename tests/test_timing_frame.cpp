@@ -343,3 +343,24 @@ TEST_CASE("timing: --vcd writes a well-formed VCD of the requested window") {
         MESSAGE("vcd2fst (gtkwave) not installed: VCD checked by the parser only");
     }
 }
+
+TEST_CASE("timing: two_ellipsoids takes more cycles at volume.cordic_iterations = 24 than at 8") {
+    // The ellipsoids are mapped spherically: the mapping unit's CORDICs are busy ⌈24/2⌉ = 12
+    // cycles a pixel at 24 iterations (II 12, latency 2 + 8 + 12 = 22) and ⌈8/2⌉ = 4 at 8
+    // (II max(4, 8) = 8, the square root's; latency 14): docs/timing.md "Free forms".
+    TempDir dir;
+    const std::string scene = source_path("scenes/regress/two_ellipsoids.json");
+    const std::string exr = dir.file("out.exr"), json = dir.file("stats.json");
+    std::uint64_t cycles[2] = {};
+    const char* sets[2] = {"volume.cordic_iterations=8", "volume.cordic_iterations=24"};
+    for (int k = 0; k < 2; ++k) {
+        const auto r = run_cli(
+            {"render", scene, "-o", exr, "-q", "--timing", "--stats", json, "--set", sets[k]});
+        INFO(sets[k] << ": " << r.out << r.err);
+        REQUIRE(r.code == 0);
+        cycles[k] = nlohmann::json::parse(read_all(json))["cycles"].get<std::uint64_t>();
+    }
+    MESSAGE("two_ellipsoids: " << cycles[0] << " cycles at 8 CORDIC iterations, " << cycles[1]
+                               << " at 24");
+    CHECK(cycles[1] > cycles[0]);
+}

@@ -39,8 +39,8 @@ namespace texsim {
     X(lod_lambda_frac_bits, "lod", "lambda_frac_bits", 8, 1, 8, "bits", "",                        \
       "fraction bits of lambda kept in its s5.8 container (gamma has as many)")                    \
     X(lod_footprint, "lod", "footprint", 1, 0, 1, "", "vulkan|paper",                              \
-      "factor F of the paper's isotropic diameter, lambda = log2(F s Z^2 / (f d)): vulkan = F 1 " \
-      "(not rho_max: 0.12 level below it on average, 0.34 at most; texsim verify), paper = F 2 " \
+      "factor F of the paper's isotropic diameter, lambda = log2(F s Z^2 / (f d)): vulkan = F 1 "  \
+      "(not rho_max: 0.12 level below it on average, 0.34 at most; texsim verify), paper = F 2 "   \
       "(one level above vulkan)")                                                                  \
     X(lod_distance, "lod", "distance", 0, 0, 1, "", "z|exact",                                     \
       "eye distance in the diameter: z = the paper's D ~ Z, exact = D with a per-pixel term")      \
@@ -50,6 +50,14 @@ namespace texsim {
       "extra fraction bits kept between the lerps before the one final rounding")                  \
     X(contour_frac_bits, "contour", "frac_bits", 12, 8, 16, "bits", "",                            \
       "fraction bits of (t - 0.5) in the shift-add datapath")                                      \
+    X(contour_rule, "contour", "rule", 0, 0, 1, "", "paper|footprint",                             \
+      "lambda the contour stage sharpens by: paper = the paper's lambda (of 2 delta D^2/d), "      \
+      "sharpening only where it is < 0; footprint = lambda - 1 (Ps one texel per pixel, also "     \
+      "sharpens where the paper's lambda is in [0, 1))")                                           \
+    X(contour_gamma, "contour", "gamma", 0, 0, 1, "", "log2_fraction|linear",                      \
+      "gamma' of the shift-add: log2_fraction = frac(-log2 Ps) (1 + gamma' ~ 2^gamma', up to "     \
+      "6.15% off), linear = the mantissa of 1/Ps, 2^frac - 1 from a 2^8-entry table (exact "       \
+      "up to its 16 bits)")                                                                        \
     X(volume_cordic_iterations, "volume", "cordic_iterations", 16, 4, 30, "iterations", "",        \
       "CORDIC iterations of the atan2 in the cylindrical and spherical mappings")                  \
     X(volume_angle_frac_bits, "volume", "angle_frac_bits", 16, 8, 24, "bits", "",                  \
@@ -58,6 +66,12 @@ namespace texsim {
       "fraction bits of object coordinates X, Y, Z and of the mapped U, V, W")                     \
     X(timing_mul_latency, "timing", "mul_latency", 3, 1, 16, "cycles", "",                         \
       "latency of one multiplier stage (Newton-Raphson steps, interpolations)")                    \
+    X(timing_cordic_per_cycle, "timing", "cordic_per_cycle", 2, 1, 32, "iterations", "",           \
+      "CORDIC micro-rotations the mapping unit's iterative CORDIC does per cycle (it is busy "     \
+      "ceil(volume.cordic_iterations / this) cycles per angle)")                                   \
+    X(timing_sqrt_per_cycle, "timing", "sqrt_per_cycle", 4, 1, 32, "digits", "",                   \
+      "result bits the mapping unit's digit-recurrence square root makes per cycle (busy "         \
+      "ceil(30 / this) cycles per root)")                                                          \
     X(timing_address_latency, "timing", "address_latency", 2, 1, 16, "cycles", "",                 \
       "latency of the address stage (wrap, split, layout)")                                        \
     X(timing_filter_latency, "timing", "filter_latency", 4, 1, 16, "cycles", "",                   \

@@ -1,12 +1,13 @@
 // Level-of-detail stage (SPEC §4.2).
 //
-// The paper's filter diameter Ø = 2·δ·D²/d ≈ 2·δ·Z²/d (δ = 1/f, D eye-to-hit distance, d eye
-// to plane distance, Z = f/W), in texels Ø·s with s the texels per world unit along the denser
-// texture axis. With footprint factor F (lod.footprint: 1 = `vulkan`, the same isotropic
+// The paper's filter diameter Ø = 2·δ·D²/d ≈ 2·δ·Z²/d (δ = max(δx, δy) = max(a, 1)/f the
+// sampling interval, a = camera.pixel_aspect the pixel's width over its height, D eye-to-hit
+// distance, d eye to plane distance, Z = f/W), in texels Ø·s with s the texels per world unit along
+// the denser texture axis. With footprint factor F (lod.footprint: 1 = `vulkan`, the same isotropic
 // formula at one texel per pixel, on average 0.12 level below Vulkan's ρ_max (docs/verifier.md);
 // 2 = `paper`, the paper's two texels per pixel):
-//   λ = K_plane − 2·log2(W),   K_plane = log2(F·s·f/d)          (lod.distance = z)
-//   λ += log2(1 + (Xs² + Ys²)/f²)   (= log2(D²/Z²))             (lod.distance = exact)
+//   λ = K_plane − 2·log2(W),   K_plane = log2(F·s·max(a, 1)·f/d)   (lod.distance = z)
+//   λ += log2(1 + (a²·Xs² + Ys²)/f²)   (= log2(D²/Z²))             (lod.distance = exact)
 // log2 by leading-zero count (done by the perspective stage: W = w_mant·2^w_exp) plus a
 // 2^k-entry mantissa table with linear interpolation. Then the binding's bias and clamps,
 // fine level ⌊λ⌋, coarse = fine + 1, γ = frac(λ).
@@ -33,6 +34,9 @@ using LodWeight = UFixed<8, 0>;
 // log2 values inside the stage: s8.16 container, lod.log2_frac_bits used; −128 … +127.99.
 using Log2Value = SFixed<24, 8, Quant::RoundHalfUp, Overflow::Saturate>;
 
+// 1/f² and a²/f² of the exact-D term: u8.40, truncated from the double (setup clamps to its top).
+using InvFocal2 = UFixed<48, 8>;
+
 // Per plane and binding, made once by setup.
 struct LodSetup {
     Log2Value k_plane;                 // log2(F·s·f/d), quantised
@@ -40,9 +44,10 @@ struct LodSetup {
     Lambda bias, min_lod, max_lod;     // the binding's, quantised
     int levels = 1;                    // mip levels of the texture (≥ 1)
     Filter filter = Filter::Trilinear; // trilinear: two levels; else one (nearest level)
-    // exact-D term: 1/f² as u0.40 (f ≥ 1 pixel)
-    UFixed<40, 0> inv_focal2;
-    double focal = 1;          // setup only
+    // exact-D term D²/Z² = 1 + (a²·Xs² + Ys²)/f²: 1/f² and a²/f² (a = camera.pixel_aspect)
+    InvFocal2 inv_focal2, inv_focal2_x;
+    double focal = 1;        // setup only
+    double pixel_aspect = 1; // setup only
     int width = 1, height = 1; // screen size, for 2·Xs = 2x + 1 − width, 2·Ys = height − 2y − 1
 };
 
@@ -77,10 +82,10 @@ struct LodConstants {
     bool interpolate = false, exact_distance = false;
     // K_plane, bias and the clamps, raw with Log2Value::frac_bits fraction bits.
     std::int64_t k_plane = 0, bias = 0, min_lod = 0, max_lod = 0;
-    std::uint64_t inv_focal2 = 0; // LodSetup::inv_focal2 raw (u0.40)
-    int width = 1, height = 1;    // screen, for the exact-D term
-    bool trilinear = true;        // two levels (else Vulkan's nearest level)
-    int last_level = 0;           // levels − 1
+    std::uint64_t inv_focal2 = 0, inv_focal2_x = 0; // LodSetup's, raw (u8.40)
+    int width = 1, height = 1;                      // screen, for the exact-D term
+    bool trilinear = true;                          // two levels (else Vulkan's nearest level)
+    int last_level = 0;                             // levels − 1
 };
 
 class LodUnit {

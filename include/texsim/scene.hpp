@@ -27,6 +27,9 @@ struct Camera {
     double fov_y_deg = 60; // vertical field of view, (0, 180)
     int width = 640;       // pixels, 1..16384
     int height = 480;
+    // A pixel's width over its height, δx/δy (1/16 … 16): fov_y spans the height, so a pixel
+    // is 1/f high and pixel_aspect/f wide at unit distance (texsim/view.hpp).
+    double pixel_aspect = 1;
 };
 
 enum class TextureKind { Image, Checker, MipColors, ContourGlyphs };

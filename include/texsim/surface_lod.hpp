@@ -1,6 +1,7 @@
 // Level of detail on curved surfaces (SPEC §4.2 applied to the free forms of §4.6).
 //
-// The paper's filter diameter Ø = 2·δ·D²/d, δ = 1/f, with D the eye-to-hit distance and d the
+// The paper's filter diameter Ø = 2·δ·D²/d, δ = max(δx, δy) = max(a, 1)/f (a = camera.pixel_aspect,
+// view.hpp), with D the eye-to-hit distance and d the
 // eye's distance to the surface's tangent plane at the hit, in object units (÷ σ_min, the
 // smallest placement scale), times the mapping's local texel scale s = max(s_U, s_V), texels
 // per object unit along U and V at the hit (docs/stage_volume.md derives them):
@@ -9,7 +10,7 @@
 //   spherical_colatitude  s_U = w/(2π·ρ),     s_V = h/(2π·R)
 //   spherical (paper)     s_U = w/(2π·ρ),     s_V = (h/π)·R/(4ρ² + Z²)
 // (w, h: level-0 texture size, ρ = √(X² + Y²), R = √(X² + Y² + Z²)). In the log domain, with
-// Ø_obj = D²/(f·d·σ_min) and F the footprint factor (lod.footprint):
+// Ø_obj = δ·D²/(d·σ_min) and F the footprint factor (lod.footprint):
 //   λ = log2 F + log2 Ø_obj + max(log2 s_U, log2 s_V)
 // Poles: U's scale grows as 1/ρ. A pixel's footprint cannot hold more than the whole turn of U
 // (w texels), so ρ is taken as ρ_eff = max(ρ, Ø_obj/2) (and R as max(R, Ø_obj/2)): λ rises
@@ -47,7 +48,7 @@ SurfaceDistance quantise_distance(double v); // v ≥ 0, finite
 // Per free-form binding, made once by setup (constants rounded to lod.log2_frac_bits).
 struct SurfaceLodSetup {
     VolumeMapping mapping = VolumeMapping::Linear;
-    Log2Value k_footprint; // −log2(f·σ_min): log2 Ø_obj = log2 D² − log2 d + k_footprint
+    Log2Value k_footprint; // log2(δ/σ_min): log2 Ø_obj = log2 D² − log2 d + k_footprint
     Log2Value k_u, k_v;    // log2 F + the constant part of log2 s_U, log2 s_V
     LodSetup select;       // bias, clamps, levels, filter (k_plane unused)
     // The same constants in double (the end-to-end golden uses these).

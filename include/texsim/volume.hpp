@@ -83,6 +83,10 @@ private:
     std::vector<std::int64_t> table_;
 };
 
+// Digits (steps) of each square root of the mapping unit: its radicands are below 4^30
+// (src/volume/mapping.cpp); the timing model charges them (sim/timing/stage_timing.hpp).
+constexpr int kMappingSqrtSteps = 30;
+
 // Square root by digit recurrence (restoring, one result bit per step, two radicand bits in):
 // floor(√n) for n < 4^steps, and the remainder n − root². `steps` ≤ 32.
 struct SqrtResult {

@@ -25,7 +25,9 @@ void print_binding(std::ostream& out, const Scene& s, const TextureBinding& b) {
 void print_scene(std::ostream& out, const Scene& s) {
     const Camera& c = s.camera;
     out << "scene " << s.file << "\n";
-    out << "camera " << c.width << "x" << c.height << ", fov_y " << c.fov_y_deg << " deg\n";
+    out << "camera " << c.width << "x" << c.height << ", fov_y " << c.fov_y_deg << " deg";
+    if (c.pixel_aspect != 1) out << ", pixel_aspect " << c.pixel_aspect;
+    out << "\n";
     out << "textures " << s.textures.size() << "\n";
     for (const auto& t : s.textures) {
         out << "  " << t.name << ": " << to_string(t.kind);
@@ -109,8 +111,15 @@ void print_pipeline(std::ostream& out, const Pipeline& p) {
                 << " iterations, digit-recurrence sqrt); out U, V, W "
                 << format<MappedCoord>("MappedCoord") << " (angles "
                 << p.scene().hardware.volume_angle_frac_bits
-                << " fraction bits), flags pole/seam/origin; latency not modelled (the timing "
-                << "model counts 0 cycles)";
+                << " fraction bits), flags pole/seam/origin; CORDIC " << t.cordic
+                << " cycles, sqrt " << t.sqrt << " cycles; latency / II: linear "
+                << t.mapping_latency(VolumeMapping::Linear) << " / "
+                << t.mapping_interval(VolumeMapping::Linear) << ", cylindrical "
+                << t.mapping_latency(VolumeMapping::Cylindrical) << " / "
+                << t.mapping_interval(VolumeMapping::Cylindrical) << ", spherical "
+                << t.mapping_latency(VolumeMapping::Spherical) << " / "
+                << t.mapping_interval(VolumeMapping::Spherical)
+                << " (in the perspective stage's place)";
         } else if (n == "lod") {
             out << (p.freeform() ? "planes: " : "") << "in W " << format<WMantissa>("WMantissa")
                 << "; log2 " << format<Log2Value>("Log2Value") << "; out lambda "
@@ -119,7 +128,9 @@ void print_pipeline(std::ostream& out, const Pipeline& p) {
             if (p.freeform())
                 out << "; free forms: the curved-surface LOD (2 delta D^2 / d times the mapping's "
                     << "texel scale, the same log2 and " << format<Lambda>("Lambda")
-                    << " lambda; docs/stage_volume.md)";
+                    << " lambda; docs/stage_volume.md), latency "
+                    << t.surface_lod_latency(VolumeMapping::Linear) << " (linear) / "
+                    << t.surface_lod_latency(VolumeMapping::Spherical) << " (angular), II 1";
         } else if (n == "address") {
             out << "in u, v " << format<TexCoord>("TexCoord") << ", levels; out texel indices, "
                 << "alpha/beta " << format<TexelWeight>("TexelWeight") << " per level; latency "
@@ -136,13 +147,21 @@ void print_pipeline(std::ostream& out, const Pipeline& p) {
                 << t.filter_interval(1) << " / " << t.filter_interval(2);
         } else if (n == "volume") {
             out << "3D textures (8-voxel interpolation, " << format<BlendWeight>("BlendWeight")
-                << " weights), texture chains, Phong in the testbench (double); extra lookups "
-                << "not modelled by the timing model";
+                << " weights), texture chains, Phong in the testbench (double); each 3D "
+                << "lookup " << timing::StageTiming::kPassesPer3dLookup
+                << " filter passes; Phong after the filter, latency "
+                << "(5 + P)*" << t.mul << " + 6 + lights - 1 (P the power's multiplies; "
+                << "shininess 16, 1 light: " << t.phong_latency(16, 1) << "), II lights";
         } else if (n == "march") {
             out << "ray march through boxes: transfer function, front-to-back compositing "
-                << "(Rgba8); samples not modelled by the timing model";
+                << "(Rgba8); one 3D lookup per sample (" << timing::StageTiming::kPassesPer3dLookup
+                << " filter passes)";
         } else if (n == "contour") {
+            const HardwareConfig& hw = p.scene().hardware;
             out << "in T " << format<Blend>("Blend") << ", log2 Ps " << format<Lambda>("Lambda")
+                << (hw.contour_rule == 0 ? " (the paper's lambda)" : " (lambda - 1, footprint)")
+                << ", gamma' "
+                << (hw.contour_gamma == 0 ? "frac(-log2 Ps)" : "2^frac(-log2 Ps) - 1 (ROM)")
                 << "; T' " << format<ContourT>("ContourT") << "; out Rgba8; latency " << t.contour
                 << ", II 1";
         }

@@ -152,9 +152,11 @@ trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
         if (any_inside) h.stages.push_back(StageSpec{"inside.tri", tri_fields()});
         if (any_outside) h.stages.push_back(StageSpec{"outside.tri", tri_fields()});
         if (p.has_contour())
-            h.stages.push_back(StageSpec{"contour",
-                                         {field<ContourT>("T"), field<U8>("t8"), field<U8>("r"),
-                                          field<U8>("g"), field<U8>("b"), field<U8>("a")}});
+            h.stages.push_back(StageSpec{
+                "contour",
+                {field<ContourT>("T"), field<U8>("t8"), field<U8>("r"), field<U8>("g"),
+                 field<U8>("b"), field<U8>("a"), field<Lambda>("lambda"), field<U1>("magnified"),
+                 field<U8>("shift"), field<ContourGamma>("gamma"), field<ContourDelta>("delta")}});
     }
     return h;
 }
@@ -236,8 +238,17 @@ void TraceSink::pixel(const PixelResult& px) {
             push_tri(bits_, c.outside.tri);
             emit(kOutsideTri);
         }
-        bits_ = {trace::bits_of(c.out.t), c.out.t8,       c.out.color[0],
-                 c.out.color[1],          c.out.color[2], c.out.color[3]};
+        bits_ = {trace::bits_of(c.out.t),
+                 c.out.t8,
+                 c.out.color[0],
+                 c.out.color[1],
+                 c.out.color[2],
+                 c.out.color[3],
+                 trace::bits_of(c.out.lambda),
+                 c.out.magnified ? 1u : 0u,
+                 c.out.shift,
+                 trace::bits_of(c.out.gamma),
+                 trace::bits_of(c.out.delta)};
         emit(kContour);
     }
     if (px.volume && volume_trace_) volume_trace_->write(writer_, px.x, px.y, *px.volume);

@@ -84,6 +84,27 @@ private:
     std::vector<PixelLookups> lookups_; // next_lookups: the current span's lookups
 };
 
+// The free-form part of a pipeline the TimingModel is built for: whether free-form pixels
+// come, and the longest Phong latency of a lit object (its registers after the filter).
+struct FreeformLimits {
+    bool present = false;
+    int max_phong = 0;
+};
+FreeformLimits freeform_limits(const Pipeline& p) {
+    FreeformLimits l;
+    if (!p.freeform()) return l;
+    l.present = true;
+    const Scene& scene = p.scene();
+    const StageTiming t = stage_timing(scene.hardware);
+    const int lights = int(scene.volume.lights.size());
+    if (lights > 0)
+        for (const Object& o : scene.objects)
+            if (o.shading.material)
+                l.max_phong =
+                    std::max(l.max_phong, t.phong_latency(o.shading.material->shininess, lights));
+    return l;
+}
+
 } // namespace
 
 FrameTiming run_frame_timing(const Pipeline& p, CycleObserver* observer,
@@ -91,7 +112,8 @@ FrameTiming run_frame_timing(const Pipeline& p, CycleObserver* observer,
     const HardwareConfig& cfg = p.scene().hardware;
     const int w = p.scene().camera.width, h = p.scene().camera.height;
     const TextureMemory memory(p, Layout(cfg.timing_layout), int(cfg.cache_line_bytes));
-    TimingModel model(cfg, p.has_contour());
+    const FreeformLimits ff = freeform_limits(p);
+    TimingModel model(cfg, p.has_contour(), ff.present, ff.max_phong);
     model.set_observer(observer);
     RasterWalk walk(p, RasterOrder(cfg.timing_raster), int(cfg.timing_tile_size));
     FrameTiming out;
@@ -157,6 +179,9 @@ FrameTiming run_frame_timing(const Pipeline& p, CycleObserver* observer,
 
 FrameWork::FrameWork(const Pipeline& p)
     : cfg_(p.scene().hardware), contour_stage_(p.has_contour()) {
+    const FreeformLimits ff = freeform_limits(p);
+    freeform_ = ff.present;
+    max_phong_ = ff.max_phong;
     const TextureMemory memory(p, Layout(cfg_.timing_layout), int(cfg_.cache_line_bytes));
     RasterWalk walk(p, RasterOrder(cfg_.timing_raster), int(cfg_.timing_tile_size));
     PixelWork w;
@@ -166,6 +191,7 @@ FrameWork::FrameWork(const Pipeline& p)
         memory.describe(px, w);
         xy_.push_back({px.x, px.y});
         passes_level_.push_back({w.filter_passes, w.level});
+        if (freeform_) freeform_work_.push_back(w.freeform);
         lines_.insert(lines_.end(), w.lines.begin(), w.lines.end());
         if (lines_.size() > UINT32_MAX) throw std::range_error("timing: frame too large");
         first_line_.push_back(std::uint32_t(lines_.size()));
@@ -174,7 +200,7 @@ FrameWork::FrameWork(const Pipeline& p)
 
 TimingStats FrameWork::run(const std::function<void(const TimedPixel&)>& retired,
                            bool skip_idle) const {
-    TimingModel model(cfg_, contour_stage_);
+    TimingModel model(cfg_, contour_stage_, freeform_, max_phong_);
     model.set_skip_idle(skip_idle);
     std::size_t k = 0;
     const auto source = [&](TimedPixel& x) {
@@ -183,6 +209,7 @@ TimingStats FrameWork::run(const std::function<void(const TimedPixel&)>& retired
         x.y = xy_[k][1];
         x.work.filter_passes = passes_level_[k][0];
         x.work.level = passes_level_[k][1];
+        if (freeform_) x.work.freeform = freeform_work_[k];
         for (std::uint32_t l = first_line_[k]; l < first_line_[k + 1]; ++l)
             x.work.lines.push_back(lines_[l]);
         ++k;

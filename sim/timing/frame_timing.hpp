@@ -48,6 +48,9 @@ public:
 private:
     HardwareConfig cfg_;
     bool contour_stage_ = false;
+    bool freeform_ = false; // the pipeline has free forms: freeform_work_ per pixel
+    int max_phong_ = 0;
+    std::vector<FreeformWork> freeform_work_;
     std::vector<std::array<std::int32_t, 2>> xy_;
     std::vector<std::array<std::int32_t, 2>> passes_level_;
     std::vector<std::uint32_t> first_line_; // pixel k's lines: lines_[first_line_[k] …

@@ -5,21 +5,36 @@
 namespace texsim::timing {
 
 PipeStage::PipeStage(std::string name, StageKind kind, const StageTiming& timing, TimedFifo* in,
-                     TimedFifo* out)
-    : kind_(kind), work_(kind == StageKind::TexelRead ? Work::Lines
-                         : kind == StageKind::Filter  ? Work::Passes
-                                                      : Work::Fixed),
+                     TimedFifo* out, bool freeform, int max_phong)
+    : kind_(kind), work_(kind == StageKind::TexelRead                               ? Work::Lines
+                         : kind == StageKind::Filter                                ? Work::Passes
+                         : kind == StageKind::Perspective || kind == StageKind::Lod ? Work::Charged
+                                                                                    : Work::Fixed),
       timing_(timing), in_(in), out_(out) {
     stats_.name = std::move(name);
     fixed_latency_ = latency(PixelWork{});
-    // Pipeline registers: one per latency cycle (the filter: one per cycle of a pass).
+    // Pipeline registers: one per latency cycle (the filter: one per cycle of a pass), as many
+    // as the longest latency of the pixels that pass.
     int regs = 1;
+    const auto longest = [&](auto of) {
+        int m = 0;
+        for (VolumeMapping v : {VolumeMapping::Linear, VolumeMapping::Cylindrical,
+                                VolumeMapping::Spherical, VolumeMapping::SphericalColatitude})
+            m = std::max(m, of(v));
+        return m;
+    };
     switch (kind) {
     case StageKind::Perspective:
         regs = timing.perspective;
+        if (freeform)
+            regs =
+                std::max(regs, longest([&](VolumeMapping v) { return timing.mapping_latency(v); }));
         break;
     case StageKind::Lod:
         regs = timing.lod;
+        if (freeform)
+            regs = std::max(
+                regs, longest([&](VolumeMapping v) { return timing.surface_lod_latency(v); }));
         break;
     case StageKind::Address:
         regs = timing.address;
@@ -28,7 +43,7 @@ PipeStage::PipeStage(std::string name, StageKind kind, const StageTiming& timing
         regs = 1;
         break;
     case StageKind::Filter:
-        regs = timing.filter_pass;
+        regs = timing.filter_pass + (freeform ? max_phong : 0);
         break;
     case StageKind::Contour:
         regs = timing.contour;
@@ -43,28 +58,32 @@ PipeStage::PipeStage(std::string name, StageKind kind, const StageTiming& timing
 }
 
 int PipeStage::interval(const PixelWork& w) const {
+    const PixelCharges c = timing_.charges(w.freeform, w.filter_passes);
     switch (kind_) {
+    case StageKind::Perspective:
+        return c.front_ii;
     case StageKind::TexelRead:
         return timing_.lines_interval(w.lines.size());
     case StageKind::Filter:
-        return timing_.filter_interval(w.filter_passes);
+        return std::max(timing_.filter_interval(c.filter_passes), c.phong_ii);
     default:
         return 1;
     }
 }
 
 int PipeStage::latency(const PixelWork& w) const {
+    const PixelCharges c = timing_.charges(w.freeform, w.filter_passes);
     switch (kind_) {
     case StageKind::Perspective:
-        return timing_.perspective;
+        return c.front_latency;
     case StageKind::Lod:
-        return timing_.lod;
+        return c.lod_latency;
     case StageKind::Address:
         return timing_.address;
     case StageKind::TexelRead:
         return timing_.lines_interval(w.lines.size());
     case StageKind::Filter:
-        return timing_.filter_latency(w.filter_passes);
+        return timing_.filter_pass + interval(w) - 1 + c.filter_extra_latency;
     case StageKind::Contour:
         return timing_.contour;
     }

@@ -23,16 +23,20 @@ enum class StageKind { Perspective, Lod, Address, TexelRead, Filter, Contour };
 
 class PipeStage {
 public:
+    // `freeform`: free-form pixels pass too (the pipeline has free forms): the perspective and
+    // LOD stages get as many registers as the mapping unit's and the curved-surface LOD's
+    // longest latency, the filter as many as a pass and Phong of `max_phong` cycles.
     PipeStage(std::string name, StageKind kind, const StageTiming& timing, TimedFifo* in,
-              TimedFifo* out);
+              TimedFifo* out, bool freeform = false, int max_phong = 0);
 
     // What a step did: took its input FIFO's head, pushed into its output FIFO (or retired).
     static constexpr int kPopped = 1, kPushed = 2;
 
-    // How a step finds a pixel's II and latency: fixed (perspective, lod, address, contour),
-    // from its lines (read) or its filter passes (filter). A template argument of step(), so
-    // that each stage's step is compiled (and its branches predicted) on its own.
-    enum class Work { Fixed, Lines, Passes };
+    // How a step finds a pixel's II and latency: fixed (address, contour), charged per pixel
+    // at issue (perspective: the mapping unit for a free form; lod: the curved-surface LOD),
+    // from its lines (read) or its filter passes and Phong (filter). A template argument of
+    // step(), so that each stage's step is compiled (and its branches predicted) on its own.
+    enum class Work { Fixed, Charged, Lines, Passes };
     Work work() const { return work_; }
     bool last() const { return out_ == nullptr; }
 
@@ -97,12 +101,20 @@ template <bool kObserve, PipeStage::Work kWork, bool kLast, class Retire>
     if (valid && ready) {
         const std::uint64_t seq = in_->pop(t).seq;
         int ii = 1, l = fixed_latency_;
-        if constexpr (kWork == Work::Lines) {
+        if constexpr (kWork == Work::Charged) {
+            const TimedPixel& x = pool.at(seq);
+            if (kind_ == StageKind::Perspective) {
+                ii = x.front_ii;
+                l = x.front_latency;
+            } else {
+                l = x.lod_latency;
+            }
+        } else if constexpr (kWork == Work::Lines) {
             ii = l = pool.at(seq).lines_ii;
         } else if constexpr (kWork == Work::Passes) {
             const TimedPixel& x = pool.at(seq);
             ii = x.filter_ii;
-            l = timing_.filter_pass + ii - 1;
+            l = timing_.filter_pass + ii - 1 + x.filter_extra_latency;
             if constexpr (kObserve) cycle->filter_level = x.work.level;
         }
         pipe_[(head_ + size_) & mask_] = {seq, t + std::uint64_t(l) - 1};

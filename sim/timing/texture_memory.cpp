@@ -113,6 +113,24 @@ void TextureMemory::describe(const PixelResult& px, PixelWork& w) const {
             add_lookup(f->texture->chain, *px.texture, w);
             w.level = px.texture->addr.fine.level;
         }
+        // What the free form asks beyond the lookup (docs/timing.md "Free forms"): the
+        // mapping unit, the curved-surface LOD, its 3D lookups (two filter passes each; the
+        // voxels are not in this memory model) and Phong.
+        const Scene& scene = pipeline_.scene();
+        const Object& ob = scene.objects[std::size_t(px.object)];
+        FreeformWork& ff = w.freeform;
+        ff.present = true;
+        ff.mapping = ob.mapping;
+        ff.surface_lod = px.texture.has_value();
+        if (px.volume) {
+            ff.volume_lookups = int(px.volume->lookups.size()) +
+                                (px.volume->march ? px.volume->march->out.samples : 0);
+            if (px.volume->lit && ob.shading.material) {
+                ff.phong_lights = int(scene.volume.lights.size());
+                ff.shininess = ob.shading.material->shininess;
+            }
+        }
+        w.filter_passes += StageTiming::kPassesPer3dLookup * ff.volume_lookups;
         return;
     }
     const PlaneSetup& plane = pipeline_.planes()[std::size_t(px.object)];

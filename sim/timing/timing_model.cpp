@@ -26,7 +26,8 @@ std::vector<TimedFifo> make_fifos(const StageTiming& timing, bool contour_stage)
 
 } // namespace
 
-TimingModel::TimingModel(const HardwareConfig& cfg, bool contour_stage)
+TimingModel::TimingModel(const HardwareConfig& cfg, bool contour_stage, bool freeform,
+                         int max_phong)
     : timing_(stage_timing(cfg)),
       cache_(cfg.cache_size_kib * 1024, int(cfg.cache_ways), int(cfg.cache_line_bytes)),
       memory_(timing_.memory_latency, timing_.line_transfer, timing_.max_outstanding,
@@ -40,9 +41,10 @@ TimingModel::TimingModel(const HardwareConfig& cfg, bool contour_stage)
     const StageKind front[] = {StageKind::Perspective, StageKind::Lod, StageKind::Address};
     pipes_.reserve(6);
     for (std::size_t k = 0; k < 3; ++k)
-        pipes_.emplace_back(names[k + 1], front[k], timing_, fifo(k), fifo(k + 1));
+        pipes_.emplace_back(names[k + 1], front[k], timing_, fifo(k), fifo(k + 1), freeform);
     pipes_.emplace_back("read", StageKind::TexelRead, timing_, fifo(4), fifo(5));
-    pipes_.emplace_back("filter", StageKind::Filter, timing_, fifo(5), fifo(6));
+    pipes_.emplace_back("filter", StageKind::Filter, timing_, fifo(5), fifo(6), freeform,
+                        max_phong);
     if (contour_stage_)
         pipes_.emplace_back("contour", StageKind::Contour, timing_, fifo(6), fifo(7));
     for (int n = 0; n <= LineList::kCapacity; ++n) {
@@ -51,7 +53,7 @@ TimingModel::TimingModel(const HardwareConfig& cfg, bool contour_stage)
     }
     // run_cycles() steps them with these template arguments.
     using W = PipeStage::Work;
-    const W work[] = {W::Fixed, W::Fixed, W::Fixed, W::Lines, W::Passes, W::Fixed};
+    const W work[] = {W::Charged, W::Charged, W::Fixed, W::Lines, W::Passes, W::Fixed};
     for (std::size_t k = 0; k < pipes_.size(); ++k)
         if (pipes_[k].work() != work[k] || pipes_[k].last() != (k + 1 == pipes_.size()))
             throw std::logic_error("timing: stage " + std::to_string(k) + " out of place");
@@ -62,6 +64,7 @@ std::vector<std::string> TimingModel::stage_names() const {
 }
 
 std::uint64_t TimingModel::unloaded_latency(const PixelWork& w) const {
+    // The stages' latencies of this pixel (PipeStage::latency charges its free-form work).
     std::uint64_t l = std::uint64_t(timing_.lines_interval(w.lines.size())); // tag
     for (const PipeStage& p : pipes_) l += std::uint64_t(p.latency(w));
     return l;
@@ -164,8 +167,8 @@ TimingStats TimingModel::run_cycles(const Source& source, const Sink& sink) {
         did |= pipes_[3].step<kObserve, W::Lines, false>(t, pool, retire, stage_sig(5), &sig);
         did |= tag_.step<kObserve>(t, pool, stage_sig(4), &sig);
         did |= pipes_[2].step<kObserve, W::Fixed, false>(t, pool, retire, stage_sig(3), &sig);
-        did |= pipes_[1].step<kObserve, W::Fixed, false>(t, pool, retire, stage_sig(2), &sig);
-        did |= pipes_[0].step<kObserve, W::Fixed, false>(t, pool, retire, stage_sig(1), &sig);
+        did |= pipes_[1].step<kObserve, W::Charged, false>(t, pool, retire, stage_sig(2), &sig);
+        did |= pipes_[0].step<kObserve, W::Charged, false>(t, pool, retire, stage_sig(1), &sig);
         // Raster: one pixel per cycle into the unit.
         const bool raster_ready = fifos_[0].can_push(t);
         if constexpr (kObserve) {
@@ -181,10 +184,23 @@ TimingStats TimingModel::run_cycles(const Source& source, const Sink& sink) {
             TimedPixel& x = pool.commit_next();
             x.issue = t;
             x.lines_ii = lines_ii_[std::size_t(x.work.lines.size())];
-            const int passes = x.work.filter_passes;
-            x.filter_ii = passes >= 0 && passes <= LineList::kCapacity
-                              ? filter_ii_[std::size_t(passes)]
-                              : timing_.filter_interval(passes);
+            if (!x.work.freeform.present) {
+                const int passes = x.work.filter_passes;
+                x.filter_ii = passes >= 0 && passes <= LineList::kCapacity
+                                  ? filter_ii_[std::size_t(passes)]
+                                  : timing_.filter_interval(passes);
+                x.front_ii = 1;
+                x.front_latency = timing_.perspective;
+                x.lod_latency = timing_.lod;
+                x.filter_extra_latency = 0;
+            } else {
+                const PixelCharges c = timing_.charges(x.work.freeform, x.work.filter_passes);
+                x.filter_ii = std::max(timing_.filter_interval(c.filter_passes), c.phong_ii);
+                x.front_ii = c.front_ii;
+                x.front_latency = c.front_latency;
+                x.lod_latency = c.lod_latency;
+                x.filter_extra_latency = c.filter_extra_latency;
+            }
             fifos_[0].push({x.seq, t + 1}, t);
             pending = false;
             did = 1;

@@ -49,7 +49,10 @@ public:
     using Sink = std::function<void(const TimedPixel&)>;
 
     // `contour_stage`: the pipeline has a contour stage (Pipeline::has_contour()).
-    TimingModel(const HardwareConfig& cfg, bool contour_stage);
+    // `freeform`: free-form pixels may come (PixelWork::freeform, docs/timing.md "Free
+    // forms"); `max_phong` is the longest Phong latency one of them may have.
+    TimingModel(const HardwareConfig& cfg, bool contour_stage, bool freeform = false,
+                int max_phong = 0);
     TimingModel(const TimingModel&) = delete;
     TimingModel& operator=(const TimingModel&) = delete;
 

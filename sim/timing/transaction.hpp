@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "timing/stage_timing.hpp"
 #include "unit/pipeline.hpp"
 
 namespace texsim::timing {
@@ -49,11 +50,13 @@ struct PixelWork {
     LineList lines;        // distinct cache-line numbers (byte address / line size)
     int filter_passes = 0; // bilinear passes: 1 per level per texture lookup
     int level = 0;         // fine level of the first lookup (for waveforms)
+    FreeformWork freeform; // a free form's mapping, curved-surface LOD, 3D lookups, Phong
 
     void clear() {
         lines.clear();
         filter_passes = 0;
         level = 0;
+        freeform = {};
     }
 };
 
@@ -66,7 +69,10 @@ struct TimedPixel {
     std::uint64_t retire = 0; // cycle it left the last stage
     bool all_hits = true;     // every line hit in the tag check (in-flight lines count as hits)
     int lines_ii = 1;  // cycles of the tag check and the data read: max(1, ⌈lines/ports⌉)
-    int filter_ii = 1; // the filter's II: max(1, ⌈passes/units⌉)
+    int filter_ii = 1; // the filter's II: max(1, ⌈passes/units⌉, Phong's lights)
+    // Set at issue from work (StageTiming::charges): the perspective stage's II and latency
+    // (the mapping unit's for a free form), the LOD's latency, Phong's latency after the filter.
+    int front_ii = 1, front_latency = 1, lod_latency = 1, filter_extra_latency = 0;
 };
 
 // A retired pixel with its functional values, for callers of run_frame_timing that want them.

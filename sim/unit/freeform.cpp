@@ -164,11 +164,12 @@ void FreeformPath::add_goldens(const FreeformBinding& b, const FreeformSetup& f,
     s.lambda_e2e = g.select.lambda;
     r.lambda_paper = g.log2_footprint + std::max(g.log2_su, g.log2_sv);
     // Ray differentials on the tangent plane: ∂P/∂x = t·(r_x − (n·r_x)/(n·r)·r), with
-    // r_x = right and r_y = −up (the pixel grid's steps), then into object space.
+    // r_x = a·right and r_y = −up (the pixel grid's steps, a = camera.pixel_aspect), then into
+    // object space.
     const glm::dvec3& n = h.normal_world;
     const double nr = glm::dot(n, dir);
     if (nr != 0) {
-        const glm::dvec3 rx = view_.right, ry = -view_.up;
+        const glm::dvec3 rx = view_.pixel_aspect * view_.right, ry = -view_.up;
         const glm::dvec3 dx = h.t * (rx - (glm::dot(n, rx) / nr) * dir);
         const glm::dvec3 dy = h.t * (ry - (glm::dot(n, ry) / nr) * dir);
         const glm::dmat3 to_object(f.transform.to_object);

@@ -120,7 +120,7 @@ BoundTexture Pipeline::bind(const Object& plane, const TextureBinding& b) {
 Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
     : scene_(scene), view_(make_view(scene.camera)), persp_(scene.hardware), lod_(scene.hardware),
       address_(scene.hardware), trilinear_(scene.hardware), options_(options),
-      footprint_levels_(Lambda::from_int(scene.hardware.lod_footprint == 1 ? 1 : 0)) {
+      footprint_levels_(contour_input_offset(scene.hardware)) {
     chains_.reserve(scene_.textures.size());
     for (const TextureDesc& d : scene_.textures) chains_.push_back(make_texture(d));
     planes_.reserve(scene_.objects.size());
@@ -341,16 +341,14 @@ void Pipeline::compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const {
             out_e2e = c.outside.color_e2e;
         }
         if (scene_.effects.contour) {
-            // The contour stage wants log2 Ps, Ps the pixel's footprint in texels: λ without
-            // the paper's filter-diameter factor 2 (lod.footprint = paper), so that an edge
-            // stays 1.5 pixels wide rather than 3.
+            // The contour stage's λ (contour.rule): the paper's λ, or λ − 1 (contour.hpp).
             const Blend t = c.shape.tri.unrounded[3];
             const Lambda ps = log2_ps(c.shape.lod.lambda);
             c.out = contour_->compute(t, ps, in, out);
             px.color = c.out.color;
             if (options_.goldens) {
                 const double td = t.to_double() / 256.0, ld = ps.to_double();
-                c.t_local = contour_golden_shift_add(td, ld);
+                c.t_local = contour_golden_shift_add(td, ld, contour_->gamma_reading());
                 c.t_exact = contour_golden_exact(td, ld);
                 c.t_e2e = contour_golden_exact(c.shape.color_e2e[3] / 256.0,
                                                c.shape.lambda_e2e - footprint_levels_.to_double());

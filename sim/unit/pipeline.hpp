@@ -227,7 +227,7 @@ private:
     int only_plane_ = kNoPlane; // its index in planes_, or kNoPlane, kSeveralPlanes
     PipelineOptions options_;
     std::unique_ptr<FreeformPath> freeform_;
-    Lambda footprint_levels_; // log2 of lod.footprint's factor: 1 for paper, 0 for vulkan
+    Lambda footprint_levels_; // contour_input_offset(): the LOD's λ less this is the contour's
     // The contour stage's log2 Ps from the shape lookup's λ: λ without the filter-diameter
     // factor (saturated into Lambda), so that an edge stays 1.5 pixels wide rather than 3.
     Lambda log2_ps(Lambda lambda) const { return lambda - footprint_levels_; }

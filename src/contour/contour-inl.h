@@ -16,7 +16,8 @@ HWY_BEFORE_NAMESPACE();
 namespace texsim::HWY_NAMESPACE {
 
 static_assert(ContourT::frac_bits == 16 && ContourDelta::frac_bits == 16 &&
-                  ContourSum::frac_bits == 24 && Blend::frac_bits == 8 && Lambda::frac_bits == 8,
+                  ContourGamma::frac_bits == 16 && ContourSum::frac_bits == 32 &&
+                  Blend::frac_bits == 8 && Lambda::frac_bits == 8,
               "the shifts below are these formats' fraction bits");
 
 // ContourOut per lane (raw values).
@@ -47,8 +48,9 @@ HWY_INLINE VI contour_weight(VI t) {
 }
 
 // t: the shape's blended T (Blend raw), lambda: log2 Ps (Lambda raw).
-HWY_INLINE ContourLanes sharpen_lanes(int frac_bits, int guard_bits, VI t, VI lambda) {
+HWY_INLINE ContourLanes sharpen_lanes(const ContourConstants& c, VI t, VI lambda) {
     const DI di;
+    const int frac_bits = c.frac_bits, guard_bits = c.guard_bits;
     const VI zero = hn::Zero(di);
     constexpr std::int64_t kOne = std::int64_t(1) << ContourT::frac_bits;
     const std::int64_t delta_max = std::int64_t(ContourDelta::raw_max);
@@ -62,17 +64,20 @@ HWY_INLINE ContourLanes sharpen_lanes(int frac_bits, int guard_bits, VI t, VI la
     o.magnified = hn::Lt(lambda, zero);
     // λ ≥ 0: an ordinary RGBT texture, T = t (rounded to frac_bits, at most 1).
     const VI plain = hn::Min(keep_frac(tf, ContourT::frac_bits, frac_bits), hn::Set(di, kOne));
-    // λ < 0: n = ⌊−λ⌋, γ' = frac(−λ); D = d << n saturated at ±2; D + γ'·D + 0.5 exact in
-    // s4.24, rounded half up once to frac_bits, saturated to [0, 1].
+    // λ < 0: n = ⌊−λ⌋, f = frac(−λ), γ' = f (log2_fraction) or 2^f − 1 (linear, the table);
+    // D = d << n saturated at ±2; D + γ'·D + 0.5 exact in s4.32, rounded half up once to
+    // frac_bits, saturated to [0, 1].
     const VI neg = hn::Max(hn::Neg(lambda), zero);
     const VI n = hn::And(hn::ShiftRight<Lambda::frac_bits>(neg), hn::Set(di, 31));
-    const VI g = hn::And(neg, hn::Set(di, (std::int64_t(1) << Lambda::frac_bits) - 1));
+    const VI f = hn::And(neg, hn::Set(di, (std::int64_t(1) << Lambda::frac_bits) - 1));
+    const VI g = c.gamma_table ? hn::GatherIndex(di, c.gamma_table, f)
+                               : hn::ShiftLeft<ContourGamma::frac_bits - Lambda::frac_bits>(f);
     const VI shifted =
         hn::Min(hn::Max(hn::BitCast(di, hn::BitCast(DU(), d) << hn::BitCast(DU(), n)),
                         hn::Set(di, delta_min)),
                 hn::Set(di, delta_max));
     const hn::Repartition<std::int32_t, DI> d32;
-    const VI g_shifted = hn::MulEven(hn::BitCast(d32, shifted), hn::BitCast(d32, g)); // |·| < 2^25
+    const VI g_shifted = hn::MulEven(hn::BitCast(d32, shifted), hn::BitCast(d32, g)); // |·| < 2^34
     const VI sum = hn::Add(hn::Add(shift_left_signed<ContourGamma::frac_bits>(shifted), g_shifted),
                            hn::Set(di, std::int64_t(1) << (ContourSum::frac_bits - 1)));
     const VI rounded = keep_frac(sum, ContourSum::frac_bits, frac_bits);

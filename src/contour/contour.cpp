@@ -19,10 +19,11 @@ VU packed(const Rgba8& c) {
 
 } // namespace
 
-void sharpen_one(int frac_bits, int guard_bits, Blend t, Lambda lambda, ContourOut& out) {
+void sharpen_one(const ContourConstants& k, Blend t, Lambda lambda, ContourOut& out) {
     const DI di;
-    const ContourLanes c = sharpen_lanes(frac_bits, guard_bits, hn::Set(di, std::int64_t(t.raw())),
+    const ContourLanes c = sharpen_lanes(k, hn::Set(di, std::int64_t(t.raw())),
                                          hn::Set(di, std::int64_t(lambda.raw())));
+    out.lambda = lambda;
     out.t = ContourT::from_raw(hn::GetLane(c.t));
     out.t8 = std::uint8_t(hn::GetLane(c.t8));
     out.delta = ContourDelta::from_raw(hn::GetLane(c.delta));
@@ -41,7 +42,7 @@ void blend_one(ContourT t, const Rgba8& inside, const Rgba8& outside, Rgba8& out
 }
 
 // dst[k] = the colour of pixel k (count ≤ ContourUnit::kBatch).
-void colour_batch(int frac_bits, int guard_bits, const std::uint16_t* t, const std::int32_t* lambda,
+void colour_batch(const ContourConstants& k, const std::uint16_t* t, const std::int32_t* lambda,
                   const Rgba8* inside, const Rgba8* outside, int count, Rgba8* dst) {
     const DI di;
     const DU du;
@@ -49,20 +50,19 @@ void colour_batch(int frac_bits, int guard_bits, const std::uint16_t* t, const s
     constexpr std::size_t kPadded = std::size_t(ContourUnit::kBatch) + kMaxLanes;
     HWY_ALIGN std::int64_t ts[kPadded] = {}, ls[kPadded] = {};
     HWY_ALIGN std::uint64_t in[kPadded] = {}, out[kPadded] = {}, colour[kPadded];
-    for (int k = 0; k < count; ++k) {
-        ts[k] = t[k];
-        ls[k] = lambda[k];
-        in[k] = pack_rgba8(inside[k]);
-        out[k] = pack_rgba8(outside[k]);
+    for (int p = 0; p < count; ++p) {
+        ts[p] = t[p];
+        ls[p] = lambda[p];
+        in[p] = pack_rgba8(inside[p]);
+        out[p] = pack_rgba8(outside[p]);
     }
     const std::size_t lanes = hn::Lanes(di);
     for (std::size_t at = 0; at < std::size_t(count); at += lanes) {
-        const ContourLanes c =
-            sharpen_lanes(frac_bits, guard_bits, hn::Load(di, ts + at), hn::Load(di, ls + at));
+        const ContourLanes c = sharpen_lanes(k, hn::Load(di, ts + at), hn::Load(di, ls + at));
         hn::Store(blend_layers_lanes(c.t, hn::Load(du, in + at), hn::Load(du, out + at)), du,
                   colour + at);
     }
-    for (int k = 0; k < count; ++k) dst[k] = unpack_rgba8(colour[k]);
+    for (int p = 0; p < count; ++p) dst[p] = unpack_rgba8(colour[p]);
 }
 
 } // namespace texsim::HWY_NAMESPACE
@@ -70,6 +70,7 @@ HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -92,13 +93,38 @@ int checked(std::int64_t v, std::int64_t lo, std::int64_t hi, const char* name) 
 
 } // namespace
 
+Lambda contour_input_offset(const HardwareConfig& cfg) {
+    const int footprint_levels = cfg.lod_footprint == 1 ? 1 : 0; // log2 F
+    const int rule_levels = cfg.contour_rule == 1 ? 1 : 0;       // footprint: Ps = Ø/2
+    return Lambda::from_int(footprint_levels - 1 + rule_levels);
+}
+
 ContourUnit::ContourUnit(const HardwareConfig& cfg)
-    : frac_bits_(checked(cfg.contour_frac_bits, 1, ContourDelta::frac_bits, "contour.frac_bits")),
-      guard_bits_(checked(cfg.trilinear_guard_bits, 0, Blend::frac_bits, "trilinear.guard_bits")) {}
+    : reading_(ContourGammaReading(checked(cfg.contour_gamma, 0, 1, "contour.gamma"))) {
+    constants_.frac_bits =
+        checked(cfg.contour_frac_bits, 1, ContourDelta::frac_bits, "contour.frac_bits");
+    constants_.guard_bits =
+        checked(cfg.trilinear_guard_bits, 0, Blend::frac_bits, "trilinear.guard_bits");
+    if (reading_ == ContourGammaReading::Linear) {
+        // 2^(k/256) − 1 rounded half up to 16 bits (a ROM; every entry < 2^16).
+        constexpr int kEntries = 1 << Lambda::frac_bits;
+        gamma_table_.resize(kEntries);
+        for (int k = 0; k < kEntries; ++k)
+            gamma_table_[std::size_t(k)] = std::int64_t(std::floor(
+                std::ldexp(std::exp2(double(k) / kEntries) - 1, ContourGamma::frac_bits) + 0.5));
+    }
+}
+
+ContourConstants ContourUnit::constants() const {
+    ContourConstants k = constants_;
+    k.gamma_table =
+        gamma_table_.empty() ? nullptr : gamma_table_.data(); // this unit's, copied or not
+    return k;
+}
 
 ContourOut ContourUnit::sharpen(Blend t, Lambda lambda) const {
     ContourOut out;
-    HWY_DYNAMIC_DISPATCH(sharpen_one)(frac_bits_, guard_bits_, t, lambda, out);
+    HWY_DYNAMIC_DISPATCH(sharpen_one)(constants(), t, lambda, out);
     return out;
 }
 
@@ -119,8 +145,7 @@ Rgba8 ContourUnit::blend_layers(ContourT t, const Rgba8& inside, const Rgba8& ou
 void ContourUnit::colour_batch(const std::uint16_t* t, const std::int32_t* log2_ps,
                                const Rgba8* inside, const Rgba8* outside, int count,
                                Rgba8* dst) const {
-    HWY_DYNAMIC_DISPATCH(colour_batch)
-    (frac_bits_, guard_bits_, t, log2_ps, inside, outside, count, dst);
+    HWY_DYNAMIC_DISPATCH(colour_batch)(constants(), t, log2_ps, inside, outside, count, dst);
 }
 
 ContourOut ContourUnit::compute(Blend t, Lambda lambda, const Rgba8& inside,

@@ -19,10 +19,11 @@ double contour_golden_exact(double t, double lambda) {
     return clamp01((t - 0.5) / std::exp2(lambda) + 0.5);
 }
 
-double contour_golden_shift_add(double t, double lambda) {
+double contour_golden_shift_add(double t, double lambda, ContourGammaReading reading) {
     if (lambda >= 0) return t;
     const double m = -lambda;
-    const double n = std::floor(m), g = m - n; // n = ⌊−λ⌋, γ' = frac(−λ)
+    const double n = std::floor(m), f = m - n; // n = ⌊−λ⌋, f = frac(−λ)
+    const double g = reading == ContourGammaReading::Linear ? std::exp2(f) - 1 : f; // γ'
     const double shifted = std::ldexp(t - 0.5, static_cast<int>(n));
     return clamp01(shifted + g * shifted + 0.5);
 }

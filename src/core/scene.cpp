@@ -49,12 +49,13 @@ std::array<int, 2> size2(const JsonNode& n, int lo, int hi) {
 }
 
 Camera parse_camera(const JsonNode& node) {
-    JsonObject o(node, {"position", "look_at", "up", "fov_y_deg", "resolution"});
+    JsonObject o(node, {"position", "look_at", "up", "fov_y_deg", "resolution", "pixel_aspect"});
     Camera c;
     c.position = vec3(o.at("position"));
     c.look_at = vec3(o.at("look_at"));
     if (auto n = o.get("up")) c.up = vec3(*n);
     if (auto n = o.get("fov_y_deg")) c.fov_y_deg = n->number(1e-3, 179.0);
+    if (auto n = o.get("pixel_aspect")) c.pixel_aspect = n->number(1.0 / 16, 16.0);
     const auto res = size2(o.at("resolution"), 1, 16384);
     c.width = res[0];
     c.height = res[1];

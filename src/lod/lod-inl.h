@@ -111,14 +111,16 @@ HWY_INLINE LodLanes lod_lanes(const LodConstants& c, VI w_mant, VI w_exp, VI x, 
     const VI log2_w = hn::Add(log2_mantissa_lanes(c, mant), shift_left_signed<kLogFrac>(w_exp));
     VI lam = hn::Sub(hn::Set(di, c.k_plane), hn::Add(log2_w, log2_w));
     if (c.exact_distance) {
-        // 1 + (Xs² + Ys²)/f² with Xs = (2x + 1 − width)/2: S = (2Xs)² + (2Ys)² is an integer,
-        // t = 1 + S·(1/f²)/4 has 42 fraction bits.
+        // 1 + (a²·Xs² + Ys²)/f² with Xs = (2x + 1 − width)/2: (2Xs)² and (2Ys)² are integers
+        // (< 2^30), times a²/f² and 1/f² (u8.40, < 2^48); t = 1 + (their sum)/4 has 42
+        // fraction bits (< 2^79). With square pixels (a = 1) this is (S·(1/f²))/4 for
+        // S = (2Xs)² + (2Ys)², bit for bit.
         constexpr int kInvF2Frac = 40;
         const VI dx = hn::Abs(hn::Sub(hn::Add(x, x), hn::Set(di, c.width - 1)));
         const std::int64_t dy = std::abs(2 * std::int64_t(y) + 1 - c.height);
         const VU dxu = hn::BitCast(du, dx);
-        const VU s = hn::Add(mul32(dxu, dxu), hn::Set(du, std::uint64_t(dy * dy)));
-        Wide t = mul_wide(s, hn::Set(du, c.inv_focal2));
+        Wide t = add_wide(mul_wide(mul32(dxu, dxu), hn::Set(du, c.inv_focal2_x)),
+                          mul_wide(hn::Set(du, std::uint64_t(dy * dy)), hn::Set(du, c.inv_focal2)));
         t = add_wide(t, {hn::Set(du, std::uint64_t(1) << (kInvF2Frac + 2)), hn::Zero(du)});
         const VU msb = floor_log2(t);
         const VI exponent = hn::Sub(hn::BitCast(di, msb), hn::Set(di, kInvF2Frac + 1));

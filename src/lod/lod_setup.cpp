@@ -35,8 +35,9 @@ LodSetup make_lod_setup(const View& view, const Object& plane, int tex_width, in
                         int levels, const TextureBinding& binding, const HardwareConfig& cfg) {
     LodSetup s;
     const double d = eye_plane_distance(view, plane);
+    // F·s·δ·(Z²/d) with Z = f/W and δ = max(a, 1)/f: F·s·max(a, 1)·f/d over W².
     const double k = std::log2(footprint_factor(cfg) * texel_density(plane, tex_width, tex_height) *
-                               view.focal / d);
+                               view.sample_interval() * view.focal * view.focal / d);
     s.k_plane_exact = k;
     s.k_plane = std::isfinite(k) ? Log2Value::from_double(k).keep_frac(int(cfg.lod_log2_frac_bits))
                                  : Log2Value::highest();
@@ -46,11 +47,16 @@ LodSetup make_lod_setup(const View& view, const Object& plane, int tex_width, in
     s.levels = std::max(1, levels);
     s.filter = binding.filter;
     const double inv_f2 = 1.0 / (view.focal * view.focal);
-    s.inv_focal2 = UFixed<40, 0>::from_double(
-        std::isfinite(inv_f2) ? std::min(inv_f2, UFixed<40, 0>::highest().to_double()) : 0.0);
+    const auto term = [](double v) {
+        return InvFocal2::from_double(
+            std::isfinite(v) ? std::min(v, InvFocal2::highest().to_double()) : 0.0);
+    };
+    s.inv_focal2 = term(inv_f2);
+    s.inv_focal2_x = term(view.pixel_aspect * view.pixel_aspect * inv_f2);
     s.focal = view.focal;
     s.width = view.width;
     s.height = view.height;
+    s.pixel_aspect = view.pixel_aspect;
     return s;
 }
 
@@ -78,7 +84,8 @@ LodGolden lod_golden_local(const LodSetup& s, const LodIn& in, const HardwareCon
     double lam = s.k_plane.to_double() - 2 * (std::log2(in.w_mant.to_double()) + in.w_exp);
     if (cfg.lod_distance == 1) {
         const double dx = 2.0 * in.x + 1 - s.width, dy = 2.0 * in.y + 1 - s.height;
-        lam += std::log2(1 + (dx * dx + dy * dy) * 0.25 * s.inv_focal2.to_double());
+        lam += std::log2(
+            1 + (dx * dx * s.inv_focal2_x.to_double() + dy * dy * s.inv_focal2.to_double()) * 0.25);
     }
     return lod_select(s, lam);
 }
@@ -103,14 +110,16 @@ LodStudy lod_study(const View& view, const Object& plane, int tex_width, int tex
 LodStudy lod_study(const LodStudyPlane& sp, const View& view, double x, double y) {
     constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
     const double F = sp.footprint, s = sp.density, d = sp.distance;
-    const glm::dvec3 p(view.xs(x), view.ys(y), view.focal); // the ray in camera coordinates
+    // The ray in the coordinates (Xs, Ys, f) of the basis (a·right, up, forward).
+    const glm::dvec3 p(view.xs(x), view.ys(y), view.focal);
     const double w = sp.ok ? glm::dot(sp.rows[2], p) : 0.0; // W = 1/τ
     if (!(w > 0) || !(d > 0)) return {kNaN, kNaN, kNaN};
     LodStudy st;
     const double tau = 1 / w;
-    const double D = tau * glm::length(p), Z = tau * view.focal;
-    st.paper_exact_d = std::log2(F * s * D * D / (view.focal * d));
-    st.paper_z = std::log2(F * s * Z * Z / (view.focal * d));
+    const double D = tau * glm::length(glm::dvec3(view.pixel_aspect * p.x, p.y, p.z));
+    const double Z = tau * view.focal, delta = view.sample_interval(); // δ = max(δx, δy)
+    st.paper_exact_d = std::log2(F * s * delta * D * D / d);
+    st.paper_z = std::log2(F * s * delta * Z * Z / d);
     // Jacobian of (u, v) = (N_u, N_v)/N_w in (Xs, Ys): ∂u/∂Xs = (m_u.x·W − N_u·m_w.x)/W².
     const double nu = glm::dot(sp.rows[0], p), nv = glm::dot(sp.rows[1], p);
     const auto& mu = sp.rows[0];

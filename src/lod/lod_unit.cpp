@@ -73,6 +73,7 @@ LodConstants LodUnit::constants(const LodSetup& s) const {
     c.min_lod = std::int64_t(s.min_lod.raw()) << up;
     c.max_lod = std::int64_t(s.max_lod.raw()) << up;
     c.inv_focal2 = std::uint64_t(s.inv_focal2.raw());
+    c.inv_focal2_x = std::uint64_t(s.inv_focal2_x.raw());
     c.width = s.width;
     c.height = s.height;
     c.trilinear = s.filter == Filter::Trilinear;

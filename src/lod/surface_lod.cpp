@@ -82,7 +82,9 @@ SurfaceLodSetup make_surface_lod_setup(const View& view, const Object& object, i
     const glm::dvec3& sc = object.placement.scale;
     const double sigma_min = std::min({sc.x, sc.y, sc.z});
     const double log2_f = std::log2(footprint_factor(cfg));
-    s.k_footprint_exact = -std::log2(view.focal * sigma_min);
+    // log2(δ/σ_min), δ = max(δx, δy) = max(a, 1)/f (view.hpp).
+    s.k_footprint_exact =
+        -std::log2(view.focal * sigma_min) + std::log2(std::max(view.pixel_aspect, 1.0));
     s.k_u_exact = log2_f + log2_scale_u(s.mapping, tex_width);
     s.k_v_exact = log2_f + log2_scale_v(s.mapping, tex_height);
     s.k_footprint = quantised(s.k_footprint_exact, cfg);

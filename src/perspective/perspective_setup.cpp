@@ -16,6 +16,7 @@ View make_view(const Camera& c) {
     v.eye = c.position;
     v.width = c.width;
     v.height = c.height;
+    v.pixel_aspect = c.pixel_aspect;
     const glm::dvec3 dir = c.look_at - c.position;
     if (!(glm::length(dir) > 0)) throw std::invalid_argument("camera look_at equals position");
     v.forward = glm::normalize(dir);
@@ -37,8 +38,11 @@ View make_view(const Camera& c) {
 namespace detail {
 
 CameraPlane camera_plane(const View& view, const Object& plane, int tex_width, int tex_height) {
+    // Coordinates in the basis (a·right, up, forward) of the screen's (Xs, Ys, f): a point
+    // t·(a·Xs·right + Ys·up + f·forward) is t·(Xs, Ys, f), whatever the pixel aspect a.
     const auto cam = [&](const glm::dvec3& w) {
-        return glm::dvec3(glm::dot(w, view.right), glm::dot(w, view.up), glm::dot(w, view.forward));
+        return glm::dvec3(glm::dot(w, view.right) / view.pixel_aspect, glm::dot(w, view.up),
+                          glm::dot(w, view.forward));
     };
     const glm::dvec3 U = cam(plane.u_axis / double(tex_width));
     const glm::dvec3 V = cam(plane.v_axis / double(tex_height));

@@ -10,7 +10,8 @@
 
 namespace texsim::detail {
 
-// Rows m_u, m_v, m_w of M'^{-1} with M' = [U V O−E] in the camera basis (right, up, forward),
+// Rows m_u, m_v, m_w of M'^{-1} with M' = [U V O−E] in the camera basis (a·right, up, forward)
+// (a = view.pixel_aspect),
 // U = u_axis/tex_width, V = v_axis/tex_height: for the screen point d = (Xs, Ys, f),
 // (u·W, v·W, W) = (m_u·d, m_v·d, m_w·d) with W = 1/τ. `ok` is false for a degenerate plane
 // (through the eye, parallel axes, non-finite numbers).

@@ -17,7 +17,8 @@ constexpr int kObjectFrac = ObjectCoord::frac_bits; // 24
 static_assert(kMappedFrac == 24 && kObjectFrac == 24, "containers hold 24 fraction bits");
 // Radicands: 4·(X² + Y² + Z²) < 4·3·2^50 (|raw| ≤ 2^25 at 24 bits), and the normalised
 // 4·(Xn² + Yn²) < 2^59: both below 4^30.
-constexpr int kSqrtSteps = 30;
+constexpr int kSqrtSteps = kMappingSqrtSteps;
+static_assert(kSqrtSteps == 30, "the radicands above need 30 digits");
 
 MappedCoord mapped(std::int64_t raw, int frac_bits) {
     return MappedCoord::from_raw(raw * (std::int64_t(1) << (kMappedFrac - frac_bits)));
