@@ -77,6 +77,7 @@ add_library(texsim_tools STATIC
   sweep/sweep_math.cpp
   sweep/sweep.cpp
   sweep/sweep_output.cpp
+  regress/jobs.cpp
   regress/regress.cpp
   bench/oiio_lookups.cpp
   bench/bench.cpp

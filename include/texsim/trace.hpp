@@ -104,6 +104,14 @@ public:
         bool create = true;
     };
     Writer(const Destination& d, Header h);
+    // One of the pieces a trace is split into (a row band, `texsim trace --rows`): concatenated
+    // in order they are the trace byte for byte. Only the first piece writes the header and only
+    // the last the trailer, whose count then includes the records of the pieces before it
+    // (add_earlier_records).
+    struct Piece {
+        bool header = true, trailer = true;
+    };
+    Writer(const Destination& d, Header h, Piece piece);
     ~Writer();
     Writer(Writer&&) noexcept;
     Writer& operator=(Writer&&) noexcept;
@@ -114,7 +122,10 @@ public:
     void write(int x, int y, std::size_t stage, std::initializer_list<std::uint64_t> bits) {
         write(x, y, stage, std::span<const std::uint64_t>(bits.begin(), bits.size()));
     }
-    // Writes the trailer, flushes and closes the temporary. No write() after it.
+    // Counts n records written by the pieces before this one into the trailer (before seal()).
+    void add_earlier_records(std::uint64_t n);
+    // Writes the trailer (unless this piece has none), flushes and closes the temporary. No
+    // write() after it.
     void seal();
     // Renames the sealed temporary onto PATH (nothing to do when writing to a device).
     void publish();

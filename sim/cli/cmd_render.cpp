@@ -24,6 +24,8 @@ struct RenderArgs {
     std::string stats_json, vcd, vcd_window;
     std::vector<std::string> sets; // "group.key=value"
     std::string resolution;        // "WxH" overrides camera.resolution
+    std::string rows;              // "A:B": only scanlines A … B − 1 (`trace --rows`)
+    std::string band;              // "K/N": band K of N equal row bands (`trace --band`)
     int threads = 0;               // 0: default_threads()
     // The output options as parsed (given or not: `-o ""` is an error, no option is none).
     CLI::Option *output = nullptr, *trace_option = nullptr, *stats_option = nullptr,
@@ -77,6 +79,53 @@ CycleWindow parse_window(const std::string& v) {
     return w;
 }
 
+// "A:B" with 0 ≤ A ≤ B ≤ height: the row band `texsim trace --rows` writes.
+RowBand parse_rows(const std::string& v, int height) {
+    const auto bad = [&](const std::string& why) {
+        return InputError("--rows", "bad value '" + v + "' (" + why + ")");
+    };
+    const std::size_t colon = v.find(':');
+    const auto number = [&](const std::string& s) {
+        if (s.empty() || s.size() > 5 || s.find_first_not_of("0123456789") != std::string::npos)
+            throw bad("expected A:B, scanlines A … B − 1 of the frame");
+        return std::stoi(s);
+    };
+    if (colon == std::string::npos) throw bad("expected A:B, scanlines A … B − 1 of the frame");
+    RowBand b{number(v.substr(0, colon)), number(v.substr(colon + 1))};
+    if (b.first > b.end) throw bad("A is after B");
+    if (b.end > height)
+        throw bad("B is beyond the frame's " + std::to_string(height) + " rows");
+    return b;
+}
+
+// "K/N" with 0 ≤ K < N: rows ⌊K·H/N⌋ … ⌊(K+1)·H/N⌋ − 1, so the N bands tile the frame.
+RowBand parse_band(const std::string& v, int height) {
+    const auto bad = [&] {
+        return InputError("--band", "bad value '" + v + "' (expected K/N, band K of N, 0 ≤ K < N ≤ 65536)");
+    };
+    const std::size_t slash = v.find('/');
+    const auto number = [&](const std::string& s) {
+        if (s.empty() || s.size() > 5 || s.find_first_not_of("0123456789") != std::string::npos)
+            throw bad();
+        return std::stoll(s);
+    };
+    if (slash == std::string::npos) throw bad();
+    const long long k = number(v.substr(0, slash)), n = number(v.substr(slash + 1));
+    if (n < 1 || n > 65536 || k >= n) throw bad();
+    return RowBand{int(k * height / n), int((k + 1) * height / n)};
+}
+
+// Counts the trace records of the rows before a band into the band's trailer.
+class RecordCountSink : public FrameSink {
+public:
+    explicit RecordCountSink(TraceSink& t) : trace_(t) {}
+    void pixel(const PixelResult& px) override { records += trace_.count(px); }
+    std::uint64_t records = 0;
+
+private:
+    TraceSink& trace_;
+};
+
 } // namespace
 
 void apply_sets(Scene& scene, const std::vector<std::string>& sets) {
@@ -128,7 +177,14 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
     check_outputs(outputs, scene_inputs(scene));
     apply_sets(scene, a.sets);
     apply_resolution(scene, a.resolution);
+    const int height = scene.camera.height;
+    if (!a.rows.empty() && !a.band.empty())
+        throw InputError("--band", "give either --rows or --band, not both");
+    const RowBand band = !a.rows.empty()   ? parse_rows(a.rows, height)
+                         : !a.band.empty() ? parse_band(a.band, height)
+                                           : RowBand{0, height};
     const Pipeline pipeline(scene);
+    const int threads = a.threads > 0 ? a.threads : default_threads();
 
     const bool run_timing = a.timing || !a.stats_json.empty() || !a.vcd.empty();
     std::optional<timing::FrameTiming> frame_timing;
@@ -138,7 +194,8 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
             const CycleWindow w = window.value_or(CycleWindow{});
             vcd.emplace(a.vcd, w.first, w.last);
         }
-        // The timing model needs no goldens: the functional model alone (same bits).
+        // The timing model needs no goldens: the functional model alone (same bits). A row band
+        // runs it over the whole frame: its cycles are those of the one-process trace.
         const Pipeline functional(scene, PipelineOptions{false});
         frame_timing = timing::run_frame_timing(functional, vcd ? &*vcd : nullptr);
     }
@@ -158,11 +215,20 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
     std::optional<ExrSink> exr;
     std::optional<TraceSink> trace;
     if (!a.exr.empty()) sinks.push_back(&exr.emplace(pipeline, a.exr));
-    if (!a.trace.empty())
-        sinks.push_back(
-            &trace.emplace(pipeline, a.trace, frame_timing ? &frame_timing->cycles : nullptr));
-    run_frame(pipeline, sinks, a.quiet ? nullptr : &err,
-              a.threads > 0 ? a.threads : default_threads());
+    if (!a.trace.empty()) {
+        const trace::Writer::Piece piece{band.first == 0, band.end == height};
+        sinks.push_back(&trace.emplace(pipeline, a.trace,
+                                       frame_timing ? &frame_timing->cycles : nullptr, piece));
+        if (piece.trailer && band.first > 0) {
+            // The last band's trailer counts every record of the trace: those of the rows
+            // before it are counted (the functional model alone, nothing written).
+            const Pipeline functional(scene, PipelineOptions{false});
+            RecordCountSink earlier(*trace);
+            run_frame(functional, {&earlier}, nullptr, threads, RowBand{0, band.first});
+            trace->add_earlier_records(earlier.records);
+        }
+    }
+    run_frame(pipeline, sinks, a.quiet ? nullptr : &err, threads, band);
     if (!a.quiet) stats.stats.print(report);
     const bool ok = stats.stats.passed();
     report << (ok ? "accuracy: all targets met\n" : "accuracy: targets MISSED\n");
@@ -222,6 +288,13 @@ void add_render_commands(CLI::App& app, std::vector<Command>& commands) {
                      "fixed-point field in hex (docs/trace_format.md)");
         auto a = add_render_options(sub, &RenderArgs::trace,
                                     "Trace file to write (zstd-compressed if it ends in .zst)");
+        sub->add_option("--rows", a->rows,
+                        "Only scanlines A … B−1, A:B: a row band of the trace. The bands of a "
+                        "frame concatenated in order are its trace byte for byte (the first has "
+                        "the header, the last the trailer; docs/regression.md \"Sharding\")");
+        sub->add_option("--band", a->band,
+                        "Band K of N equal row bands, K/N (0-based): the rows ⌊K·H/N⌋ … "
+                        "⌊(K+1)·H/N⌋−1 as with --rows");
         commands.push_back(
             {sub, [a](std::ostream& out, std::ostream& err) { return render(*a, out, err); }});
     }

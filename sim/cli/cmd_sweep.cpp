@@ -42,6 +42,19 @@ void add_sweep_command(CLI::App& app, std::vector<Command>& commands) {
     sub->add_option("--cost", o->cost,
                     "The plot's cost axis and the front's: cycles_per_pixel or latency")
         ->capture_default_str();
+    sub->add_flag("--slurm", o->slurm,
+                  "Run the points as one Slurm job array (sbatch --wait), a task per point; the "
+                  "outputs are the bytes of a local sweep (DIR must be on a shared file system)");
+    sub->add_option("--sbatch-args", o->sbatch_args,
+                    "Extra sbatch options for every task, e.g. \"--cpus-per-task=1 --mem=2G\"");
+    sub->add_option("--retries", o->retries,
+                    "With --slurm: how many more rounds the points without a result get")
+        ->capture_default_str()
+        ->check(within(kSweepRetries));
+    sub->add_option("--point", o->point, "(internal) run point I alone, a task of --slurm")
+        ->check(within(kSweepPoint));
+    sub->add_option("--attempt", o->attempt, "(internal) the task's attempt number")
+        ->check(within(kRegressAttempt));
     // The knob list comes from TEXSIM_KNOBS (config.hpp), like `texsim config`.
     std::ostringstream knobs;
     knobs << "\nKnobs (KNOB for --vary and --set; `texsim config` prints the same table):\n";
@@ -49,6 +62,7 @@ void add_sweep_command(CLI::App& app, std::vector<Command>& commands) {
     sub->footer(knobs.str());
     commands.push_back({sub, [o](std::ostream& out, std::ostream& err) {
                             const auto points = sweep::run_sweep(*o, err);
+                            if (o->point >= 0) return 0; // a task: its point file alone
                             out << "wrote " << o->out_dir << "/sweep.csv and " << o->out_dir
                                 << "/sweep.svg (" << points.size() << " points)\n";
                             return 0;

@@ -29,6 +29,10 @@ inline constexpr NumericRange kBenchRounds{1, 100};
 inline constexpr NumericRange kDiffMax{0, 1000000};
 // regress --attempt (a task's attempt number, set by the collector; default 1).
 inline constexpr NumericRange kRegressAttempt{1, 11};
+// sweep --retries (Slurm rounds after the first; default 2), sweep --point (a task's point,
+// set by the collector; 0 … the sweep cap − 1).
+inline constexpr NumericRange kSweepRetries{0, 10};
+inline constexpr NumericRange kSweepPoint{0, 99999};
 
 // A CLI11 check: the value is a finite number within `r` (CLI::Range lets NaN through).
 inline CLI::Validator within(NumericRange r) {

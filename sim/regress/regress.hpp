@@ -22,12 +22,21 @@ struct Item {
     std::string expected;          // the expected trace, plain or .zst; absolute
     std::vector<std::string> args; // `texsim trace` options, e.g. --timing
     std::string simd;              // --simd for the task ("" the default target)
+    int shards = 1; // the frame split into this many row bands, a task each (`trace --band`)
+};
+
+// A task of the regression: an item, or one row band of a sharded item.
+struct Task {
+    std::size_t item = 0;
+    int band = -1; // −1: the whole item
 };
 
 struct Manifest {
     std::string file;
     int retries = 2; // runs of a task after its first that was killed or failed
+    // The items listed, then those of each product (scenes × configurations × knob values).
     std::vector<Item> items;
+    std::vector<Task> tasks; // the items' tasks in order, a band each of a sharded item
 };
 
 // InputError naming the file, the JSON path and the bad value.
@@ -44,7 +53,7 @@ struct Options {
 // Runs the regression; 0 every item passed, 1 some item differs or failed for good.
 int run(const Manifest& m, const Options& o, std::ostream& out, std::ostream& err);
 
-// One task: item `index`, attempt `attempt`. 0 once its result is published.
+// One task: task `index` of m.tasks, attempt `attempt`. 0 once its result is published.
 int run_task(const Manifest& m, std::size_t index, int attempt, const std::string& out_dir,
              std::ostream& err);
 

@@ -1,6 +1,8 @@
 #include "sweep/sweep.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <fstream>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -13,6 +15,9 @@
 #include <thread>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
+#include "regress/jobs.hpp"
 #include "sweep/sweep_math.hpp"
 #include "sweep/sweep_output.hpp"
 #include "testbench/error_stats.hpp"
@@ -111,6 +116,100 @@ PointResult run_point(const Scene& base, const HardwareConfig& cfg) {
     r.table_bits = table_bits(cfg);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
+}
+
+// A point's result as a task publishes it (DIR/points/I.json): every double as its bit
+// pattern, so the collector's outputs are the bytes a local sweep writes.
+std::string point_json(const PointResult& p, int attempt) {
+    const auto bits = [](double d) { return std::bit_cast<std::uint64_t>(d); };
+    nlohmann::json errors = nlohmann::json::array();
+    for (const StageError& e : p.errors)
+        errors.push_back({e.column, e.count, bits(e.max), bits(e.mean)});
+    const nlohmann::json j = {{"attempt", attempt},
+                              {"errors", errors},
+                              {"psnr_db", bits(p.psnr_db)},
+                              {"vulkan_conform", bits(p.vulkan_conform)},
+                              {"d3d11_conform", bits(p.d3d11_conform)},
+                              {"pixels", p.pixels},
+                              {"cycles", p.cycles},
+                              {"cycles_per_pixel", bits(p.cycles_per_pixel)},
+                              {"latency", p.latency},
+                              {"latency_mean", bits(p.latency_mean)},
+                              {"table_bits", p.table_bits},
+                              {"seconds", bits(p.seconds)}};
+    return j.dump() + "\n";
+}
+
+// The point file of `attempt` into r (whose values and config the collector set); false if
+// there is none from that attempt (the task was killed or failed before publishing it).
+bool read_point(const std::string& path, int attempt, PointResult& r) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || j.value("attempt", -1) != attempt) return false;
+    const auto dbl = [](const nlohmann::json& v) {
+        return std::bit_cast<double>(v.get<std::uint64_t>());
+    };
+    r.errors.clear();
+    for (const nlohmann::json& e : j.at("errors"))
+        r.errors.push_back({e.at(0).get<std::string>(), e.at(1).get<std::size_t>(), dbl(e.at(2)),
+                            dbl(e.at(3))});
+    r.psnr_db = dbl(j.at("psnr_db"));
+    r.vulkan_conform = dbl(j.at("vulkan_conform"));
+    r.d3d11_conform = dbl(j.at("d3d11_conform"));
+    r.pixels = j.at("pixels").get<std::uint64_t>();
+    r.cycles = j.at("cycles").get<std::uint64_t>();
+    r.cycles_per_pixel = dbl(j.at("cycles_per_pixel"));
+    r.latency = j.at("latency").get<std::uint64_t>();
+    r.latency_mean = dbl(j.at("latency_mean"));
+    r.table_bits = j.at("table_bits").get<std::uint64_t>();
+    r.seconds = dbl(j.at("seconds"));
+    return true;
+}
+
+// The command a point's task runs: this sweep's options, and --point.
+std::vector<std::string> point_argv(const SweepOptions& o, int attempt) {
+    std::vector<std::string> a{jobs::self_path(), "sweep", o.scene, "-o", o.out_dir};
+    for (const std::string& v : o.vary) a.insert(a.end(), {"--vary", v});
+    for (const std::string& v : o.sets) a.insert(a.end(), {"--set", v});
+    a.insert(a.end(), {"--divide", std::to_string(o.divide), "--error", o.error, "--cost", o.cost,
+                       "--point", jobs::kTaskId, "--attempt", std::to_string(attempt)});
+    return a;
+}
+
+// Runs the points as Slurm job arrays (SweepOptions::slurm) and reads their results.
+void run_points_on_slurm(const SweepOptions& o, std::vector<PointResult>& points,
+                         std::ostream& progress) {
+    namespace fs = std::filesystem;
+    for (const char* sub : {"/points", "/logs"}) {
+        std::error_code ec;
+        fs::create_directories(o.out_dir + sub, ec);
+        if (ec) throw InputError(o.out_dir + sub, "cannot create the folder: " + ec.message());
+    }
+    const auto point_file = [&](std::size_t i) {
+        return o.out_dir + "/points/" + std::to_string(i) + ".json";
+    };
+    std::vector<std::size_t> todo;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        std::error_code ec; // a file of an earlier sweep is not this one's
+        fs::remove(point_file(i), ec);
+        todo.push_back(i);
+    }
+    for (int round = 1; !todo.empty() && round <= o.retries + 1; ++round) {
+        const int status = jobs::run_slurm_array(
+            {"texsim-sweep", todo, point_argv(o, round), o.out_dir + "/logs", o.sbatch_args, round});
+        std::vector<std::size_t> again;
+        for (const std::size_t i : todo)
+            if (!read_point(point_file(i), round, points[i])) again.push_back(i);
+        progress << "sweep: Slurm round " << round << ": " << (todo.size() - again.size()) << "/"
+                 << todo.size() << " points done (sbatch status " << status << ")\n";
+        todo = again;
+    }
+    if (!todo.empty())
+        throw InputError(point_file(todo.front()),
+                         std::to_string(todo.size()) + " points without a result after " +
+                             std::to_string(o.retries + 1) + " Slurm rounds (logs in " +
+                             o.out_dir + "/logs)");
 }
 
 std::string describe_point(const std::vector<VariedKnob>& axes, const PointResult& p) {
@@ -230,8 +329,27 @@ std::vector<PointResult> run_sweep(const SweepOptions& o, std::ostream& progress
         configs.push_back(c);
     }
 
+    if (o.point >= 0) {
+        // One task of a Slurm sweep: this point alone, published whole.
+        if (std::size_t(o.point) >= points.size())
+            throw InputError("--point", "no point " + std::to_string(o.point) + " (the sweep has " +
+                                            std::to_string(points.size()) + ")");
+        const std::size_t i = std::size_t(o.point);
+        PointResult r = run_point(base, configs[i]);
+        texsim::write_outputs(std::vector<OutputText>{
+            {o.out_dir + "/points/" + std::to_string(i) + ".json", point_json(r, o.attempt)}});
+        return {};
+    }
+    if (o.slurm) {
+        run_points_on_slurm(o, points, progress);
+        for (std::size_t i = 0; i < points.size(); ++i) {
+            points[i].config = configs[i];
+            points[i].is_default = configs[i] == base.hardware;
+        }
+    }
+
     // Points run on `jobs` threads; each has its own Pipeline and timing model.
-    std::vector<std::exception_ptr> failures(points.size());
+    std::vector<std::exception_ptr> failures(o.slurm ? 0 : points.size());
     std::atomic<std::size_t> next{0};
     std::mutex progress_mutex;
     std::size_t done = 0;
@@ -254,10 +372,10 @@ std::vector<PointResult> run_sweep(const SweepOptions& o, std::ostream& progress
             }
         }
     };
-    const int threads = int(std::min<std::size_t>(std::size_t(o.jobs), points.size()));
-    if (threads <= 1) {
+    const int threads = int(std::min<std::size_t>(std::size_t(o.jobs), failures.size()));
+    if (threads == 1) {
         worker();
-    } else {
+    } else if (threads > 1) {
         std::vector<std::thread> pool;
         for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
         for (std::thread& t : pool) t.join();

@@ -36,6 +36,14 @@ struct SweepOptions {
     std::string cost = "cycles_per_pixel";   // the plot's cost axis: cycles_per_pixel, latency
     bool wall_clock = false; // the CSV's sim_seconds column (the one value that is not the same
                              // bytes from run to run)
+    // On Slurm: one job array, a task per point (each `texsim sweep … --point I`, writing
+    // DIR/points/I.json), the points without a result submitted again up to `retries` times;
+    // the outputs are then made from the points as a local sweep makes them, the same bytes.
+    bool slurm = false;
+    std::string sbatch_args; // extra sbatch options, split at spaces
+    int retries = 2;
+    long point = -1; // ≥ 0: (a task) only this point, written to DIR/points/POINT.json
+    int attempt = 1; // the task's attempt, recorded in its point file
 };
 
 // At most this many points (the product of the --vary lists) in one sweep; more is refused

@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <mutex>
 #include <ostream>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <unistd.h>
 
@@ -57,14 +59,14 @@ void feed_row(const std::vector<FrameSink*>& sinks, const std::vector<PixelResul
 // on who computes it) into a ring of row buffers; the calling thread hands the rows to the
 // sinks strictly in scanline order. Memory: 2·threads rows of PixelResult, whatever the height.
 void run_rows_threaded(const Pipeline& p, const std::vector<FrameSink*>& sinks, int threads,
-                       Progress& progress) {
-    const int w = p.scene().camera.width, h = p.scene().camera.height;
+                       Progress& progress, int first, int h) {
+    const int w = p.scene().camera.width;
     const int slots = 2 * threads;
     std::vector<std::vector<PixelResult>> ring(static_cast<std::size_t>(slots));
     std::vector<int> ready(static_cast<std::size_t>(slots), -1); // row held by each slot, −1 = none
     std::mutex m;
     std::condition_variable cv;
-    int next_row = 0, consumed = 0; // rows < consumed are handed on; their slots are free
+    int next_row = first, consumed = first; // rows < consumed are handed on; their slots are free
     bool stop = false;
     std::exception_ptr error;
 
@@ -97,7 +99,7 @@ void run_rows_threaded(const Pipeline& p, const std::vector<FrameSink*>& sinks, 
     std::vector<std::thread> pool;
     for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
     try {
-        for (int y = 0; y < h; ++y) {
+        for (int y = first; y < h; ++y) {
             const std::size_t slot = std::size_t(y % slots);
             {
                 std::unique_lock lock(m);
@@ -131,18 +133,22 @@ int default_threads() {
 }
 
 void run_frame(const Pipeline& p, const std::vector<FrameSink*>& sinks, std::ostream* progress,
-               int threads) {
-    const int w = p.scene().camera.width, h = p.scene().camera.height;
-    Progress shown(progress, h);
+               int threads, RowBand rows) {
+    const int w = p.scene().camera.width, frame_h = p.scene().camera.height;
+    const int first = rows.first, h = rows.end < 0 ? frame_h : rows.end;
+    if (first < 0 || first > h || h > frame_h)
+        throw std::logic_error("run_frame: rows " + std::to_string(first) + ":" +
+                               std::to_string(h) + " outside the frame");
+    Progress shown(progress, frame_h);
     if (threads <= 1) {
         std::vector<PixelResult> row;
-        for (int y = 0; y < h; ++y) {
+        for (int y = first; y < h; ++y) {
             evaluate_row(p, y, w, row);
             feed_row(sinks, row, y);
             shown.row_done(y);
         }
     } else {
-        run_rows_threaded(p, sinks, threads, shown);
+        run_rows_threaded(p, sinks, threads, shown, first, h);
     }
     shown.done();
     // Two phases: a sink that fails to seal (the trace's last write on /dev/full, say) throws

@@ -51,8 +51,13 @@ private:
 // the calling thread feeds the sinks row by row in scanline order, so every sink sees exactly
 // the 1-thread sequence: trace and statistics are byte-identical for any thread count, the
 // EXR's pixels too. Memory: 2·threads rows.
+// With `rows`, only scanlines rows.first … rows.end − 1 go through the sinks (a row band,
+// `texsim trace --rows`); each row's bits are the same as in the whole frame.
+struct RowBand {
+    int first = 0, end = -1; // end −1: the frame's height
+};
 void run_frame(const Pipeline& p, const std::vector<FrameSink*>& sinks, std::ostream* progress,
-               int threads = 1);
+               int threads = 1, RowBand rows = {});
 // The default of --threads: std::thread::hardware_concurrency(), 1 when it is unknown.
 int default_threads();
 
@@ -93,12 +98,19 @@ struct PixelCycles {
 
 // Writes the stage trace: one record per pixel per stage present at that pixel. With
 // `timing` (one entry per pixel of the frame), every pixel also gets a `timing` record
-// (issue, retire: u32.0 cycles).
+// (issue, retire: u32.0 cycles). With a `piece` other than the whole trace, a row band's part
+// of it (`texsim trace --rows`): the header only in the first band, the trailer only in the
+// last, which counts the earlier bands' records (count() of each earlier pixel, handed to
+// add_earlier_records).
 class TraceSink : public FrameSink {
 public:
     TraceSink(const Pipeline& p, const std::string& path,
-              const std::vector<PixelCycles>* timing = nullptr);
+              const std::vector<PixelCycles>* timing = nullptr,
+              trace::Writer::Piece piece = trace::Writer::Piece{});
     void pixel(const PixelResult& px) override;
+    // The number of records pixel() writes for px, without writing them.
+    std::uint64_t count(const PixelResult& px);
+    void add_earlier_records(std::uint64_t n) { writer_.add_earlier_records(n); }
     void seal() override { writer_.seal(); }
     void publish() override {
         writer_.publish();
@@ -107,6 +119,9 @@ public:
     static trace::Header make_header(const Pipeline& p, bool with_timing = false);
 
 private:
+    template <class Out> // trace::Writer, or RecordCounter for count()
+    void records(const PixelResult& px, Out& out);
+
     trace::Header header_;
     PendingFile file_; // streamed in place to a pipe or a device (pending_file.hpp)
     trace::Writer writer_;

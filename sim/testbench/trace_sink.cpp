@@ -160,9 +160,10 @@ trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
 }
 
 TraceSink::TraceSink(const Pipeline& p, const std::string& path,
-                     const std::vector<PixelCycles>* timing)
+                     const std::vector<PixelCycles>* timing, trace::Writer::Piece piece)
     : header_(make_header(p, timing != nullptr)), file_(path, InPlace::stream),
-      writer_(trace::Writer::Destination{path, file_.tmp(), !file_.writes_in_place()}, header_),
+      writer_(trace::Writer::Destination{path, file_.tmp(), !file_.writes_in_place()}, header_,
+              piece),
       timing_(timing) {
     static const char* names[kSlotCount] = {"pixel",      "persp",       "tex.lod",    "tex.addr",
                                             "tex.tri",    "shape.lod",   "shape.addr", "shape.tri",
@@ -173,8 +174,19 @@ TraceSink::TraceSink(const Pipeline& p, const std::string& path,
 }
 
 void TraceSink::pixel(const PixelResult& px) {
+    records(px, writer_);
+}
+
+std::uint64_t TraceSink::count(const PixelResult& px) {
+    RecordCounter c;
+    records(px, c);
+    return c.records;
+}
+
+template <class Out>
+void TraceSink::records(const PixelResult& px, Out& out) {
     auto emit = [&](Slot s) {
-        if (stage_ids_[s] < header_.stages.size()) writer_.write(px.x, px.y, stage_ids_[s], bits_);
+        if (stage_ids_[s] < header_.stages.size()) out.write(px.x, px.y, stage_ids_[s], bits_);
     };
     bits_ = {trace::bits_of(S8::from_raw(px.object)), px.color[0], px.color[1], px.color[2],
              px.color[3]};
@@ -240,7 +252,7 @@ void TraceSink::pixel(const PixelResult& px) {
                  c.out.color[1],          c.out.color[2], c.out.color[3]};
         emit(kContour);
     }
-    if (px.volume && volume_trace_) volume_trace_->write(writer_, px.x, px.y, *px.volume);
+    if (px.volume && volume_trace_) volume_trace_->write(out, px.x, px.y, *px.volume);
 }
 
 } // namespace texsim

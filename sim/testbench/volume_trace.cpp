@@ -65,7 +65,8 @@ VolumeTraceWriter::VolumeTraceWriter(const trace::Header& h)
     }
 }
 
-void VolumeTraceWriter::write(trace::Writer& w, int x, int y, const VolumePixel& v) {
+template <class Out>
+void VolumeTraceWriter::write(Out& w, int x, int y, const VolumePixel& v) {
     for (std::size_t i = 0; i < v.lookups.size() && i < lookup_ids_.size(); ++i) {
         const VolumeLookup& l = v.lookups[i];
         const auto& a = l.addr.axis;
@@ -111,6 +112,9 @@ void VolumeTraceWriter::write(trace::Writer& w, int x, int y, const VolumePixel&
         w.write(x, y, chars_id_, bits_);
     }
 }
+
+template void VolumeTraceWriter::write(trace::Writer&, int, int, const VolumePixel&);
+template void VolumeTraceWriter::write(RecordCounter&, int, int, const VolumePixel&);
 
 std::vector<VolumeExrChannel> volume_exr_channels(const VolumePath& v) {
     std::vector<VolumeExrChannel> c;

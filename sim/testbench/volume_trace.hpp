@@ -3,7 +3,9 @@
 // exr_sink.cpp, error_stats.cpp) call these where a pixel carries a VolumePixel.
 #pragma once
 
+#include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,10 +23,19 @@ namespace texsim {
 //   vol.march            entry u, v, w, exit u, v, w (s4.24), steps, samples, r, g, b, a
 void declare_volume_stages(const VolumePath& v, trace::Header& h);
 
+// Stands in for a trace::Writer where records are counted, not written (the rows before a row
+// band, whose records the band's trailer counts: TraceSink::count).
+struct RecordCounter {
+    std::uint64_t records = 0;
+    void write(int, int, std::size_t, std::span<const std::uint64_t>) { ++records; }
+};
+
 class VolumeTraceWriter {
 public:
     explicit VolumeTraceWriter(const trace::Header& h); // after declare_volume_stages
-    void write(trace::Writer& w, int x, int y, const VolumePixel& v);
+    // Out: trace::Writer or RecordCounter.
+    template <class Out>
+    void write(Out& w, int x, int y, const VolumePixel& v);
 
 private:
     std::vector<std::size_t> lookup_ids_;

@@ -243,6 +243,7 @@ struct Writer::Impl {
     std::string path, tmp;
     int fd = -1;
     bool direct = false, sealed = false, committed = false, failed = false;
+    Writer::Piece piece;
     std::vector<char> buf;
     std::size_t used = 0;
     std::uint64_t count = 0;
@@ -296,7 +297,9 @@ struct Writer::Impl {
 Writer::Writer(const std::string& path, Header h)
     : Writer(Destination{path, "", true}, std::move(h)) {}
 
-Writer::Writer(const Destination& d, Header h) : impl_(std::make_unique<Impl>()) {
+Writer::Writer(const Destination& d, Header h) : Writer(d, std::move(h), Piece{}) {}
+
+Writer::Writer(const Destination& d, Header h, Piece piece) : impl_(std::make_unique<Impl>()) {
     const std::string& path = d.name;
     if (const std::string e = check_header(h); !e.empty())
         throw std::logic_error("trace::Writer(" + path + "): " + e);
@@ -304,6 +307,7 @@ Writer::Writer(const Destination& d, Header h) : impl_(std::make_unique<Impl>())
     Impl& m = *impl_;
     m.h = std::move(h);
     m.path = path;
+    m.piece = piece;
     m.buf.resize(std::size_t(2) * kMaxLineLength);
     if (is_zstd_name(path)) m.zstd = std::make_unique<ZstdEncoder>();
     for (const StageSpec& s : m.h.stages) {
@@ -342,6 +346,7 @@ Writer::Writer(const Destination& d, Header h) : impl_(std::make_unique<Impl>())
         }
     }
 
+    if (!m.piece.header) return;
     std::string head = std::string(kMagic) + " " + std::to_string(kFormatVersion) + "\n";
     head += "model " + m.h.model_version + "\n";
     head += "config " + hash_hex(m.h.config_hash) + "\n";
@@ -413,12 +418,18 @@ void Writer::write(int x, int y, std::size_t stage, std::span<const std::uint64_
     ++m.count;
 }
 
+void Writer::add_earlier_records(std::uint64_t n) {
+    if (!impl_) throw std::logic_error("trace::Writer: use of a moved-from writer");
+    if (impl_->sealed) throw std::logic_error("trace::Writer: add_earlier_records() after seal()");
+    impl_->count += n;
+}
+
 void Writer::seal() {
     if (!impl_) throw std::logic_error("trace::Writer: use of a moved-from writer");
     Impl& m = *impl_;
     if (m.sealed) throw std::logic_error("trace::Writer: seal() called twice");
     if (m.failed) throw InputError(m.path, "an earlier write to the trace failed");
-    m.append("end " + std::to_string(m.count) + "\n");
+    if (m.piece.trailer) m.append("end " + std::to_string(m.count) + "\n");
     m.flush();
     if (m.zstd) m.zstd->end([&m](const char* p, std::size_t n) { m.output(p, n); });
     const int fd = m.fd;
