@@ -119,3 +119,11 @@ add_test(NAME slurm.regress
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm.regress PROPERTIES LABELS "slurm;slow" SKIP_RETURN_CODE 77
                                               TIMEOUT 900)
+
+# Sharding (docs/regression.md "Sharding"): a 3840×2160 frame with --timing traced whole and as
+# three row bands, the bands concatenated equal to the whole, by streaming hashes
+# (tests/shard_trace.sh; 2 × 5.5 GB of text hashed, none stored).
+add_test(NAME shard.trace_4k
+  COMMAND tests/shard_trace.sh $<TARGET_FILE:texsim> scenes/regress/plane_checker.json 3840x2160 3
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(shard.trace_4k PROPERTIES LABELS "e2e;slow" TIMEOUT 1200)

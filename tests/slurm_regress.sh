@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # `texsim regress` on a real single-node Slurm (docs/regression.md "Slurm"): starts munged,
 # slurmctld and slurmd from Debian's packages with their key, config and state in a temporary
-# folder, runs the golden manifest plus one slow item locally (--jobs 2) and as a Slurm job
-# array, kills the slow item's Slurm task mid-run (scancel) and checks that it was run again,
-# that every item passed in both runs with byte-equal traces, and that --rerun-failed keeps
-# what passed. Stops the daemons by the PIDs it started.
+# folder, runs the golden manifest plus a sharded item (3 row bands) and one slow item locally
+# (--jobs 2) and as a Slurm job array, kills the slow item's Slurm task mid-run (scancel) and
+# checks that it was run again, that every item passed in both runs with byte-equal traces, and
+# that --rerun-failed keeps what passed; then runs a sweep locally and with --slurm (a task per
+# point) and checks both write the same bytes. Stops the daemons by the PIDs it started.
 #   tests/slurm_regress.sh TEXSIM WORK_DIR   (from the source folder, as root)
 # Exit 77 (CTest: skipped) when not root or Slurm is not installed, unless
 # TEXSIM_REQUIRE_SLURM=1 (CI), where that is a failure.
@@ -100,12 +101,17 @@ m = json.load(open(f"{src}/tests/golden/manifest.json"))
 for it in m["items"]:
     it["scene"] = f"{src}/scenes/regress/{it['name']}.json"
     it["expected"] = f"{src}/tests/golden/{it['name']}.trace"
+# The volume scene again as a sharded item: 3 row bands, 3 array tasks, joined.
+m["items"].append({"name": "sharded", "scene": f"{src}/scenes/regress/tomography.json",
+                   "expected": f"{src}/tests/golden/tomography.trace", "args": ["--timing"],
+                   "shards": 3})
 m["items"].append({"name": "slow", "scene": f"{src}/scenes/regress/plane_contour.json",
                    "expected": slow, "args": ["--timing", "--resolution", "320x240"]})
 json.dump(m, open(out, "w"), indent=2)
 EOF
 items=$(python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['items']))" "$work/manifest.json")
-slow_index=$((items - 1))
+# Task indices: one per item, the sharded item's three (it is second to last), the slow one last.
+slow_index=$((items + 1))
 
 "$texsim" regress "$work/manifest.json" --out "$work/local" --jobs 2 > "$work/local.out"
 
@@ -129,6 +135,8 @@ wait "$regress_pid"
 grep -q "^$items items: $items passed, 0 failed, 0 errors" "$work/local/summary.txt"
 grep -q "^$items items: $items passed, 0 failed, 0 errors; 1 retried" "$work/slurm/summary.txt"
 grep -q "^slow pass attempts 2" "$work/slurm/summary.txt"
+grep -q "^sharded pass attempts 1: traces equal (3 bands joined)" "$work/slurm/summary.txt"
+ls "$work/slurm/results/sharded.band-"{0,1,2}.json > /dev/null
 grep -q "tests=\"$items\" failures=\"0\" errors=\"0\"" "$work/slurm/junit.xml"
 for t in "$work/local/traces/"*.trace.zst; do
     cmp "$t" "$work/slurm/traces/$(basename "$t")"
@@ -141,5 +149,16 @@ status=0
 "$texsim" regress "$work/manifest.json" --out "$work/refused" --slurm \
     --sbatch-args "--partition=no_such_partition" > /dev/null 2> "$work/refused.err" || status=$?
 [ "$status" -eq 2 ] && grep -q "the job array was not submitted" "$work/refused.err"
-echo "slurm regression: $items items, task $killed killed and run again"
+
+# A sweep's points as one job array: the same sweep.csv and sweep.svg as the local sweep.
+sweep=(sweep scenes/regress/plane_checker.json --vary memory.latency=0,50,400
+       --vary cache.size_kib=1,4)
+"$texsim" "${sweep[@]}" -o "$work/sweep-local" --jobs 2 > /dev/null 2>&1
+"$texsim" "${sweep[@]}" -o "$work/sweep-slurm" --slurm > /dev/null 2> "$work/sweep-slurm.err"
+grep -q "sweep: Slurm round 1: 6/6 points done" "$work/sweep-slurm.err"
+ls "$work/sweep-slurm/points/"{0,1,2,3,4,5}.json > /dev/null
+cmp "$work/sweep-local/sweep.csv" "$work/sweep-slurm/sweep.csv"
+cmp "$work/sweep-local/sweep.svg" "$work/sweep-slurm/sweep.svg"
+echo "slurm regression: $items items (one in 3 bands), task $killed killed and run again;" \
+     "a 6-point sweep equal to the local one"
 rm -rf "$work"

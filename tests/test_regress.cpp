@@ -4,9 +4,12 @@
 // refused naming the file, the key and the value. tests/slurm_regress.sh does the same on Slurm.
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <doctest/doctest.h>
 
@@ -118,6 +121,83 @@ TEST_CASE("regress: a task killed mid-run is run again and its item counted once
     CHECK(summary.find("1 items: 1 passed, 0 failed, 0 errors; 1 retried") != std::string::npos);
 }
 
+TEST_CASE("regress: a sharded item's bands, joined, are the one-process trace") {
+    Setup s;
+    // 3 bands of a 12-row frame and 4 bands of a 2-row frame (rows 0:0, 0:1, 1:1, 1:2: two of
+    // them empty), with the timing records: each joined trace must equal one process's trace.
+    const std::string timed = s.dir.file("a.timed.trace"), flat = s.dir.file("a.flat.trace");
+    REQUIRE(run_texsim({"trace", s.scene, "-o", timed, "--quiet", "--timing"}).status == 0);
+    REQUIRE(
+        run_texsim({"trace", s.scene, "-o", flat, "--quiet", "--timing", "--resolution", "16x2"})
+            .status == 0);
+    const std::string m = s.dir.write(
+        "manifest.json", "{\"items\": [" +
+                             replaced_once(Setup::item("three", s.scene, timed, "\"--timing\""),
+                                           "}", ", \"shards\": 3}") +
+                             "," +
+                             replaced_once(Setup::item("flat", s.scene, flat,
+                                                       "\"--timing\", \"--resolution\", \"16x2\""),
+                                           "}", ", \"shards\": 4}") +
+                             "]}");
+    const std::string out = s.dir.file("out");
+    const ProcessResult r = run_texsim({"regress", m, "--out", out, "--jobs", "2"});
+    INFO("stdout: " << r.out << "\nstderr: " << r.err);
+    CHECK(r.status == 0);
+    const std::string summary = read_all(out + "/summary.txt");
+    CHECK(line_of(summary, "three ") == "three pass attempts 1: traces equal (3 bands joined)");
+    CHECK(line_of(summary, "flat ") == "flat pass attempts 1: traces equal (4 bands joined)");
+    CHECK(summary.find("2 items: 2 passed, 0 failed, 0 errors") != std::string::npos);
+    CHECK(fs::exists(out + "/results/three.band-2.json"));
+    CHECK(fs::exists(out + "/traces/flat.band-3.trace.zst"));
+    // The joined .zst holds the plain trace's bytes exactly (the real zstd decompresses it).
+    const std::string plain = s.dir.file("joined.trace");
+    REQUIRE(std::system(("zstd -q -d -c " + out + "/traces/three.trace.zst > " + plain).c_str()) ==
+            0);
+    CHECK(read_all(plain) == read_all(timed));
+}
+
+TEST_CASE("regress: a product of scenes, configurations and knob values") {
+    Setup s;
+    // Expected traces made one by one with the options each generated item must get.
+    struct Want {
+        std::string name, scene;
+        std::vector<std::string> args;
+    };
+    std::vector<Want> want;
+    for (const auto& [stem, scene] : {std::pair<std::string, std::string>{"a", s.scene},
+                                      std::pair<std::string, std::string>{"b", s.other}})
+        for (const auto& [config, args] :
+             {std::pair<std::string, std::vector<std::string>>{"plain", {}},
+              std::pair<std::string, std::vector<std::string>>{"timed", {"--timing"}}})
+            for (const std::string latency : {"0", "40"}) {
+                Want w{stem + "." + config + ".memory.latency-" + latency, scene, args};
+                w.args.insert(w.args.end(), {"--set", "memory.latency=" + latency});
+                want.push_back(w);
+            }
+    for (const Want& w : want) {
+        std::vector<std::string> argv{"trace", w.scene, "-o", s.dir.file(w.name + ".trace"),
+                                      "--quiet"};
+        argv.insert(argv.end(), w.args.begin(), w.args.end());
+        REQUIRE(run_texsim(argv).status == 0);
+    }
+    const std::string m = s.dir.write("manifest.json", R"({"products": [{
+        "scenes": ["a.json", "b.json"],
+        "configs": [{"name": "plain"}, {"name": "timed", "args": ["--timing"]}],
+        "knobs": {"memory.latency": [0, 40]},
+        "expected": "{name}.trace"}]})");
+    const std::string out = s.dir.file("out");
+    const ProcessResult r = run_texsim({"regress", m, "--out", out, "--jobs", "2"});
+    INFO("stdout: " << r.out << "\nstderr: " << r.err);
+    CHECK(r.status == 0);
+    const std::string summary = read_all(out + "/summary.txt");
+    for (const Want& w : want)
+        CHECK(line_of(summary, w.name + " ") == w.name + " pass attempts 1: traces equal");
+    CHECK(summary.find("8 items: 8 passed, 0 failed, 0 errors") != std::string::npos);
+    // The timing records do move with the latency: the product's items are not all one trace.
+    CHECK(read_all(s.dir.file("a.timed.memory.latency-0.trace")) !=
+          read_all(s.dir.file("a.timed.memory.latency-40.trace")));
+}
+
 TEST_CASE("regress: a bad manifest names the file, the key and the value, exit 2") {
     Setup s;
     const auto expect = [&](const std::string& items, const std::string& what) {
@@ -133,4 +213,18 @@ TEST_CASE("regress: a bad manifest names the file, the key and the value, exit 2
            "a second item with this name");
     expect("{\"name\": \"x\", \"scene\": \"a.json\", \"expectd\": \"a.trace\"}", "expectd");
     expect("", "items");
+    const auto product = [&](const std::string& body, const std::string& what) {
+        const std::string m = s.dir.write("manifest.json", "{\"products\": [" + body + "]}");
+        const ProcessResult r = run_texsim({"regress", m, "--out", s.dir.file("o")});
+        INFO("stderr: " << r.err);
+        CHECK(r.status == 2);
+        CHECK(r.err.find(m) != std::string::npos);
+        CHECK(r.err.find(what) != std::string::npos);
+    };
+    product(R"({"scenes": ["a.json"], "knobs": {"memory.latncy": [0]}, "expected": "x"})",
+            "products[0].knobs.memory.latncy");
+    product(R"({"scenes": ["a.json"], "knobs": {"memory.latency": [-3]}, "expected": "x"})", "-3");
+    product(R"({"scenes": ["a.json"], "expected": "x", "shards": 0})", "products[0].shards");
+    product(R"({"scenes": ["a.json"], "configs": [{"name": "a b"}], "expected": "x"})",
+            "products[0].configs[0].name");
 }

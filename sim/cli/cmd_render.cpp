@@ -93,15 +93,15 @@ RowBand parse_rows(const std::string& v, int height) {
     if (colon == std::string::npos) throw bad("expected A:B, scanlines A … B − 1 of the frame");
     RowBand b{number(v.substr(0, colon)), number(v.substr(colon + 1))};
     if (b.first > b.end) throw bad("A is after B");
-    if (b.end > height)
-        throw bad("B is beyond the frame's " + std::to_string(height) + " rows");
+    if (b.end > height) throw bad("B is beyond the frame's " + std::to_string(height) + " rows");
     return b;
 }
 
 // "K/N" with 0 ≤ K < N: rows ⌊K·H/N⌋ … ⌊(K+1)·H/N⌋ − 1, so the N bands tile the frame.
 RowBand parse_band(const std::string& v, int height) {
     const auto bad = [&] {
-        return InputError("--band", "bad value '" + v + "' (expected K/N, band K of N, 0 ≤ K < N ≤ 65536)");
+        return InputError("--band",
+                          "bad value '" + v + "' (expected K/N, band K of N, 0 ≤ K < N ≤ 65536)");
     };
     const std::size_t slash = v.find('/');
     const auto number = [&](const std::string& s) {
@@ -216,7 +216,11 @@ int render(const RenderArgs& a, std::ostream& out, std::ostream& err) {
     std::optional<TraceSink> trace;
     if (!a.exr.empty()) sinks.push_back(&exr.emplace(pipeline, a.exr));
     if (!a.trace.empty()) {
-        const trace::Writer::Piece piece{band.first == 0, band.end == height};
+        // The header goes with the first rows and the trailer with the last; an empty band
+        // (A = B, as band K/N is when N exceeds the height) has neither, so that the bands of
+        // a frame concatenated have each exactly once.
+        const trace::Writer::Piece piece{band.first == 0 && band.end > 0,
+                                         band.end == height && band.first < band.end};
         sinks.push_back(&trace.emplace(pipeline, a.trace,
                                        frame_timing ? &frame_timing->cycles : nullptr, piece));
         if (piece.trailer && band.first > 0) {

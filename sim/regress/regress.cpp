@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <optional>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <thread>
@@ -94,7 +94,8 @@ void run_local(const Manifest& m, const Options& o, std::vector<std::size_t> tod
             const std::size_t i = todo[next++];
             ++attempts[i];
             const std::string log = o.out_dir + "/logs/" + task_name(m, m.tasks[i]) + ".log";
-            const pid_t pid = jobs::spawn(task_argv(m, self, o, std::to_string(i), attempts[i]), log);
+            const pid_t pid =
+                jobs::spawn(task_argv(m, self, o, std::to_string(i), attempts[i]), log);
             if (pid < 0)
                 throw InputError(self, "cannot start a task: " + std::string(std::strerror(errno)));
             running[pid] = i;
@@ -197,9 +198,9 @@ void add_product(const JsonNode& n, const std::function<std::string(const JsonNo
             if (!knob) values.fail("not a knob of `texsim config`");
             std::vector<std::pair<std::string, std::string>> axis;
             for (const JsonNode& v : values.array(1, 1000)) {
-                const std::string text = v.raw().is_string() ? v.string()
-                                                              : std::to_string(v.integer(
-                                                                    INT64_MIN, INT64_MAX));
+                const std::string text = v.raw().is_string()
+                                             ? v.string()
+                                             : std::to_string(v.integer(INT64_MIN, INT64_MAX));
                 parse_knob_value(*knob, text, v.where());
                 axis.emplace_back(key + "-" + text, key + "=" + text);
             }
@@ -257,6 +258,8 @@ Manifest load_manifest(const std::string& path) {
             const JsonNode name = o.at("name");
             it.name = name.string();
             if (!is_item_name(it.name)) name.fail("an item name is 1 to 128 of A-Z a-z 0-9 _ . -");
+            for (const Item& other : m.items)
+                if (other.name == it.name) name.fail("a second item with this name");
             it.scene = abs(o.at("scene"));
             it.expected = abs(o.at("expected"));
             read_trace_options(o, it);
@@ -333,7 +336,8 @@ int run_task(const Manifest& m, std::size_t index, int attempt, const std::strin
                               {"attempt", attempt}, {"detail", r.detail},
                               {"scene", it.scene},  {"expected", it.expected}};
     std::vector<OutputText> outputs{{result_path(out_dir, name), j.dump(2) + "\n"}};
-    if (task.band < 0) outputs.insert(outputs.begin(), {out_dir + "/diffs/" + name + ".txt", report.str()});
+    if (task.band < 0)
+        outputs.insert(outputs.begin(), {out_dir + "/diffs/" + name + ".txt", report.str()});
     write_outputs(outputs);
     err << name << ": " << r.status << "\n";
     return 0;
@@ -358,8 +362,8 @@ Outcome join_bands(const Manifest& m, std::size_t item, const std::vector<Outcom
         PendingFile joined(trace);
         std::ofstream out(joined.tmp(), std::ios::binary | std::ios::trunc);
         for (int k = 0; k < it.shards; ++k) {
-            const std::string part = dir + "/traces/" + it.name + ".band-" + std::to_string(k) +
-                                     ".trace.zst";
+            const std::string part =
+                dir + "/traces/" + it.name + ".band-" + std::to_string(k) + ".trace.zst";
             std::ifstream in(part, std::ios::binary);
             if (!in) throw InputError(part, "cannot read the band's trace");
             out << in.rdbuf();
@@ -374,9 +378,8 @@ Outcome join_bands(const Manifest& m, std::size_t item, const std::vector<Outcom
     r.detail = d == 0   ? "traces equal (" + std::to_string(it.shards) + " bands joined)"
                : d == 1 ? "traces differ (diffs/" + it.name + ".txt)"
                         : diff_err.str();
-    const nlohmann::json j = {{"name", it.name},    {"status", r.status},
-                              {"attempt", r.attempt}, {"detail", r.detail},
-                              {"scene", it.scene},  {"expected", it.expected},
+    const nlohmann::json j = {{"name", it.name},    {"status", r.status}, {"attempt", r.attempt},
+                              {"detail", r.detail}, {"scene", it.scene},  {"expected", it.expected},
                               {"shards", it.shards}};
     write_outputs({{dir + "/diffs/" + it.name + ".txt", report.str()},
                    {result_path(dir, it.name), j.dump(2) + "\n"}});

@@ -1,13 +1,13 @@
 #include "sweep/sweep.hpp"
 
 #include <algorithm>
-#include <bit>
-#include <fstream>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <mutex>
@@ -152,8 +152,8 @@ bool read_point(const std::string& path, int attempt, PointResult& r) {
     };
     r.errors.clear();
     for (const nlohmann::json& e : j.at("errors"))
-        r.errors.push_back({e.at(0).get<std::string>(), e.at(1).get<std::size_t>(), dbl(e.at(2)),
-                            dbl(e.at(3))});
+        r.errors.push_back(
+            {e.at(0).get<std::string>(), e.at(1).get<std::size_t>(), dbl(e.at(2)), dbl(e.at(3))});
     r.psnr_db = dbl(j.at("psnr_db"));
     r.vulkan_conform = dbl(j.at("vulkan_conform"));
     r.d3d11_conform = dbl(j.at("d3d11_conform"));
@@ -196,8 +196,8 @@ void run_points_on_slurm(const SweepOptions& o, std::vector<PointResult>& points
         todo.push_back(i);
     }
     for (int round = 1; !todo.empty() && round <= o.retries + 1; ++round) {
-        const int status = jobs::run_slurm_array(
-            {"texsim-sweep", todo, point_argv(o, round), o.out_dir + "/logs", o.sbatch_args, round});
+        const int status = jobs::run_slurm_array({"texsim-sweep", todo, point_argv(o, round),
+                                                  o.out_dir + "/logs", o.sbatch_args, round});
         std::vector<std::size_t> again;
         for (const std::size_t i : todo)
             if (!read_point(point_file(i), round, points[i])) again.push_back(i);
@@ -208,8 +208,8 @@ void run_points_on_slurm(const SweepOptions& o, std::vector<PointResult>& points
     if (!todo.empty())
         throw InputError(point_file(todo.front()),
                          std::to_string(todo.size()) + " points without a result after " +
-                             std::to_string(o.retries + 1) + " Slurm rounds (logs in " +
-                             o.out_dir + "/logs)");
+                             std::to_string(o.retries + 1) + " Slurm rounds (logs in " + o.out_dir +
+                             "/logs)");
 }
 
 std::string describe_point(const std::vector<VariedKnob>& axes, const PointResult& p) {
