@@ -122,8 +122,15 @@ set_tests_properties(slurm.regress PROPERTIES LABELS "slurm;slow" SKIP_RETURN_CO
 
 # Sharding (docs/regression.md "Sharding"): a 3840×2160 frame with --timing traced whole and as
 # three row bands, the bands concatenated equal to the whole, by streaming hashes
-# (tests/shard_trace.sh; 2 × 5.5 GB of text hashed, none stored).
+# (tests/shard_trace.sh; 2 × 5.5 GB of text hashed, none stored): 44 s in Release. The
+# sanitizer build runs the same check at 960×540 (1/16 of the text; the code path is the same,
+# and the 4K frame is the Release and clang suites' job) to keep CI's ASan stage bounded.
+set(shard_resolution 3840x2160)
+if(TEXSIM_SANITIZE)
+  set(shard_resolution 960x540)
+endif()
 add_test(NAME shard.trace_4k
-  COMMAND tests/shard_trace.sh $<TARGET_FILE:texsim> scenes/regress/plane_checker.json 3840x2160 3
+  COMMAND tests/shard_trace.sh $<TARGET_FILE:texsim> scenes/regress/plane_checker.json
+          ${shard_resolution} 3
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(shard.trace_4k PROPERTIES LABELS "e2e;slow" TIMEOUT 1200)

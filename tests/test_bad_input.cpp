@@ -243,6 +243,22 @@ TEST_CASE("bad input: unwritable output paths are refused before any work") {
     }
 }
 
+TEST_CASE("bad input: a row band outside the frame or malformed is refused, no output") {
+    TempDir dir;
+    const std::string scene = dir.write("s.json", kScene);
+    const std::string out = dir.file("band.trace");
+    const auto bad = [&](const std::vector<std::string>& band, const std::string& what) {
+        std::vector<std::string> args{"trace", scene, "-o", out, "--resolution", "16x12"};
+        args.insert(args.end(), band.begin(), band.end());
+        expect_error(args, {band[0], "'" + band[1] + "'", what}, dir.path());
+    };
+    bad({"--rows", "5:3"}, "A is after B");
+    bad({"--rows", "0:13"}, "beyond the frame's 12 rows");
+    bad({"--rows", "x:3"}, "expected A:B");
+    bad({"--band", "3/3"}, "expected K/N");
+    bad({"--band", "0/0"}, "expected K/N");
+}
+
 TEST_CASE("bad input: a full disk (/dev/full) while writing the trace is exit 2") {
     TempDir dir;
     const std::string scene = dir.write("s.json", kScene);
