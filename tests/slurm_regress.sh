@@ -5,7 +5,8 @@
 # (--jobs 2) and as a Slurm job array, kills the slow item's Slurm task mid-run (scancel) and
 # checks that it was run again, that every item passed in both runs with byte-equal traces, and
 # that --rerun-failed keeps what passed; then runs a sweep locally and with --slurm (a task per
-# point) and checks both write the same bytes. Stops the daemons by the PIDs it started.
+# point), kills one point's task mid-run, and checks both write the same bytes. Stops the
+# daemons by the PIDs it started.
 #   tests/slurm_regress.sh TEXSIM WORK_DIR   (from the source folder, as root)
 # Exit 77 (CTest: skipped) when not root or Slurm is not installed, unless
 # TEXSIM_REQUIRE_SLURM=1 (CI), where that is a failure.
@@ -150,15 +151,29 @@ status=0
     --sbatch-args "--partition=no_such_partition" > /dev/null 2> "$work/refused.err" || status=$?
 [ "$status" -eq 2 ] && grep -q "the job array was not submitted" "$work/refused.err"
 
-# A sweep's points as one job array: the same sweep.csv and sweep.svg as the local sweep.
-sweep=(sweep scenes/regress/plane_checker.json --vary memory.latency=0,50,400
-       --vary cache.size_kib=1,4)
+# A sweep's points as one job array, one point's task killed mid-run (scancel) and run again in
+# a second round: the same sweep.csv and sweep.svg as the local sweep.
+sweep=(sweep scenes/plane_checker.json --vary memory.latency=0,50,400)
 "$texsim" "${sweep[@]}" -o "$work/sweep-local" --jobs 2 > /dev/null 2>&1
-"$texsim" "${sweep[@]}" -o "$work/sweep-slurm" --slurm > /dev/null 2> "$work/sweep-slurm.err"
-grep -q "sweep: Slurm round 1: 6/6 points done" "$work/sweep-slurm.err"
-ls "$work/sweep-slurm/points/"{0,1,2,3,4,5}.json > /dev/null
+"$texsim" "${sweep[@]}" -o "$work/sweep-slurm" --slurm > /dev/null 2> "$work/sweep-slurm.err" &
+sweep_pid=$!
+killed_point=""
+for _ in $(seq 600); do
+    task=$(squeue -h -t R -n texsim-sweep -o %i | head -n 1)
+    if [ -n "$task" ]; then
+        sleep 1 # mid-run: a 640x480 point takes several seconds
+        scancel --signal=KILL --full "$task"
+        killed_point=$task
+        break
+    fi
+    sleep 0.1
+done
+[ -n "$killed_point" ] || { echo "no sweep task ever ran" >&2; exit 1; }
+wait "$sweep_pid"
+grep -q "sweep: Slurm round 1: 2/3 points done" "$work/sweep-slurm.err"
+grep -q "sweep: Slurm round 2: 1/1 points done" "$work/sweep-slurm.err"
 cmp "$work/sweep-local/sweep.csv" "$work/sweep-slurm/sweep.csv"
 cmp "$work/sweep-local/sweep.svg" "$work/sweep-slurm/sweep.svg"
 echo "slurm regression: $items items (one in 3 bands), task $killed killed and run again;" \
-     "a 6-point sweep equal to the local one"
+     "a 3-point sweep equal to the local one, its task $killed_point killed and run again"
 rm -rf "$work"

@@ -238,6 +238,38 @@ TEST_CASE("writer output is the documented text, and the reader reads it back") 
     CHECK(r.records() == 24);
 }
 
+TEST_CASE("pieces of a trace: header first, trailer last counting every record, joined = whole") {
+    TempDir td;
+    const Header hd = sample_header();
+    write_sample(td / "whole.trace", hd);
+    // Rows 0, 1 and 2 as three pieces; the records are those write_sample writes.
+    const FieldSpec& u = hd.stages[0].fields[0];
+    const FieldSpec& lam = hd.stages[1].fields[0];
+    const auto piece = [&](const std::string& name, int y, Writer::Piece p, std::uint64_t earlier) {
+        Writer w(Writer::Destination{td / name, td / name, true}, hd, p);
+        for (int x = 0; x < hd.width; ++x) {
+            w.write(x, y, 0, {u.pack(x * 256 + 0xa2), u.pack(-16 * 256 + y), std::uint64_t(x)});
+            w.write(x, y, 1, {lam.pack(15 * 256 + 128 - 64 * x), 0, 1, std::uint64_t(0x80 + x)});
+        }
+        w.add_earlier_records(earlier);
+        w.commit();
+        return slurp(td / name);
+    };
+    const std::string first = piece("0", 0, {true, false}, 0);
+    const std::string middle = piece("1", 1, {false, false}, 0);
+    const std::string last = piece("2", 2, {false, true}, 16); // rows 0 and 1: 2 × 4 × 2 records
+    CHECK(first.rfind("texsim-trace 1\n", 0) == 0);
+    CHECK(first.find("end ") == std::string::npos);
+    CHECK(middle.rfind("0 1 persp ", 0) == 0);
+    CHECK(last.substr(last.size() - 7) == "end 24\n");
+    CHECK(first + middle + last == slurp(td / "whole.trace"));
+    std::istringstream joined(first + middle + last);
+    CHECK(validate(joined, "joined") == 24);
+    // A piece alone is no trace.
+    std::istringstream alone(first);
+    CHECK_THROWS_AS(validate(alone, "first"), InputError);
+}
+
 TEST_CASE("extreme formats round trip: 64-bit, negative integer or fraction bits, empty scene") {
     TempDir td;
     Header hd;

@@ -28,7 +28,8 @@ void add_regress_command(CLI::App& app, std::vector<Command>& commands) {
                     "Extra sbatch options for every task, e.g. \"--cpus-per-task=2 --mem=2G\"");
     sub->add_flag("--rerun-failed", o->rerun_failed,
                   "Keep the items that passed in DIR's previous run; run only the others");
-    auto* task_opt = sub->add_option("--task", *task, "(internal) run item I as one task");
+    auto* task_opt = sub->add_option(
+        "--task", *task, "(internal) run task I (an item, or a band of a sharded item)");
     sub->add_option("--attempt", *attempt, "(internal) the task's attempt number")
         ->check(within(kRegressAttempt));
     commands.push_back({sub, [=](std::ostream& out, std::ostream& err) {

@@ -3,11 +3,13 @@
 // own, locally (--jobs N processes) or on Slurm (one job array, a task per item), with retries
 // of tasks that are killed or fail, and one summary and JUnit XML of the results.
 //
-// A task is `texsim regress MANIFEST --out DIR --task I --attempt K`: it traces item I to
-// DIR/traces/NAME.trace.zst, diffs it against the expected trace (DIR/diffs/NAME.txt) and
-// publishes DIR/results/NAME.json under the output rules (written whole, renamed into place).
-// The collector counts an item done only when that file exists with its attempt number, so a
-// task killed at any point is run again and no result is counted twice.
+// A task is `texsim regress MANIFEST --out DIR --task I --attempt K`: it traces task I's item
+// to DIR/traces/NAME.trace.zst, diffs it against the expected trace (DIR/diffs/NAME.txt) and
+// publishes DIR/results/NAME.json under the output rules (written whole, renamed into place);
+// a band K of a sharded item traces its rows (`trace --band K/N`) to NAME.band-K.trace.zst and
+// publishes NAME.band-K.json, and the collector joins the bands and diffs them. The collector
+// counts a task done only when its file exists with its attempt number, so a task killed at
+// any point is run again and no result is counted twice.
 #pragma once
 
 #include <iosfwd>
