@@ -31,6 +31,8 @@ mkdir -p "$work/munge" "$work/spool" "$work/state" "$work/log"
 chmod 700 "$work/munge"
 pids=()
 cleanup() {
+    # A texsim left waiting on sbatch would outlive the daemons: its children go first.
+    for p in "${pids[@]}"; do pkill -P "$p" 2> /dev/null || true; done
     for p in "${pids[@]}"; do kill "$p" 2> /dev/null || true; done
     for p in "${pids[@]}"; do
         for _ in $(seq 50); do kill -0 "$p" 2> /dev/null || break; sleep 0.1; done
@@ -92,9 +94,11 @@ done
 [ "$(sinfo -h -o %t)" = idle ] || { cat "$work/log/"*.log >&2; echo "Slurm did not come up" >&2; exit 1; }
 
 # The golden manifest's items, and a slow item (a larger frame) whose Slurm task is killed.
-slow_expected=$work/slow.trace
+# About a second in Release (several under the sanitizers): the test kills it the moment Slurm
+# reports it running, polling every 50 ms.
+slow_expected=$work/slow.trace.zst
 "$texsim" trace scenes/regress/plane_contour.json -o "$slow_expected" --timing --quiet \
-    --resolution 320x240 > /dev/null
+    --resolution 960x720 > /dev/null
 python3 - "$work/manifest.json" "$PWD" "$slow_expected" << 'EOF'
 import json, sys
 out, src, slow = sys.argv[1:]
@@ -107,7 +111,7 @@ m["items"].append({"name": "sharded", "scene": f"{src}/scenes/regress/tomography
                    "expected": f"{src}/tests/golden/tomography.trace", "args": ["--timing"],
                    "shards": 3})
 m["items"].append({"name": "slow", "scene": f"{src}/scenes/regress/plane_contour.json",
-                   "expected": slow, "args": ["--timing", "--resolution", "320x240"]})
+                   "expected": slow, "args": ["--timing", "--resolution", "960x720"]})
 json.dump(m, open(out, "w"), indent=2)
 EOF
 items=$(python3 -c "import json,sys; print(len(json.load(open(sys.argv[1]))['items']))" "$work/manifest.json")
@@ -118,16 +122,17 @@ slow_index=$((items + 1))
 
 "$texsim" regress "$work/manifest.json" --out "$work/slurm" --slurm > "$work/slurm.out" &
 regress_pid=$!
+pids+=("$regress_pid")
 killed=""
-for _ in $(seq 600); do
+for _ in $(seq 1200); do
     task=$(squeue -h -t R -n texsim-regress -o %i | grep "_${slow_index}\$" || true)
     if [ -n "$task" ]; then
-        sleep 1 # mid-run: the 320x240 trace takes several seconds
-        scancel --signal=KILL --full "$task"
+        scancel --signal=KILL --full "$task" ||
+            { echo "the slow task $task ended before it could be killed" >&2; exit 1; }
         killed=$task
         break
     fi
-    sleep 0.1
+    sleep 0.05
 done
 [ -n "$killed" ] || { echo "the slow task never ran" >&2; exit 1; }
 wait "$regress_pid"
@@ -157,16 +162,17 @@ sweep=(sweep scenes/plane_checker.json --vary memory.latency=0,50,400)
 "$texsim" "${sweep[@]}" -o "$work/sweep-local" --jobs 2 > /dev/null 2>&1
 "$texsim" "${sweep[@]}" -o "$work/sweep-slurm" --slurm > /dev/null 2> "$work/sweep-slurm.err" &
 sweep_pid=$!
+pids+=("$sweep_pid")
 killed_point=""
-for _ in $(seq 600); do
+for _ in $(seq 1200); do
     task=$(squeue -h -t R -n texsim-sweep -o %i | head -n 1)
     if [ -n "$task" ]; then
-        sleep 1 # mid-run: a 640x480 point takes several seconds
-        scancel --signal=KILL --full "$task"
+        scancel --signal=KILL --full "$task" ||
+            { echo "the sweep task $task ended before it could be killed" >&2; exit 1; }
         killed_point=$task
         break
     fi
-    sleep 0.1
+    sleep 0.05
 done
 [ -n "$killed_point" ] || { echo "no sweep task ever ran" >&2; exit 1; }
 wait "$sweep_pid"
