@@ -93,6 +93,24 @@ for _ in $(seq 300); do
 done
 [ "$(sinfo -h -o %t)" = idle ] || { cat "$work/log/"*.log >&2; echo "Slurm did not come up" >&2; exit 1; }
 
+# Kills (SIGKILL, every step) the first task of job NAME whose id matches the regex PATTERN the
+# moment Slurm reports it running, polling every 50 ms for up to a minute; prints its id.
+kill_when_running() {
+    local task
+    for _ in $(seq 1200); do
+        task=$(squeue -h -t R -n "$1" -o %i | grep -m 1 -- "$2" || true)
+        if [ -n "$task" ]; then
+            scancel --signal=KILL --full "$task" ||
+                { echo "task $task of $1 ended before it could be killed" >&2; exit 1; }
+            echo "$task"
+            return
+        fi
+        sleep 0.05
+    done
+    echo "no task of $1 matching '$2' ever ran" >&2
+    exit 1
+}
+
 # The golden manifest's items, and a slow item (a larger frame) whose Slurm task is killed.
 # About a second in Release (several under the sanitizers): the test kills it the moment Slurm
 # reports it running, polling every 50 ms.
@@ -123,18 +141,7 @@ slow_index=$((items + 1))
 "$texsim" regress "$work/manifest.json" --out "$work/slurm" --slurm > "$work/slurm.out" &
 regress_pid=$!
 pids+=("$regress_pid")
-killed=""
-for _ in $(seq 1200); do
-    task=$(squeue -h -t R -n texsim-regress -o %i | grep "_${slow_index}\$" || true)
-    if [ -n "$task" ]; then
-        scancel --signal=KILL --full "$task" ||
-            { echo "the slow task $task ended before it could be killed" >&2; exit 1; }
-        killed=$task
-        break
-    fi
-    sleep 0.05
-done
-[ -n "$killed" ] || { echo "the slow task never ran" >&2; exit 1; }
+killed=$(kill_when_running texsim-regress "_${slow_index}\$")
 wait "$regress_pid"
 
 # Every item passed in both runs, the killed one on its second attempt, and equal traces.
@@ -163,18 +170,7 @@ sweep=(sweep scenes/plane_checker.json --vary memory.latency=0,50,400)
 "$texsim" "${sweep[@]}" -o "$work/sweep-slurm" --slurm > /dev/null 2> "$work/sweep-slurm.err" &
 sweep_pid=$!
 pids+=("$sweep_pid")
-killed_point=""
-for _ in $(seq 1200); do
-    task=$(squeue -h -t R -n texsim-sweep -o %i | head -n 1)
-    if [ -n "$task" ]; then
-        scancel --signal=KILL --full "$task" ||
-            { echo "the sweep task $task ended before it could be killed" >&2; exit 1; }
-        killed_point=$task
-        break
-    fi
-    sleep 0.05
-done
-[ -n "$killed_point" ] || { echo "no sweep task ever ran" >&2; exit 1; }
+killed_point=$(kill_when_running texsim-sweep "")
 wait "$sweep_pid"
 grep -q "sweep: Slurm round 1: 2/3 points done" "$work/sweep-slurm.err"
 grep -q "sweep: Slurm round 2: 1/1 points done" "$work/sweep-slurm.err"

@@ -108,18 +108,9 @@ constexpr std::uint64_t kVcdCycles = 1024;
 class HandshakeVcd {
 public:
     explicit HandshakeVcd(const std::string& path) : vcd_(path) {
-        vcd_.begin_scope("texsim");
-        clk_ = vcd_.add_wire("clk", 1);
-        for (const char* name : {"perspective", "lod"}) {
-            vcd_.begin_scope(name);
-            Wires w;
-            w.valid = vcd_.add_wire("valid", 1);
-            w.ready = vcd_.add_wire("ready", 1);
-            w.x = vcd_.add_wire("x", 16);
-            w.y = vcd_.add_wire("y", 16);
-            wires_.push_back(w);
-            vcd_.end_scope();
-        }
+        clk_ = texsim::timing::begin_texsim_scope(vcd_);
+        for (const char* name : {"perspective", "lod"})
+            wires_.push_back(texsim::timing::add_handshake_wires(vcd_, name));
         vcd_.end_scope();
         vcd_.end_definitions();
     }
@@ -132,23 +123,18 @@ public:
     // The same with the head given: pixel `seq`, when `head`.
     void stage(std::uint64_t t, int k, bool valid, bool ready, bool head, std::uint64_t seq,
                int width) {
-        const Wires& w = wires_[std::size_t(k)];
-        vcd_.set(2 * t, w.valid, valid);
-        vcd_.set(2 * t, w.ready, ready);
-        vcd_.set(2 * t, w.x, head ? seq % std::uint64_t(width) : 0xffff);
-        vcd_.set(2 * t, w.y, head ? seq / std::uint64_t(width) : 0xffff);
+        const std::int64_t x = head ? std::int64_t(seq % std::uint64_t(width)) : -1;
+        const std::int64_t y = head ? std::int64_t(seq / std::uint64_t(width)) : -1;
+        texsim::timing::set_handshake(vcd_, 2 * t, wires_[std::size_t(k)], valid, ready, x, y);
     }
     void fall(std::uint64_t t) { vcd_.set(2 * t + 1, clk_, 0); }
     void seal() { vcd_.seal(); }
     void publish() { vcd_.publish(); }
 
 private:
-    struct Wires {
-        int valid = 0, ready = 0, x = 0, y = 0;
-    };
     texsim::timing::VcdWriter vcd_;
     int clk_ = 0;
-    std::vector<Wires> wires_;
+    std::vector<texsim::timing::HandshakeWires> wires_;
 };
 
 // The two waveforms of --vcd.

@@ -104,22 +104,36 @@ void VcdWriter::seal() {
     if (!out_) throw InputError(file_.path(), "cannot write the VCD file");
 }
 
+int begin_texsim_scope(VcdWriter& vcd) {
+    vcd.begin_scope("texsim");
+    return vcd.add_wire("clk", 1);
+}
+
+HandshakeWires add_handshake_wires(VcdWriter& vcd, const std::string& stage) {
+    vcd.begin_scope(stage);
+    HandshakeWires w;
+    w.valid = vcd.add_wire("valid", 1);
+    w.ready = vcd.add_wire("ready", 1);
+    w.x = vcd.add_wire("x", 16);
+    w.y = vcd.add_wire("y", 16);
+    vcd.end_scope();
+    return w;
+}
+
+void set_handshake(VcdWriter& vcd, std::uint64_t time, const HandshakeWires& w, bool valid,
+                   bool ready, std::int64_t x, std::int64_t y) {
+    vcd.set(time, w.valid, valid);
+    vcd.set(time, w.ready, ready);
+    vcd.set(time, w.x, x < 0 ? 0xffff : std::uint64_t(x));
+    vcd.set(time, w.y, y < 0 ? 0xffff : std::uint64_t(y));
+}
+
 VcdObserver::VcdObserver(const std::string& path, std::uint64_t first, std::uint64_t last)
     : vcd_(path), first_(first), last_(last) {}
 
 void VcdObserver::begin(const std::vector<std::string>& stage_names) {
-    vcd_.begin_scope("texsim");
-    clock_ = vcd_.add_wire("clk", 1);
-    for (const std::string& n : stage_names) {
-        vcd_.begin_scope(n);
-        StageWires w;
-        w.valid = vcd_.add_wire("valid", 1);
-        w.ready = vcd_.add_wire("ready", 1);
-        w.x = vcd_.add_wire("x", 16);
-        w.y = vcd_.add_wire("y", 16);
-        stages_.push_back(w);
-        vcd_.end_scope();
-    }
+    clock_ = begin_texsim_scope(vcd_);
+    for (const std::string& n : stage_names) stages_.push_back(add_handshake_wires(vcd_, n));
     vcd_.begin_scope("cache");
     tag_done_ = vcd_.add_wire("tag_done", 1);
     tag_hit_ = vcd_.add_wire("hit", 1);
@@ -140,10 +154,7 @@ void VcdObserver::cycle(const CycleSignals& s) {
     vcd_.set(t, clock_, 1);
     for (std::size_t k = 0; k < stages_.size() && k < s.stages.size(); ++k) {
         const StageSignals& g = s.stages[k];
-        vcd_.set(t, stages_[k].valid, g.valid);
-        vcd_.set(t, stages_[k].ready, g.ready);
-        vcd_.set(t, stages_[k].x, std::uint64_t(g.x < 0 ? 0xffff : g.x));
-        vcd_.set(t, stages_[k].y, std::uint64_t(g.y < 0 ? 0xffff : g.y));
+        set_handshake(vcd_, t, stages_[k], g.valid, g.ready, g.x, g.y);
     }
     vcd_.set(t, tag_done_, s.tag_done);
     vcd_.set(t, tag_hit_, s.tag_hit);

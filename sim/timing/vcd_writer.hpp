@@ -60,6 +60,18 @@ private:
     std::uint64_t time_ = 0;
 };
 
+// The names every texsim waveform uses, so that the timing model's VCD and an RTL's open side
+// by side: a top scope "texsim" with the clock "clk", and per stage a scope of its name with
+// the input handshake valid, ready and the x, y of the pixel offered (0xffff: none).
+int begin_texsim_scope(VcdWriter& vcd); // returns the clock wire
+struct HandshakeWires {
+    int valid = 0, ready = 0, x = 0, y = 0;
+};
+HandshakeWires add_handshake_wires(VcdWriter& vcd, const std::string& stage);
+// x, y < 0: no pixel.
+void set_handshake(VcdWriter& vcd, std::uint64_t time, const HandshakeWires& w, bool valid,
+                   bool ready, std::int64_t x, std::int64_t y);
+
 class VcdObserver : public CycleObserver {
 public:
     VcdObserver(const std::string& path, std::uint64_t first, std::uint64_t last);
@@ -71,10 +83,7 @@ public:
 private:
     VcdWriter vcd_;
     std::uint64_t first_, last_;
-    struct StageWires {
-        int valid, ready, x, y;
-    };
-    std::vector<StageWires> stages_;
+    std::vector<HandshakeWires> stages_;
     int clock_ = 0, tag_done_ = 0, tag_hit_ = 0, misses_ = 0, outstanding_ = 0, fragments_ = 0,
         level_ = 0, retire_ = 0;
 };
