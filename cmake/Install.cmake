@@ -16,7 +16,8 @@ endforeach()
 
 install(TARGETS texsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The image I/O module (src/image_io/image_io.hpp), found by texsim at ../lib/texsim.
-install(TARGETS texsim_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/texsim)
+# (In the sanitizer build it is a shared library the model links: exported with it.)
+install(TARGETS texsim_oiio EXPORT texsimTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/texsim)
 install(TARGETS ${TEXSIM_INSTALLED_LIBRARIES} EXPORT texsimTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 # <texsim/*.hpp> (and the C API's <texsim/texsim.h>), and the layers' headers under texsim/sim

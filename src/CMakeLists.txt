@@ -48,11 +48,22 @@ target_link_libraries(texsim_model PUBLIC nlohmann_json::nlohmann_json glm::glm 
 # The image I/O module, libtexsim_oiio.so: the only code that links OpenImageIO (the tests
 # aside). Built into BUILD/lib/texsim and installed into LIBDIR/texsim, so that an executable in
 # BUILD/sim, BUILD/tests or PREFIX/bin finds it at ../lib/texsim.
-add_library(texsim_oiio MODULE image_io/oiio_module.cpp)
+if(TEXSIM_SANITIZE)
+  # The sanitizer build links the module at start instead: LeakSanitizer's thread tracer (GCC
+  # 12's) crashes at exit scanning the threads of an OpenImageIO loaded by dlopen. dlopen then
+  # returns the module already loaded; everything else is the same.
+  add_library(texsim_oiio SHARED image_io/oiio_module.cpp)
+  target_link_libraries(texsim_model INTERFACE "-Wl,--no-as-needed" texsim_oiio "-Wl,--as-needed")
+  target_compile_definitions(texsim_model PUBLIC TEXSIM_IMAGE_IO_PRELINKED=1)
+else()
+  add_library(texsim_oiio MODULE image_io/oiio_module.cpp)
+endif()
 target_include_directories(texsim_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(texsim_oiio PRIVATE OpenImageIO::OpenImageIO)
 set_target_properties(texsim_oiio PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/texsim)
 set_source_files_properties(image_io/image_io.cpp PROPERTIES COMPILE_DEFINITIONS
   "TEXSIM_IMAGE_IO_INSTALLED=\"${CMAKE_INSTALL_FULL_LIBDIR}/texsim/libtexsim_oiio.so\";TEXSIM_IMAGE_IO_BUILT=\"${PROJECT_BINARY_DIR}/lib/texsim/libtexsim_oiio.so\"")
 # Whatever reads an image needs the module built.
-add_dependencies(texsim_model texsim_oiio)
+if(NOT TEXSIM_SANITIZE)
+  add_dependencies(texsim_model texsim_oiio)
+endif()

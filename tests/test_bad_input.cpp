@@ -161,7 +161,9 @@ TEST_CASE("bad input: camera.pixel_aspect out of range or not a number names the
         {"17", "out of range [0.0625, 16]"},
         {R"("2")", "expected a number, not string (got \"2\")"},
     };
-    for (const auto& [value, message] : bad) {
+    for (const auto& edit : bad) {
+        const std::string& value = edit.first;
+        const std::string& message = edit.second;
         CAPTURE(value);
         const std::string scene =
             dir.write("aspect.json", replaced(kScene, R"("fov_y_deg": 60)",

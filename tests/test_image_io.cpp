@@ -28,10 +28,15 @@ std::string shell_output(const std::string& command) {
 
 } // namespace
 
-TEST_CASE("image_io: the texsim binary does not link OpenImageIO") {
+TEST_CASE("image_io: the texsim binary does not link OpenImageIO (the sanitizer build does)") {
     const std::string needed = shell_output("ldd '" + std::string(TEXSIM_BINARY) + "'");
     CHECK(needed.find("libhwy") != std::string::npos); // ldd listed the libraries at all
+#ifdef TEXSIM_IMAGE_IO_PRELINKED
+    // src/CMakeLists.txt: the module is linked at start, for LeakSanitizer.
+    CHECK(needed.find("libtexsim_oiio.so") != std::string::npos);
+#else
     CHECK(needed.find("libOpenImageIO") == std::string::npos);
+#endif
 }
 
 TEST_CASE("image_io: a run that touches no image needs no module, and gives the same trace") {
