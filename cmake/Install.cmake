@@ -15,6 +15,8 @@ foreach(layer geometry unit testbench plot timing verify tools c)
 endforeach()
 
 install(TARGETS texsim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The sanitizer build's texsim links the image I/O module (src/CMakeLists.txt): found beside it.
+set_target_properties(texsim PROPERTIES INSTALL_RPATH "\$ORIGIN/../${CMAKE_INSTALL_LIBDIR}/texsim")
 # The image I/O module (src/image_io/image_io.hpp), found by texsim at ../lib/texsim.
 # (In the sanitizer build it is a shared library the model links: exported with it.)
 install(TARGETS texsim_oiio EXPORT texsimTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/texsim)
