@@ -2,6 +2,7 @@
 // slices (a DICOM series), through the image I/O module.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -70,64 +71,73 @@ std::unique_ptr<image_io::ImageReader> open_volume_part(const std::string& file,
     return in;
 }
 
+// Slice `file`'s extent against the first slice's (w, h); the slice count against the limit.
+void check_slice(const std::array<int, 3>& n, int w, int h, const std::string& file,
+                 const std::string& where) {
+    if (n[0] != w || n[1] != h)
+        fail_volume(where, file,
+                    std::to_string(n[0]) + "x" + std::to_string(n[1]) + ", the first slice " +
+                        std::to_string(w) + "x" + std::to_string(h) +
+                        "; all slices must be of one size");
+}
+void check_slice_count(std::size_t count, const std::string& where) {
+    if (count > std::size_t(kMaxVolumeFileAxis))
+        throw InputError(where, std::to_string(count) + " slices; at most " +
+                                    std::to_string(kMaxVolumeFileAxis) + " are supported");
+}
+
+// The first channel of `in`'s full window into slices z0 … of v.
+void read_into(image_io::ImageReader& in, const std::string& file, const std::string& where,
+               Volume& v, int z0) {
+    const image_io::ImageHeader& h = in.header();
+    std::vector<std::uint8_t> data(std::size_t(h.width) * std::size_t(h.height) *
+                                   std::size_t(h.depth) * std::size_t(h.channels));
+    std::string error;
+    if (!in.read_uint8(h.channels, data.data(), error))
+        fail_volume(where, file, "cannot decode: " + first_line(error));
+    const auto& o = h.full_origin;
+    const auto& n = h.full_size;
+    for (int z = 0; z < n[2]; ++z)
+        for (int y = 0; y < n[1]; ++y)
+            for (int x = 0; x < n[0]; ++x) {
+                const std::size_t i = ((std::size_t(o[2] - h.z + z) * std::size_t(h.height) +
+                                        std::size_t(o[1] - h.y + y)) *
+                                           std::size_t(h.width) +
+                                       std::size_t(o[0] - h.x + x)) *
+                                      std::size_t(h.channels);
+                const std::uint8_t g = data[i];
+                v.at(x, y, z0 + z) = {g, g, g, g};
+            }
+}
+
 } // namespace
 
 std::array<int, 3> volume_file_size(const std::vector<std::string>& files, bool slices,
                                     const std::string& where) {
     if (!slices) return open_volume_part(files.at(0), false, where)->header().full_size;
-    std::array<int, 3> size{0, 0, int(files.size())};
-    for (const std::string& f : files) {
-        const auto in = open_volume_part(f, true, where);
-        const auto& n = in->header().full_size;
-        if (&f == &files.front()) {
-            size[0] = n[0];
-            size[1] = n[1];
-        } else if (n[0] != size[0] || n[1] != size[1]) {
-            fail_volume(where, f,
-                        std::to_string(n[0]) + "x" + std::to_string(n[1]) + ", the first slice " +
-                            std::to_string(size[0]) + "x" + std::to_string(size[1]) +
-                            "; all slices must be of one size");
-        }
-    }
-    if (size[2] > kMaxVolumeFileAxis)
-        throw InputError(where, std::to_string(size[2]) + " slices; at most " +
-                                    std::to_string(kMaxVolumeFileAxis) + " are supported");
-    return size;
+    check_slice_count(files.size(), where);
+    const std::array<int, 3> first = open_volume_part(files.at(0), true, where)->header().full_size;
+    for (std::size_t k = 1; k < files.size(); ++k)
+        check_slice(open_volume_part(files[k], true, where)->header().full_size, first[0], first[1],
+                    files[k], where);
+    return {first[0], first[1], int(files.size())};
 }
 
 Volume load_volume_file(const std::vector<std::string>& files, bool slices,
                         const std::string& where) {
-    const std::array<int, 3> size = volume_file_size(files, slices, where);
-    Volume v(size[0], size[1], size[2]);
-    // Each file's first channel over its full window, into slices z0 … of v.
-    const auto read_into = [&](const std::string& file, bool slice, int z0) {
-        const auto in = open_volume_part(file, slice, where);
-        const image_io::ImageHeader& h = in->header();
-        std::vector<std::uint8_t> data(std::size_t(h.width) * std::size_t(h.height) *
-                                       std::size_t(h.depth) * std::size_t(h.channels));
-        std::string error;
-        if (!in->read_uint8(h.channels, data.data(), error))
-            fail_volume(where, file, "cannot decode: " + first_line(error));
-        const auto& o = h.full_origin;
-        const auto& n = h.full_size;
-        for (int z = 0; z < n[2]; ++z)
-            for (int y = 0; y < n[1]; ++y)
-                for (int x = 0; x < n[0]; ++x) {
-                    const std::size_t i = ((std::size_t(o[2] - h.z + z) * std::size_t(h.height) +
-                                            std::size_t(o[1] - h.y + y)) *
-                                               std::size_t(h.width) +
-                                           std::size_t(o[0] - h.x + x)) *
-                                          std::size_t(h.channels);
-                    const std::uint8_t g = data[i];
-                    v.at(x, y, z0 + z) = {g, g, g, g};
-                }
-    };
-    if (slices) {
-        for (std::size_t k = 0; k < files.size(); ++k) read_into(files[k], true, int(k));
-    } else {
-        read_into(files.front(), false, 0);
+    // Each file opened once: its header checked, then its voxels read.
+    if (slices) check_slice_count(files.size(), where);
+    std::optional<Volume> v;
+    for (std::size_t k = 0; k < (slices ? files.size() : 1); ++k) {
+        const auto in = open_volume_part(files.at(k), slices, where);
+        const auto& n = in->header().full_size;
+        if (!v)
+            v.emplace(n[0], n[1], slices ? int(files.size()) : n[2]);
+        else
+            check_slice(n, v->size(0), v->size(1), files[k], where);
+        read_into(*in, files[k], where, *v, int(k));
     }
-    return v;
+    return std::move(*v);
 }
 
 } // namespace texsim
