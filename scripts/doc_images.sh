@@ -8,7 +8,7 @@ texsim="$build/sim/texsim"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p docs/img
-for s in plane_checker plane_mips plane_contour two_ellipsoids cylinder heightnet; do
+for s in plane_checker plane_mips plane_contour plane_chain two_ellipsoids cylinder heightnet; do
   "$texsim" render "scenes/$s.json" -o "$tmp/$s.exr" --quiet > /dev/null
   oiiotool "$tmp/$s.exr" --ch R,G,B -d uint8 -o "docs/img/$s.png"
 done

@@ -20,6 +20,7 @@ set(TEXSIM_MODEL_SOURCES
     lod/lod_setup.cpp
     lod/lod_unit.cpp
     lod/surface_lod.cpp
+    chain/chain.cpp
     address/texture.cpp
     address/glyphs.cpp
     address/address.cpp

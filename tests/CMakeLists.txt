@@ -15,7 +15,7 @@ set(TEXSIM_UNIT_TESTS
   test_properties test_shading test_texture test_timing test_trace test_trilinear
   test_volume_mapping test_volume_texture)
 set(TEXSIM_E2E_TESTS
-  test_bad_input test_bad_input_limits test_bench test_composed test_contour_render
+  test_bad_input test_bad_input_limits test_bench test_chain test_composed test_contour_render
   test_freeform test_freeform_scene test_hard_cases test_image_io test_outputs test_render test_scene
   test_signals test_regress test_sweep test_threads test_timing_frame test_trace_zstd test_verifier
   test_volume_file test_volume_scene)

@@ -94,6 +94,24 @@ struct Fields {
         add(px.persp.flags);
         golden(px.persp_local);
         golden(px.persp_e2e);
+        add(px.chain_count);
+        for (int k = 0; k < px.chain_count; ++k) {
+            const texsim::ChainLookup& c = px.chain[std::size_t(k)];
+            fixed(c.persp.u);
+            fixed(c.persp.v);
+            fixed(c.persp.w_mant);
+            add(c.persp.w_exp);
+            golden(c.persp_local);
+            golden(c.persp_e2e);
+            sample(c.sample);
+        }
+        if (px.chain_count > 0) {
+            for (const texsim::TexCoord* t :
+                 {&px.offset.du, &px.offset.dv, &px.moved_u, &px.moved_v})
+                fixed(*t);
+            for (double d : px.offset_local) add(d);
+            for (double d : px.offset_e2e) add(d);
+        }
         add(px.texture.has_value());
         if (px.texture) sample(*px.texture);
         add(px.contour.has_value());

@@ -12,6 +12,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "texsim/chain.hpp" // ChainLink
 #include "texsim/config.hpp"
 #include "texsim/sampler.hpp"      // Wrap, Filter, TextureBinding
 #include "texsim/scene_volume.hpp" // 3D textures, materials, chains, lights
@@ -56,6 +57,14 @@ struct ContourLayer {
 struct ContourBinding {
     TextureBinding shape;
     ContourLayer inside, outside;
+};
+
+// A link of a 2D texture's chain (texsim/chain.hpp): another 2D texture, read at the same pixel
+// through its own binding, whose sample moves one coordinate of the object's texture.
+struct TextureChainLink {
+    TextureBinding texture;
+    ChainLink link;
+    double amount = 0.125; // as given, −1 … 1 texture units per 128 of the sample (link.amount_raw)
 };
 
 // Plane: the planar pipeline's object (perspective unit). The others are free forms, hit by
@@ -105,6 +114,9 @@ struct Object {
     glm::dvec3 v_axis{0, 0, 1};
     Rgba8 color{128, 128, 128, 255}; // answered when the object has no texture
     std::optional<TextureBinding> texture;
+    // Planes: textures that move `texture`'s coordinates (its `modulate` list), in order,
+    // 0 … kMaxChainLinks.
+    std::vector<TextureChainLink> texture_chain;
     std::optional<ContourBinding> contour;
     ObjectShading shading; // free forms: material, modulate (chains), ray-marched volume
 };

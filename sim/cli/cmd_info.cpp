@@ -47,6 +47,11 @@ void print_scene(std::ostream& out, const Scene& s) {
             out << ", texture ";
             print_binding(out, s, *o.texture);
         }
+        for (const TextureChainLink& l : o.texture_chain) {
+            out << ", moved (offset_" << (l.link.axis == 0 ? "u" : "v") << ", channel "
+                << "rgbt"[l.link.channel] << ", amount " << l.amount << ") by ";
+            print_binding(out, s, l.texture);
+        }
         if (o.contour) {
             out << ", contour ";
             print_binding(out, s, o.contour->shape);
@@ -120,6 +125,11 @@ void print_pipeline(std::ostream& out, const Pipeline& p) {
                 << t.mapping_latency(VolumeMapping::Spherical) << " / "
                 << t.mapping_interval(VolumeMapping::Spherical)
                 << " (in the perspective stage's place)";
+        } else if (n == "chain") {
+            out << "in each link's Rgba8 sample (a lookup of its own, before the texture's); out "
+                << "du, dv " << format<TexCoord>("TexCoord")
+                << " = sum of (sample - 128) x amount texture units, rounded half up; the "
+                << "address reads u + du, v + dv saturated; the lookups are the filter's passes";
         } else if (n == "lod") {
             out << (p.freeform() ? "planes: " : "") << "in W " << format<WMantissa>("WMantissa")
                 << "; log2 " << format<Log2Value>("Log2Value") << "; out lambda "

@@ -60,6 +60,20 @@ bool ErrorStat::passed() const {
     return true;
 }
 
+namespace {
+
+// A 2D chain's stats, from chain_first_.
+enum ChainStat : std::size_t {
+    kChainDuLocal,
+    kChainDvLocal,
+    kChainDuE2E,
+    kChainDvE2E,
+    kChainedTriE2E,
+    kChainStats
+};
+
+} // namespace
+
 ErrorStats::ErrorStats(const Pipeline& p) {
     const HardwareConfig& c = p.scene().hardware;
     lod_frac_lsb_ = std::size_t(1) << Lambda::frac_bits;
@@ -100,6 +114,24 @@ ErrorStats::ErrorStats(const Pipeline& p) {
     volume_first_ = stats_.size(); // the volume path's, when the scene uses it
     if (p.freeform() && p.freeform()->volume())
         for (const ErrorStat& s : volume_error_stats()) stats_.push_back(s);
+    // A 2D chain's (docs/stage_chain.md): the offsets against the double sum of the same 8-bit
+    // samples (local: only their rounding) and of the links' end-to-end goldens; the chained
+    // texture's colour against its golden read at the golden offsets (report: a coordinate
+    // moved by an 8-bit sample is only as exact as that sample).
+    chain_first_ = stats_.size();
+    if (std::any_of(p.planes().begin(), p.planes().end(),
+                    [](const PlaneSetup& s) { return !s.chain.empty(); })) {
+        const std::size_t n = stats_.size();
+        stats_.resize(n + kChainStats);
+        set(int(n + kChainDuLocal), "chain.du local", "1/256 texel (s16.8)", 1.0, std::nullopt);
+        set(int(n + kChainDvLocal), "chain.dv local", "1/256 texel (s16.8)", 1.0, std::nullopt);
+        set(int(n + kChainDuE2E), "chain.du e2e", "1/256 texel (s16.8)", std::nullopt,
+            std::nullopt);
+        set(int(n + kChainDvE2E), "chain.dv e2e", "1/256 texel (s16.8)", std::nullopt,
+            std::nullopt);
+        set(int(n + kChainedTriE2E), "chained trilinear e2e", "8-bit LSB", std::nullopt,
+            std::nullopt);
+    }
 }
 
 void ErrorStats::add_freeform(const PixelResult& px) {
@@ -154,7 +186,24 @@ void ErrorStats::add(const PixelResult& px) {
         stats_[kTriLocal].add(color_error(s.tri.color, s.color_local), px);
         stats_[kTriE2E].add(color_error(s.tri.color, s.color_e2e), px);
     };
-    if (px.texture) add_sample(*px.texture);
+    if (px.chain_count > 0) {
+        // The links are lookups of their own; the moved texture's e2e colour has its own row.
+        for (int k = 0; k < px.chain_count; ++k) add_sample(px.chain[std::size_t(k)].sample);
+        const std::size_t n = chain_first_;
+        const SampleResult& s = *px.texture;
+        const double l = double(lod_frac_lsb_);
+        stats_[kLodLocal].add(std::fabs(s.lod.lambda.to_double() - s.lambda_local) * l, px);
+        stats_[kLodE2E].add(std::fabs(s.lod.lambda.to_double() - s.lambda_e2e) * l, px);
+        stats_[kTriLocal].add(color_error(s.tri.color, s.color_local), px);
+        stats_[n + kChainedTriE2E].add(color_error(s.tri.color, s.color_e2e), px);
+        const double du = px.offset.du.to_double(), dv = px.offset.dv.to_double();
+        stats_[n + kChainDuLocal].add(std::fabs(du - px.offset_local[0]) * lsb_uv, px);
+        stats_[n + kChainDvLocal].add(std::fabs(dv - px.offset_local[1]) * lsb_uv, px);
+        stats_[n + kChainDuE2E].add(std::fabs(du - px.offset_e2e[0]) * lsb_uv, px);
+        stats_[n + kChainDvE2E].add(std::fabs(dv - px.offset_e2e[1]) * lsb_uv, px);
+    } else if (px.texture) {
+        add_sample(*px.texture);
+    }
     if (px.contour) {
         const ContourResult& c = *px.contour;
         add_sample(c.shape);

@@ -48,6 +48,7 @@ private:
     std::size_t lod_frac_lsb_ = 256;
     double contour_lsb_ = 4096;
     std::size_t volume_first_ = 0; // the volume path's stats (volume_trace.hpp), if it has any
+    std::size_t chain_first_ = 0;  // a 2D chain's stats (texsim/chain.hpp), if the scene has one
 };
 
 // One-line description of a pixel's stage inputs and outputs, for the worst-pixel report.

@@ -127,7 +127,7 @@ private:
     trace::Writer writer_;
     const std::vector<PixelCycles>* timing_;
     std::vector<std::uint64_t> bits_;
-    std::size_t stage_ids_[16]{};
+    std::size_t stage_ids_[32]{};                   // by slot (trace_sink.cpp), at least kSlotCount
     std::optional<VolumeTraceWriter> volume_trace_; // the volume path's records (volume_trace.hpp)
 };
 

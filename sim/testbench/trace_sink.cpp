@@ -1,5 +1,7 @@
 // The stage trace of a frame: which stages and fields a pipeline records (docs/trace_format.md
 // lists them), and the records of each pixel.
+#include <algorithm>
+
 #include "testbench/testbench.hpp"
 #include "testbench/volume_trace.hpp"
 #include "unit/freeform.hpp"
@@ -39,8 +41,32 @@ enum Slot {
     kHit,
     kVolMap,
     kSurfLod,
+    // A plane texture's chain (texsim/chain.hpp): each link's lookup, then the offsets.
+    kLink1Persp,
+    kLink1Lod,
+    kLink1Addr,
+    kLink1Tri,
+    kLink2Persp,
+    kLink2Lod,
+    kLink2Addr,
+    kLink2Tri,
+    kTexChain,
     kSlotCount
 };
+constexpr int kLinkSlots = kLink2Persp - kLink1Persp; // per link: persp, lod, addr, tri
+static_assert(kMaxChainLinks == 2 && kTexChain == kLink1Persp + kMaxChainLinks * kLinkSlots,
+              "one set of link slots per chain link");
+
+std::vector<FieldSpec> persp_fields() {
+    return {field<TexCoord>("u"), field<TexCoord>("v"),       field<WMantissa>("w_mant"),
+            field<S16>("w_exp"),  field<Reciprocal>("recip"), field<U3>("flags")};
+}
+
+void push_persp(std::vector<std::uint64_t>& b, const PerspectiveOut& p) {
+    b = {trace::bits_of(p.u),      trace::bits_of(p.v),
+         trace::bits_of(p.w_mant), trace::bits_of(S16::from_raw(p.w_exp)),
+         trace::bits_of(p.recip),  p.flags};
+}
 
 std::vector<FieldSpec> lod_fields() {
     return {field<Lambda>("lambda"), field<U4>("fine"), field<U4>("coarse"),
@@ -105,7 +131,9 @@ trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
     h.width = p.scene().camera.width;
     h.height = p.scene().camera.height;
     bool any_texture = false, any_shape = false, any_inside = false, any_outside = false;
+    std::size_t links = 0;
     for (const PlaneSetup& s : p.planes()) {
+        links = std::max(links, s.chain.size());
         any_texture = any_texture || s.texture.has_value();
         any_shape = any_shape || s.shape.has_value();
         any_inside = any_inside || s.inside.has_value();
@@ -119,10 +147,7 @@ trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
     // The timing model's cycles of the pixel (sim/timing, docs/timing.md), when it ran.
     if (with_timing)
         h.stages.push_back(StageSpec{"timing", {field<U32>("issue"), field<U32>("retire")}});
-    h.stages.push_back(
-        StageSpec{"persp",
-                  {field<TexCoord>("u"), field<TexCoord>("v"), field<WMantissa>("w_mant"),
-                   field<S16>("w_exp"), field<Reciprocal>("recip"), field<U3>("flags")}});
+    h.stages.push_back(StageSpec{"persp", persp_fields()});
     // The free-form path (freeform.hpp): the ray unit's quantised hit, the volume mapping and
     // the curved-surface LOD terms; its λ, address and blend are the tex.* records.
     if (ff) {
@@ -140,6 +165,18 @@ trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
                                           field<Log2Value>("sv"), field<U3>("flags")}});
         if (ff->volume()) declare_volume_stages(*ff->volume(), h); // vol.l*, vol.chars, vol.march
     }
+    // A chain's links are looked up before the texture they move.
+    for (std::size_t k = 0; k < links; ++k) {
+        const std::string l = "link" + std::to_string(k + 1);
+        h.stages.push_back(StageSpec{l + ".persp", persp_fields()});
+        h.stages.push_back(StageSpec{l + ".lod", lod_fields()});
+        h.stages.push_back(StageSpec{l + ".addr", addr_fields()});
+        h.stages.push_back(StageSpec{l + ".tri", tri_fields()});
+    }
+    if (links > 0)
+        h.stages.push_back(StageSpec{"tex.chain",
+                                     {field<TexCoord>("du"), field<TexCoord>("dv"),
+                                      field<TexCoord>("u"), field<TexCoord>("v")}});
     if (any_texture) {
         h.stages.push_back(StageSpec{"tex.lod", lod_fields()});
         h.stages.push_back(StageSpec{"tex.addr", addr_fields()});
@@ -167,10 +204,12 @@ TraceSink::TraceSink(const Pipeline& p, const std::string& path,
       writer_(trace::Writer::Destination{path, file_.tmp(), !file_.writes_in_place()}, header_,
               piece),
       timing_(timing) {
-    static const char* names[kSlotCount] = {"pixel",      "persp",       "tex.lod",    "tex.addr",
-                                            "tex.tri",    "shape.lod",   "shape.addr", "shape.tri",
-                                            "inside.tri", "outside.tri", "contour",    "timing",
-                                            "hit",        "vol.map",     "surf.lod"};
+    static const char* names[kSlotCount] = {
+        "pixel",      "persp",       "tex.lod",    "tex.addr",    "tex.tri",   "shape.lod",
+        "shape.addr", "shape.tri",   "inside.tri", "outside.tri", "contour",   "timing",
+        "hit",        "vol.map",     "surf.lod",   "link1.persp", "link1.lod", "link1.addr",
+        "link1.tri",  "link2.persp", "link2.lod",  "link2.addr",  "link2.tri", "tex.chain"};
+    static_assert(sizeof(stage_ids_) / sizeof(stage_ids_[0]) >= kSlotCount);
     for (int s = 0; s < kSlotCount; ++s) stage_ids_[s] = header_.find_stage(names[s]);
     if (p.freeform() && p.freeform()->volume()) volume_trace_.emplace(header_);
 }
@@ -220,11 +259,25 @@ void TraceSink::records(const PixelResult& px, Out& out) {
             emit(kSurfLod);
         }
     } else {
-        const PerspectiveOut& p = px.persp;
-        bits_ = {trace::bits_of(p.u),      trace::bits_of(p.v),
-                 trace::bits_of(p.w_mant), trace::bits_of(S16::from_raw(p.w_exp)),
-                 trace::bits_of(p.recip),  p.flags};
+        push_persp(bits_, px.persp);
         emit(kPersp);
+    }
+    for (int k = 0; k < px.chain_count; ++k) {
+        const ChainLookup& c = px.chain[std::size_t(k)];
+        const int first = kLink1Persp + k * kLinkSlots;
+        push_persp(bits_, c.persp);
+        emit(Slot(first));
+        push_lod(bits_, c.sample.lod);
+        emit(Slot(first + 1));
+        push_addr(bits_, c.sample.addr);
+        emit(Slot(first + 2));
+        push_tri(bits_, c.sample.tri);
+        emit(Slot(first + 3));
+    }
+    if (px.chain_count > 0) {
+        bits_ = {trace::bits_of(px.offset.du), trace::bits_of(px.offset.dv),
+                 trace::bits_of(px.moved_u), trace::bits_of(px.moved_v)};
+        emit(kTexChain);
     }
     if (px.texture) {
         push_lod(bits_, px.texture->lod);

@@ -138,6 +138,9 @@ void TextureMemory::describe(const PixelResult& px, PixelWork& w) const {
         add_lookup(plane.texture->chain, *px.texture, w);
         w.level = px.texture->addr.fine.level;
     }
+    // Its chain's links (texsim/chain.hpp), after it, as Pipeline::lookups lists them.
+    for (int k = 0; k < px.chain_count; ++k)
+        add_lookup(plane.chain[std::size_t(k)].texture.chain, px.chain[std::size_t(k)].sample, w);
     if (px.contour && plane.shape) {
         add_lookup(plane.shape->chain, px.contour->shape, w);
         if (!px.texture) w.level = px.contour->shape.addr.fine.level;

@@ -8,6 +8,7 @@
 // clang-format on
 
 #include "address/footprint-inl.h"
+#include "chain/offset-inl.h"
 #include "lod/lod-inl.h"
 #include "perspective/divide-inl.h"
 #include "trilinear/blend-inl.h"
@@ -133,12 +134,18 @@ void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b)
     // read in place.
     const std::size_t full = count / lanes * lanes;
     HWY_ALIGN std::int64_t tail_u[kMaxLanes] = {}, tail_v[kMaxLanes] = {}, tail_w[kMaxLanes] = {};
+    HWY_ALIGN std::int64_t tail_du[kMaxLanes] = {}, tail_dv[kMaxLanes] = {};
     HWY_ALIGN std::int32_t tail_x[kMaxLanes] = {};
+    const bool moved = b.du != nullptr;
     for (std::size_t k = full; k < count; ++k) {
         tail_u[k - full] = b.u[k];
         tail_v[k - full] = b.v[k];
         tail_w[k - full] = b.w[k];
         tail_x[k - full] = b.x[k];
+        if (moved) {
+            tail_du[k - full] = b.du[k];
+            tail_dv[k - full] = b.dv[k];
+        }
     }
     const hn::Rebind<std::int32_t, DI> d32;
     // Perspective, then LOD, into per-stage arrays.
@@ -150,8 +157,16 @@ void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b)
         const DividedLanes d = divide_lanes(c.divide, hn::LoadU(di, tail ? tail_u : b.u + at),
                                             hn::LoadU(di, tail ? tail_v : b.v + at),
                                             hn::LoadU(di, tail ? tail_w : b.w + at));
-        hn::Store(d.u, di, u + at);
-        hn::Store(d.v, di, v + at);
+        // The address reads the chain's moved coordinates; the perspective record keeps its own.
+        VI mu = d.u, mv = d.v;
+        if (moved) {
+            mu = hn::IfThenElse(d.behind, d.u,
+                                offset_lanes(d.u, hn::LoadU(di, tail ? tail_du : b.du + at)));
+            mv = hn::IfThenElse(d.behind, d.v,
+                                offset_lanes(d.v, hn::LoadU(di, tail ? tail_dv : b.dv + at)));
+        }
+        hn::Store(mu, di, u + at);
+        hn::Store(mv, di, v + at);
         const VI x = hn::PromoteTo(di, hn::LoadU(d32, tail ? tail_x : b.x + at));
         const LodLanes l = lod_lanes(c.lod, d.w_mant, d.w_exp, x, b.y);
         hn::Store(l.lambda, di, lambda + at);
@@ -316,14 +331,19 @@ struct NumeratorArrays {
     }
     // A Numerators' batch: its arrays read in place, or the affine ones made here.
     FastSampler::Batch batch(const FastSampler::Numerators& n, const int* x, int y, int count) {
-        if (n.affine) return batch([&](int k) { return n.at(k); }, x, y, count);
         FastSampler::Batch b;
-        b.u = n.u;
-        b.v = n.v;
-        b.w = n.w;
-        b.x = x;
-        b.y = y;
-        b.count = count;
+        if (n.affine) {
+            b = batch([&](int k) { return n.at(k); }, x, y, count);
+        } else {
+            b.u = n.u;
+            b.v = n.v;
+            b.w = n.w;
+            b.x = x;
+            b.y = y;
+            b.count = count;
+        }
+        b.du = n.du;
+        b.dv = n.dv;
         return b;
     }
 };
@@ -352,16 +372,21 @@ void FastSampler::stage_batch(const Numerators& n, const int* x, int y, int coun
     HWY_DYNAMIC_DISPATCH(sample_kernel)(tables_->constants, b);
 }
 
-FastSample FastSampler::sample(const PerspectiveNumerators& n, int x, int y) const {
+FastSample FastSampler::sample(const PerspectiveNumerators& n, int x, int y,
+                               const ChainOffset* moved) const {
     FastSample s;
-    sample_batch(&n, &x, y, 1, &s);
+    const std::int64_t du = moved ? moved->du.raw() : 0, dv = moved ? moved->dv.raw() : 0;
+    sample_batch(&n, &x, y, 1, &s, Outputs::All, moved ? &du : nullptr, moved ? &dv : nullptr);
     return s;
 }
 
 void FastSampler::sample_batch(const PerspectiveNumerators* n, const int* x, int y, int count,
-                               FastSample* out, Outputs outputs) const {
+                               FastSample* out, Outputs outputs, const std::int64_t* du,
+                               const std::int64_t* dv) const {
     NumeratorArrays arrays;
     Batch b = arrays.batch([&](int k) { return n[k]; }, x, y, count);
+    b.du = du;
+    b.dv = dv;
     // The footprints in every case; the colour and T too for Outputs::All.
     b.footprints = out;
     std::uint32_t colour[kBatch];

@@ -1,9 +1,9 @@
 // The colour path of one texture binding on batches of pixels: the perspective divide, the
 // LOD, the address and the filter, each stage the lane code its unit runs (src/perspective/
 // divide-inl.h, src/lod/lod-inl.h, src/address/footprint-inl.h, src/trilinear/blend-inl.h),
-// composed over SIMD lanes for the target Highway chose at start (simd.hpp), without the units'
-// per-stage output records, the four-number split, the texel addresses of the memory layouts
-// or the goldens.
+// composed over SIMD lanes for the target Highway chose at start (simd.hpp), with a 2D chain's
+// offsets (src/chain/offset-inl.h) when given, without the units' per-stage output records, the
+// four-number split, the texel addresses of the memory layouts or the goldens.
 //
 // Pipeline::shade() and the timing model's source run it; Pipeline::evaluate() runs the units.
 // Both are the same source, so they agree by construction; tests/test_fast_sampler.cpp checks
@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "texsim/address.hpp"
+#include "texsim/chain.hpp"
 #include "texsim/config.hpp"
 #include "texsim/lod.hpp"
 #include "texsim/perspective.hpp"
@@ -64,21 +65,27 @@ public:
                 const AddressUnit& address, const HardwareConfig& cfg);
 
     // The lookup at pixel (x, y) whose perspective accumulators (this binding's rows) are `n`.
-    FastSample sample(const PerspectiveNumerators& n, int x, int y) const;
+    // `moved`: the chain's offsets of this lookup's coordinates (texsim/chain.hpp), or none.
+    FastSample sample(const PerspectiveNumerators& n, int x, int y,
+                      const ChainOffset* moved = nullptr) const;
     // The same for `count` pixels (n[k], x[k]) of scanline y: out[k] = sample(n[k], x[k], y),
     // computed stage by stage over the batch (count ≤ kBatch). With Outputs::Footprints only
     // λ, the footprints and two_levels are written (what the timing model's memory description
     // reads): no fetch, no blend.
     static constexpr int kBatch = 64;
     enum class Outputs { All, Footprints };
+    // du, dv: pixel k's chain offsets (raw TexCoord) in du[k], dv[k], or none.
     void sample_batch(const PerspectiveNumerators* n, const int* x, int y, int count,
-                      FastSample* out, Outputs outputs = Outputs::All) const;
+                      FastSample* out, Outputs outputs = Outputs::All,
+                      const std::int64_t* du = nullptr, const std::int64_t* dv = nullptr) const;
     // A batch's numerators: three arrays (N_u, N_v, N_w per pixel), or with `affine` pixel k's
-    // N = start + k·step (k forward differences along the scanline).
+    // N = start + k·step (k forward differences along the scanline). du, dv: pixel k's chain
+    // offsets (raw TexCoord, texsim/chain.hpp) added to u, v before the address, or none.
     struct Numerators {
         const std::int64_t *u = nullptr, *v = nullptr, *w = nullptr;
         bool affine = false;
         std::array<std::int64_t, 3> start{}, step{};
+        const std::int64_t *du = nullptr, *dv = nullptr;
         PerspectiveNumerators at(int k) const;
     };
     // Where a batch's results go: pixel k's colour in color[k], and when the arrays are given its
@@ -110,6 +117,7 @@ public:
     // The kernel's arrays (count ≤ kBatch pixels; any output may be null).
     struct Batch {
         const std::int64_t *u = nullptr, *v = nullptr, *w = nullptr; // numerators
+        const std::int64_t *du = nullptr, *dv = nullptr;             // chain offsets, or none
         const int* x = nullptr;
         int y = 0, count = 0;
         std::uint32_t* color = nullptr; // channel 0 lowest

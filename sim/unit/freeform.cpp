@@ -19,12 +19,6 @@ std::array<double, 4> golden_level(const FreeformBinding& t, double u, double v,
 
 } // namespace
 
-TexCoord mapped_to_texel(MappedCoord c, int size) {
-    constexpr int kDrop = MappedCoord::frac_bits - TexCoord::frac_bits; // 16
-    const i128 p = i128(c.raw()) * size;
-    return TexCoord::from_raw((p + (i128(1) << (kDrop - 1))) >> kDrop); // half up, saturated
-}
-
 FreeformPath::FreeformPath(const Scene& scene, const View& view,
                            const std::vector<MipChain>& chains)
     : scene_(scene), view_(view), geometry_(scene), mapping_(scene.hardware), lod_(scene.hardware),

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "geometry/geometry.hpp"
+#include "texsim/chain.hpp" // mapped_to_texel
 #include "texsim/surface_lod.hpp"
 #include "texsim/volume.hpp"
 #include "unit/pipeline.hpp"
@@ -34,10 +35,6 @@ struct FreeformSetup {
     std::optional<FreeformBinding> texture;
     Rgba8 color{};
 };
-
-// (U, V) → level-0 texel coordinates u = U·w, v = V·h: the integer product of the s4.24
-// mapped coordinate and the texture size, rounded half up to u's 8 fraction bits.
-TexCoord mapped_to_texel(MappedCoord c, int size);
 
 class FreeformPath {
 public:

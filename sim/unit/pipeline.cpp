@@ -134,6 +134,11 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
         p.color = o.color;
         p.persp = make_perspective_setup(view_, o, 1, 1, scene_.hardware);
         if (o.texture) p.texture = bind(o, *o.texture);
+        for (std::size_t k = 0; k < o.texture_chain.size(); ++k) {
+            const TextureChainLink& l = o.texture_chain[k];
+            p.chain.push_back({bind(o, l.texture), l.link});
+            p.links[k] = l.link;
+        }
         if (o.contour) {
             has_contour_ = has_contour_ || scene_.effects.contour;
             p.shape = bind(o, o.contour->shape);
@@ -157,6 +162,10 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
             (*t)->rows = row_sets_.size();
             row_sets_.push_back(&(*t)->persp);
         }
+        for (ChainedTexture& c : p.chain) {
+            c.texture.rows = row_sets_.size();
+            row_sets_.push_back(&c.texture.persp);
+        }
     }
     for (const Object& o : scene_.objects) {
         if (is_free_form(o.kind)) {
@@ -175,6 +184,9 @@ std::vector<std::string> Pipeline::stage_names() const {
                           (freeform_ && freeform_->any_texture());
     if (planes) n.push_back("perspective");
     if (freeform_) n.insert(n.end(), {"hit", "mapping"});
+    if (std::any_of(planes_.begin(), planes_.end(),
+                    [](const PlaneSetup& p) { return !p.chain.empty(); }))
+        n.push_back("chain");
     if (textured) n.insert(n.end(), {"lod", "address", "fetch", "filter"});
     if (freeform_ && freeform_->volume()) {
         n.push_back("volume");
@@ -192,6 +204,7 @@ std::vector<Filter> Pipeline::filters() const {
             for (const std::optional<BoundTexture>* t :
                  {&p.texture, &p.shape, &p.inside, &p.outside})
                 uses = uses || (*t && (*t)->binding.filter == f);
+            for (const ChainedTexture& c : p.chain) uses = uses || c.texture.binding.filter == f;
             if (uses) {
                 used.push_back(f);
                 break;
@@ -220,18 +233,27 @@ void Pipeline::step_row(std::vector<PerspectiveNumerators>& rows) const {
 }
 
 Pipeline::Lookup Pipeline::sample(const BoundTexture& t, const PerspectiveNumerators& n, int x,
-                                  int y, SampleResult& r) const {
+                                  int y, SampleResult& r, const Moved* moved) const {
     Lookup l;
     l.persp = persp_.divide(t.persp, n);
     r.lod = lod_.compute(t.lod, LodIn{l.persp.w_mant, l.persp.w_exp, x, y});
-    r.addr = address_.compute(t.address, l.persp.u, l.persp.v, r.lod);
+    // The address reads the coordinates the chain moved (the LOD the unmoved pixel's).
+    const TexCoord u = moved ? offset_coord(l.persp.u, moved->offset.du) : l.persp.u;
+    const TexCoord v = moved ? offset_coord(l.persp.v, moved->offset.dv) : l.persp.v;
+    r.addr = address_.compute(t.address, u, v, r.lod);
     r.tri = t.filter(trilinear_, *t.chain, t.binding.border, r.addr, r.lod.gamma);
-    if (options_.goldens) add_goldens(t, n, x, y, l, r);
+    if (options_.goldens) add_goldens(t, n, x, y, l, r, moved);
     return l;
 }
 
+ChainOffset Pipeline::chain_offset_of(const PlaneSetup& p, const Rgba8* links) const {
+    const MipLevel& l0 = p.texture->chain->levels[0];
+    return chain_offset(p.links.data(), links, int(p.chain.size()), l0.width, l0.height);
+}
+
 Pipeline::Lookup Pipeline::batched(const BoundTexture& t, const PerspectiveNumerators& n, int x,
-                                   int y, const StageSample& s, SampleResult& r) const {
+                                   int y, const StageSample& s, SampleResult& r,
+                                   const Moved* moved) const {
     Lookup l;
     l.persp = s.persp;
     r.lod = s.lod;
@@ -240,12 +262,12 @@ Pipeline::Lookup Pipeline::batched(const BoundTexture& t, const PerspectiveNumer
     if (t.address.filter == Filter::Trilinear)
         address_.complete(t.address, r.addr.coarse, s.coarse_frac, false);
     r.tri = s.tri;
-    if (options_.goldens) add_goldens(t, n, x, y, l, r);
+    if (options_.goldens) add_goldens(t, n, x, y, l, r, moved);
     return l;
 }
 
 void Pipeline::add_goldens(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y,
-                           Lookup& l, SampleResult& r) const {
+                           Lookup& l, SampleResult& r, const Moved* moved) const {
     l.persp_local = perspective_golden_local(t.persp, n);
     l.persp_e2e = perspective_golden_exact(t.persp, x, y);
     r.color_local = t.local_filter(*t.chain, t.binding.border, r.addr, r.lod.gamma);
@@ -258,10 +280,13 @@ void Pipeline::add_goldens(const BoundTexture& t, const PerspectiveNumerators& n
     const double unbiased = scene_.hardware.lod_distance ? r.study.paper_exact_d : r.study.paper_z;
     const LodGolden g = lod_select(t.lod, unbiased);
     const PerspectiveGolden& e2e = l.persp_e2e;
+    // The chain's golden offsets move the exact coordinates (unrounded, unsaturated).
+    const double ue = moved ? e2e.u + moved->e2e[0] : e2e.u;
+    const double ve = moved ? e2e.v + moved->e2e[1] : e2e.v;
     r.lambda_e2e = g.lambda;
-    r.color_e2e = golden_level(t, e2e.u, e2e.v, g.fine);
+    r.color_e2e = golden_level(t, ue, ve, g.fine);
     if (g.coarse != g.fine && g.gamma > 0) {
-        const auto c = golden_level(t, e2e.u, e2e.v, g.coarse);
+        const auto c = golden_level(t, ue, ve, g.coarse);
         for (int k = 0; k < 4; ++k) r.color_e2e[k] += g.gamma * (c[k] - r.color_e2e[k]);
     }
 }
@@ -294,6 +319,7 @@ void Pipeline::reset(PixelResult& px, int x, int y) const {
     px.object = -1;
     px.persp = {};
     px.persp_local = px.persp_e2e = {};
+    px.chain_count = 0;
     px.texture.reset();
     px.contour.reset();
     px.freeform.reset();
@@ -317,25 +343,57 @@ void Pipeline::compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const {
         reported = true;
     };
     if (plane.texture) {
+        // The chain first: its links' samples give the offsets the texture is read with.
+        Moved moved;
+        const bool chained = !plane.chain.empty();
+        if (chained) {
+            std::array<Rgba8, kMaxChainLinks> samples{};
+            std::array<std::array<double, 4>, kMaxChainLinks> goldens{};
+            px.chain_count = int(plane.chain.size());
+            for (std::size_t k = 0; k < plane.chain.size(); ++k) {
+                ChainLookup& c = px.chain[k];
+                const Lookup l = lookup(plane.chain[k].texture, c.sample, nullptr);
+                c.persp = l.persp;
+                c.persp_local = l.persp_local;
+                c.persp_e2e = l.persp_e2e;
+                samples[k] = c.sample.tri.color;
+                goldens[k] = c.sample.color_e2e;
+            }
+            moved.offset = chain_offset_of(plane, samples.data());
+            if (options_.goldens) {
+                const MipLevel& l0 = plane.texture->chain->levels[0];
+                std::array<std::array<double, 4>, kMaxChainLinks> fixed{};
+                for (int k = 0; k < px.chain_count; ++k)
+                    fixed[std::size_t(k)] = to_double(samples[std::size_t(k)]);
+                px.offset_local = chain_offset_golden(plane.links.data(), fixed.data(),
+                                                      px.chain_count, l0.width, l0.height);
+                moved.e2e = chain_offset_golden(plane.links.data(), goldens.data(), px.chain_count,
+                                                l0.width, l0.height);
+            }
+            px.offset = moved.offset;
+            px.offset_e2e = moved.e2e;
+        }
         const SampleResult& r = px.texture.emplace();
-        report(lookup(*plane.texture, px.texture.value()));
+        report(lookup(*plane.texture, px.texture.value(), chained ? &moved : nullptr));
+        px.moved_u = offset_coord(px.persp.u, moved.offset.du);
+        px.moved_v = offset_coord(px.persp.v, moved.offset.dv);
         px.color = r.tri.color;
         px.color_e2e = r.color_e2e;
     }
     if (plane.shape) {
         const ContourBinding& cb = *scene_.objects[std::size_t(px.object)].contour;
         ContourResult& c = px.contour.emplace();
-        report(lookup(*plane.shape, c.shape));
+        report(lookup(*plane.shape, c.shape, nullptr));
         Rgba8 in = cb.inside.color, out = cb.outside.color;
         std::array<double, 4> in_e2e = to_double(in), out_e2e = to_double(out);
         if (plane.inside) {
-            lookup(*plane.inside, c.inside);
+            lookup(*plane.inside, c.inside, nullptr);
             c.inside_textured = true;
             in = c.inside.tri.color;
             in_e2e = c.inside.color_e2e;
         }
         if (plane.outside) {
-            lookup(*plane.outside, c.outside);
+            lookup(*plane.outside, c.outside, nullptr);
             c.outside_textured = true;
             out = c.outside.tri.color;
             out_e2e = c.outside.color_e2e;
@@ -378,7 +436,9 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
     if (px.object < 0) return px;
     compose(
         px, [&](std::size_t set) -> const PerspectiveNumerators& { return rows[set]; },
-        [&](const BoundTexture& t, SampleResult& r) { return sample(t, rows[t.rows], x, y, r); });
+        [&](const BoundTexture& t, SampleResult& r, const Moved* moved) {
+            return sample(t, rows[t.rows], x, y, r, moved);
+        });
     return px;
 }
 
@@ -386,15 +446,17 @@ void Pipeline::evaluate_span(int x0, int y, int count, PixelResult* out) const {
     std::vector<PerspectiveNumerators> rows = start_row(x0, y);
     // Per batch: each pixel's visible plane (or a nearer free form, which fills the pixel),
     // then plane by plane each binding's lookups over that plane's pixels at once
-    // (FastSampler::stage_batch), then each pixel composed as evaluate() composes it.
+    // (FastSampler::stage_batch; a texture's chain links before it, their offsets its input),
+    // then each pixel composed as evaluate() composes it.
     constexpr int kBatch = FastSampler::kBatch;
     constexpr std::size_t kB = std::size_t(kBatch);
+    constexpr std::size_t kSlots = 4 + kMaxChainLinks; // chain links, texture, shape, in, out
     struct Scratch {
         std::array<int, kB> pixel{}, xs{};
-        std::array<std::int64_t, kB> u{}, v{}, w{};
-        std::array<std::array<StageSample, kB>, 4> stages; // texture, shape, inside, outside
+        std::array<std::int64_t, kB> u{}, v{}, w{}, du{}, dv{};
+        std::array<std::array<StageSample, kB>, kSlots> stages;
     };
-    // Per thread, made once: the batches' stage outputs are 100 KB, and every span (a row,
+    // Per thread, made once: the batches' stage outputs are 150 KB, and every span (a row,
     // or less) would otherwise clear them again.
     static thread_local Scratch sc;
     for (int base = 0; base < count; base += kBatch) {
@@ -412,11 +474,17 @@ void Pipeline::evaluate_span(int x0, int y, int count, PixelResult* out) const {
             for (int k = 0; k < m; ++k)
                 if (out[base + k].object == int(p)) sc.pixel[std::size_t(seen++)] = k;
             if (seen == 0) continue;
-            const std::array<const std::optional<BoundTexture>*, 4> slots = {
-                &plane.texture, &plane.shape, &plane.inside, &plane.outside};
-            for (std::size_t s = 0; s < slots.size(); ++s) {
-                if (!*slots[s]) continue;
-                const BoundTexture& b = **slots[s];
+            // The bindings in lookup order; slot s's stage outputs are sc.stages[s].
+            std::array<const BoundTexture*, kSlots> slots{};
+            std::size_t used = 0;
+            for (const ChainedTexture& c : plane.chain) slots[used++] = &c.texture;
+            const std::size_t texture_slot = used;
+            for (const std::optional<BoundTexture>* t :
+                 {&plane.texture, &plane.shape, &plane.inside, &plane.outside})
+                slots[used++] = *t ? &**t : nullptr;
+            for (std::size_t s = 0; s < used; ++s) {
+                if (!slots[s]) continue;
+                const BoundTexture& b = *slots[s];
                 for (int c = 0; c < seen; ++c) {
                     const int k = sc.pixel[std::size_t(c)];
                     const PerspectiveNumerators n =
@@ -430,6 +498,18 @@ void Pipeline::evaluate_span(int x0, int y, int count, PixelResult* out) const {
                 nums.u = sc.u.data();
                 nums.v = sc.v.data();
                 nums.w = sc.w.data();
+                if (s == texture_slot && texture_slot > 0) {
+                    for (int c = 0; c < seen; ++c) {
+                        std::array<Rgba8, kMaxChainLinks> links{};
+                        for (std::size_t l = 0; l < texture_slot; ++l)
+                            links[l] = sc.stages[l][std::size_t(c)].tri.color;
+                        const ChainOffset o = chain_offset_of(plane, links.data());
+                        sc.du[std::size_t(c)] = o.du.raw();
+                        sc.dv[std::size_t(c)] = o.dv.raw();
+                    }
+                    nums.du = sc.du.data();
+                    nums.dv = sc.dv.data();
+                }
                 b.fast->stage_batch(nums, sc.xs.data(), y, seen, sc.stages[s].data());
             }
             for (int c = 0; c < seen; ++c) {
@@ -437,11 +517,12 @@ void Pipeline::evaluate_span(int x0, int y, int count, PixelResult* out) const {
                 const auto rows_at = [&](std::size_t set) {
                     return PerspectiveUnit::ahead(*row_sets_[set], rows[set], k);
                 };
-                const auto lookup = [&](const BoundTexture& t, SampleResult& r) {
+                const auto lookup = [&](const BoundTexture& t, SampleResult& r,
+                                        const Moved* moved) {
                     std::size_t s = 0;
-                    while (!(slots[s]->has_value() && &**slots[s] == &t)) ++s;
+                    while (slots[s] != &t) ++s;
                     return batched(t, rows_at(t.rows), x0 + base + k, y,
-                                   sc.stages[s][std::size_t(c)], r);
+                                   sc.stages[s][std::size_t(c)], r, moved);
                 };
                 compose(out[base + k], rows_at, lookup);
             }

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "texsim/address.hpp"
+#include "texsim/chain.hpp"
 #include "texsim/config.hpp"
 #include "texsim/contour.hpp"
 #include "texsim/lod.hpp"
@@ -56,11 +57,26 @@ struct ContourResult {
     double t_e2e = 0;   // exact division on the end-to-end golden t and λ
 };
 
+// A lookup of a 2D chain's link (texsim/chain.hpp): its own perspective values and stages.
+struct ChainLookup {
+    PerspectiveOut persp;
+    PerspectiveGolden persp_local, persp_e2e;
+    SampleResult sample;
+};
+
 struct PixelResult {
     int x = 0, y = 0;
     int object = -1; // visible object, −1 = background
     PerspectiveOut persp;
     PerspectiveGolden persp_local, persp_e2e;
+    // The texture's chain: its links' lookups [0, chain_count), the offsets they give and the
+    // coordinates the texture's address stage reads (persp.u + du, persp.v + dv, saturated).
+    int chain_count = 0;
+    std::array<ChainLookup, kMaxChainLinks> chain;
+    ChainOffset offset;
+    TexCoord moved_u, moved_v;
+    std::array<double, 2> offset_local{}; // the offsets in double from the same 8-bit samples
+    std::array<double, 2> offset_e2e{};   // from the links' end-to-end goldens, texels
     std::optional<SampleResult> texture;
     std::optional<ContourResult> contour;
     std::optional<FreeformResult> freeform; // a free form is visible (persp is then unused)
@@ -77,8 +93,10 @@ struct BoundTexture;
 struct PixelLookups {
     int object = -1; // visible plane, −1 = background
     int count = 0;
-    std::array<const MipChain*, 4> chain{};
-    std::array<FastSample, 4> sample{};
+    // The texture, its chain's links, the contour's shape, inside, outside: those that exist.
+    static constexpr std::size_t kMax = 4 + kMaxChainLinks;
+    std::array<const MipChain*, kMax> chain{};
+    std::array<FastSample, kMax> sample{};
 };
 
 // The filter of one binding (nearest, bilinear or trilinear), bound when the pipeline is
@@ -108,11 +126,20 @@ struct BoundTexture {
     std::optional<FastSampler> fast; // the same lookup's colour path (shade())
 };
 
+// A link of a plane texture's chain: the link's texture, bound to the same plane, and how its
+// sample moves the texture's coordinates.
+struct ChainedTexture {
+    BoundTexture texture;
+    ChainLink link;
+};
+
 struct PlaneSetup {
     bool free_form = false; // a free form's slot (freeform.hpp traces it): no plane rows
     PerspectiveSetup persp; // in units of the plane's (s, t): decides visibility
     std::size_t rows = 0;
     std::optional<BoundTexture> texture;
+    std::vector<ChainedTexture> chain; // textures that move `texture`'s coordinates, in order
+    std::array<ChainLink, kMaxChainLinks> links{};      // chain[k].link, as chain_offset reads them
     std::optional<BoundTexture> shape, inside, outside; // contour
     Rgba8 color{};
 };
@@ -191,18 +218,27 @@ private:
         PerspectiveOut persp;
         PerspectiveGolden persp_local, persp_e2e;
     };
-    // A lookup through the units (numerators n), or from a batch's stage outputs `s`, into r.
+    // What a texture's chain does to its lookup: the offsets its address stage reads with, and
+    // the end-to-end golden's (texels).
+    struct Moved {
+        ChainOffset offset;
+        std::array<double, 2> e2e{};
+    };
+    // A lookup through the units (numerators n), or from a batch's stage outputs `s` (whose
+    // batch was given the same offsets), into r; `moved` null for a binding without a chain.
     Lookup sample(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y,
-                  SampleResult& r) const;
+                  SampleResult& r, const Moved* moved) const;
     Lookup batched(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y,
-                   const StageSample& s, SampleResult& r) const;
+                   const StageSample& s, SampleResult& r, const Moved* moved) const;
     void add_goldens(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y, Lookup& l,
-                     SampleResult& r) const;
+                     SampleResult& r, const Moved* moved) const;
+    // The offsets of plane p's chain from its links' colours (links[k]: link k's sample).
+    ChainOffset chain_offset_of(const PlaneSetup& p, const Rgba8* links) const;
     // A pixel of (x, y) as the background leaves it: no object, the background colour.
     void reset(PixelResult& px, int x, int y) const;
-    // The rest of a pixel whose visible plane px.object is set: its lookups (`lookup(t)` for
-    // binding t, into its SampleResult), the contour stage, the colours and goldens. rows_at(set):
-    // the pixel's accumulators of row set `set`.
+    // The rest of a pixel whose visible plane px.object is set: its lookups (`lookup(t, r,
+    // moved)` for binding t, into its SampleResult r; the texture's chain links first), the contour
+    // stage, the colours and goldens. rows_at(set): the pixel's accumulators of row set `set`.
     template <class RowsAt, class LookupOf>
     void compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const;
     // The contour stage's colour from the shape's lookup (raw unrounded T and λ) and the

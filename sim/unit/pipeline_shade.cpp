@@ -17,9 +17,19 @@ Rgba8 Pipeline::shade(int x, int y, const std::vector<PerspectiveNumerators>& ro
     }
     if (object < 0) return scene_.background;
     const PlaneSetup& plane = planes_[std::size_t(object)];
-    const auto lookup = [&](const BoundTexture& t) { return t.fast->sample(rows[t.rows], x, y); };
+    const auto lookup = [&](const BoundTexture& t, const ChainOffset* moved = nullptr) {
+        return t.fast->sample(rows[t.rows], x, y, moved);
+    };
     // A contour decides the colour alone (evaluate() also looks the plane's texture up).
-    if (!plane.shape) return plane.texture ? lookup(*plane.texture).color : plane.color;
+    if (!plane.shape) {
+        if (!plane.texture) return plane.color;
+        if (plane.chain.empty()) return lookup(*plane.texture).color;
+        std::array<Rgba8, kMaxChainLinks> links{};
+        for (std::size_t k = 0; k < plane.chain.size(); ++k)
+            links[k] = lookup(plane.chain[k].texture).color;
+        const ChainOffset moved = chain_offset_of(plane, links.data());
+        return lookup(*plane.texture, &moved).color;
+    }
     const ContourBinding& cb = *scene_.objects[std::size_t(object)].contour;
     const Rgba8 in = plane.inside ? lookup(*plane.inside).color : cb.inside.color;
     if (!scene_.effects.contour) return in;
@@ -35,14 +45,29 @@ bool Pipeline::lookups(int x, int y, const std::vector<PerspectiveNumerators>& r
     out.count = 0;
     if (out.object < 0) return true;
     const PlaneSetup& plane = planes_[std::size_t(out.object)];
-    for (const std::optional<BoundTexture>* t :
-         {&plane.texture, &plane.shape, &plane.inside, &plane.outside}) {
-        if (!*t) continue;
-        const BoundTexture& b = **t;
-        out.chain[std::size_t(out.count)] = b.chain;
-        out.sample[std::size_t(out.count)] = b.fast->sample(rows[b.rows], x, y);
-        ++out.count;
+    // The texture's chain links first (their colours move the texture's coordinates); the
+    // memory description lists the texture first, then its links, as evaluate() makes them.
+    std::array<FastSample, kMaxChainLinks> links;
+    std::array<Rgba8, kMaxChainLinks> colours{};
+    for (std::size_t k = 0; k < plane.chain.size(); ++k) {
+        const BoundTexture& b = plane.chain[k].texture;
+        links[k] = b.fast->sample(rows[b.rows], x, y);
+        colours[k] = links[k].color;
     }
+    const auto add = [&](const BoundTexture& b, const FastSample& s) {
+        out.chain[std::size_t(out.count)] = b.chain;
+        out.sample[std::size_t(out.count)] = s;
+        ++out.count;
+    };
+    if (plane.texture) {
+        const BoundTexture& b = *plane.texture;
+        ChainOffset moved;
+        if (!plane.chain.empty()) moved = chain_offset_of(plane, colours.data());
+        add(b, b.fast->sample(rows[b.rows], x, y, plane.chain.empty() ? nullptr : &moved));
+        for (std::size_t k = 0; k < plane.chain.size(); ++k) add(plane.chain[k].texture, links[k]);
+    }
+    for (const std::optional<BoundTexture>* t : {&plane.shape, &plane.inside, &plane.outside})
+        if (*t) add(**t, (*t)->fast->sample(rows[(*t)->rows], x, y));
     return true;
 }
 
@@ -61,6 +86,8 @@ bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out,
     std::array<PerspectiveNumerators, kBatch> n;
     std::array<int, kBatch> pixel{}, xs{};
     std::array<FastSample, kBatch> samples;
+    std::array<std::array<FastSample, kBatch>, kMaxChainLinks> links;
+    std::array<std::int64_t, kBatch> du{}, dv{};
     for (int base = 0; base < count; base += kBatch) {
         const int m = std::min(kBatch, count - base);
         int seen = 0;
@@ -70,22 +97,45 @@ bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out,
             o.object = rows[plane.rows].n[2] + std::int64_t(k) * plane.persp.a[2] > 0 ? 0 : -1;
             if (o.object == 0) pixel[std::size_t(seen++)] = k;
         }
-        for (const std::optional<BoundTexture>* t :
-             {&plane.texture, &plane.shape, &plane.inside, &plane.outside}) {
-            if (!*t || seen == 0) continue;
-            const BoundTexture& b = **t;
+        const auto batch = [&](const BoundTexture& b, FastSample* into, FastSampler::Outputs what,
+                               bool moved) {
             for (int c = 0; c < seen; ++c) {
                 const int k = pixel[std::size_t(c)];
                 n[std::size_t(c)] = PerspectiveUnit::ahead(b.persp, rows[b.rows], k);
                 xs[std::size_t(c)] = x0 + base + k;
             }
-            b.fast->sample_batch(n.data(), xs.data(), y, seen, samples.data(), outputs);
+            b.fast->sample_batch(n.data(), xs.data(), y, seen, into, what,
+                                 moved ? du.data() : nullptr, moved ? dv.data() : nullptr);
+        };
+        const auto add = [&](const BoundTexture& b, const FastSample* from) {
             for (int c = 0; c < seen; ++c) {
                 PixelLookups& o = out[base + pixel[std::size_t(c)]];
                 o.chain[std::size_t(o.count)] = b.chain;
-                o.sample[std::size_t(o.count)] = samples[std::size_t(c)];
+                o.sample[std::size_t(o.count)] = from[c];
                 ++o.count;
             }
+        };
+        if (seen > 0 && plane.texture) {
+            // The chain's links with their colours (the offsets need them), then the texture.
+            const std::size_t chained = plane.chain.size();
+            for (std::size_t l = 0; l < chained; ++l)
+                batch(plane.chain[l].texture, links[l].data(), FastSampler::Outputs::All, false);
+            for (int c = 0; c < seen && chained > 0; ++c) {
+                std::array<Rgba8, kMaxChainLinks> colours{};
+                for (std::size_t l = 0; l < chained; ++l)
+                    colours[l] = links[l][std::size_t(c)].color;
+                const ChainOffset o = chain_offset_of(plane, colours.data());
+                du[std::size_t(c)] = o.du.raw();
+                dv[std::size_t(c)] = o.dv.raw();
+            }
+            batch(*plane.texture, samples.data(), outputs, chained > 0);
+            add(*plane.texture, samples.data());
+            for (std::size_t l = 0; l < chained; ++l) add(plane.chain[l].texture, links[l].data());
+        }
+        for (const std::optional<BoundTexture>* t : {&plane.shape, &plane.inside, &plane.outside}) {
+            if (!*t || seen == 0) continue;
+            batch(**t, samples.data(), outputs, false);
+            add(**t, samples.data());
         }
         step_row(rows, m);
     }
@@ -116,10 +166,13 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
     std::array<Rgba8, kBatch> inside{}, outside{}, shape{};
     std::array<std::uint16_t, kBatch> shape_t{};
     std::array<std::int32_t, kBatch> shape_lambda{};
+    std::array<std::array<Rgba8, kBatch>, kMaxChainLinks> link_colours{};
+    std::array<std::int64_t, kBatch> du{}, dv{};
     const bool one_plane = planes_.size() == 1;
     // One textured plane: where N_w > 0 at both ends of a batch it is > 0 on all of it (N_w is
     // affine along the row), and the lookups write the colours in place.
-    const bool direct = one_plane && !freeform_ && planes_[0].texture && !planes_[0].shape;
+    const bool direct = one_plane && !freeform_ && planes_[0].texture && !planes_[0].shape &&
+                        planes_[0].chain.empty();
     std::array<int, kBatch> columns{};
     for (int base = 0; base < count; base += kBatch) {
         const int m = std::min(kBatch, count - base);
@@ -176,8 +229,13 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
             if (seen == 0) continue;
             const bool all = seen == m;
             for (int c = 0; c < seen; ++c) xs[std::size_t(c)] = x0 + base + pixel[std::size_t(c)];
-            const auto lookups = [&](const BoundTexture& t, const FastSampler::Results& result) {
+            const auto lookups = [&](const BoundTexture& t, const FastSampler::Results& result,
+                                     bool moved = false) {
                 FastSampler::Numerators n;
+                if (moved) {
+                    n.du = du.data();
+                    n.dv = dv.data();
+                }
                 if (all) {
                     n.affine = true;
                     n.start = rows[t.rows].n;
@@ -197,11 +255,23 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
                 t.fast->colour_batch(n, xs.data(), y, seen, result);
             };
             if (!plane.shape) {
+                // The chain's links, then the texture at the coordinates they move.
+                const std::size_t chained = plane.chain.size();
+                for (std::size_t l = 0; l < chained; ++l)
+                    lookups(plane.chain[l].texture, {link_colours[l].data()});
+                for (int c = 0; c < seen && chained > 0; ++c) {
+                    std::array<Rgba8, kMaxChainLinks> colours{};
+                    for (std::size_t l = 0; l < chained; ++l)
+                        colours[l] = link_colours[l][std::size_t(c)];
+                    const ChainOffset o = chain_offset_of(plane, colours.data());
+                    du[std::size_t(c)] = o.du.raw();
+                    dv[std::size_t(c)] = o.dv.raw();
+                }
                 if (all) {
-                    lookups(*plane.texture, {out + base});
+                    lookups(*plane.texture, {out + base}, chained > 0);
                     continue;
                 }
-                lookups(*plane.texture, {inside.data()});
+                lookups(*plane.texture, {inside.data()}, chained > 0);
                 for (int c = 0; c < seen; ++c)
                     out[base + pixel[std::size_t(c)]] = inside[std::size_t(c)];
                 continue;

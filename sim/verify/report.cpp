@@ -33,7 +33,8 @@ void print_report(std::ostream& out, const Report& r) {
         << " checked pixels conform (" << num(100.0 * r.fraction_conforming(), 3) << " %)"
         << (r.conforms() ? "" : "  ** OUTSIDE THE RULES **") << "\n";
     out << "  pixels " << r.pixels << ": background " << r.background << ", untextured "
-        << r.untextured << ", free-form (not checked) " << r.free_form << ", contour (final "
+        << r.untextured << ", free-form (not checked) " << r.free_form
+        << ", chained (texture not checked) " << r.chained << ", contour (final "
         << "colour not checked) " << r.contour << "; lookups skipped: out of the s16.8 range "
         << r.out_of_range << ", no exact hit " << r.no_exact << " (pixels left unchecked "
         << r.unchecked << ")\n";
@@ -79,9 +80,9 @@ void print_json(std::ostream& out, const std::vector<Report>& reports, const std
             << ", \"conforming\": " << r.conforming
             << ", \"fraction_conforming\": " << jnum(r.fraction_conforming()) << ",\n"
             << "      \"background\": " << r.background << ", \"untextured\": " << r.untextured
-            << ", \"free_form\": " << r.free_form << ", \"contour\": " << r.contour
-            << ", \"out_of_range\": " << r.out_of_range << ", \"no_exact\": " << r.no_exact
-            << ", \"unchecked\": " << r.unchecked
+            << ", \"free_form\": " << r.free_form << ", \"chained\": " << r.chained
+            << ", \"contour\": " << r.contour << ", \"out_of_range\": " << r.out_of_range
+            << ", \"no_exact\": " << r.no_exact << ", \"unchecked\": " << r.unchecked
             << ",\n      \"lambda_offset\": {\"count\": " << r.lambda_offset.count
             << ", \"mean\": " << jnum(r.lambda_offset.mean())
             << ", \"min\": " << jnum(r.lambda_offset.min)

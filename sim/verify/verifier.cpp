@@ -317,7 +317,16 @@ void Verifier::add(const PixelResult& px) {
     }
     const PlaneSetup& plane = pipeline_.planes()[std::size_t(px.object)];
     PixelChecks c;
-    if (plane.texture && px.texture) check_lookup(*plane.texture, *px.texture, px, true, c);
+    if (plane.texture && px.texture) {
+        if (px.chain_count == 0) {
+            check_lookup(*plane.texture, *px.texture, px, true, c);
+        } else {
+            ++report_.chained;
+            for (int k = 0; k < px.chain_count; ++k)
+                check_lookup(plane.chain[std::size_t(k)].texture, px.chain[std::size_t(k)].sample,
+                             px, false, c);
+        }
+    }
     if (plane.shape && px.contour) {
         ++report_.contour;
         check_lookup(*plane.shape, px.contour->shape, px, true, c);

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "unit/pipeline.hpp"
 #include "testbench/testbench.hpp"
+#include "unit/pipeline.hpp"
 #include "verify/rules.hpp"
 
 namespace texsim::verify {
@@ -59,7 +59,10 @@ struct Report {
     std::size_t checked = 0;    // pixels with at least one stage checked
     std::size_t conforming = 0; // of those, pixels with no stage outside
     std::size_t background = 0, untextured = 0;
-    std::size_t free_form = 0;    // not checked: coordinates from the mapping unit
+    std::size_t free_form = 0; // not checked: coordinates from the mapping unit
+    // Not checked: the texture's coordinates moved by a 2D chain (stage_chain.md), which no
+    // API rule derives from the plane; its links' lookups are checked as any other.
+    std::size_t chained = 0;
     std::size_t contour = 0;      // lookups checked, final colour not (the contour blend)
     std::size_t out_of_range = 0; // lookups skipped: exact coordinate beyond s16.8 or saturated
     std::size_t no_exact = 0;     // lookups skipped: the exact ray misses the plane

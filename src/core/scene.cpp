@@ -137,6 +137,43 @@ TextureBinding parse_binding(const JsonNode& node, const std::map<std::string, s
     return b;
 }
 
+// A 2D texture's `modulate` list (docs/scenes.md, "2D chains"): each link another 2D binding
+// whose sample channel moves offset_u or offset_v.
+std::vector<TextureChainLink> parse_texture_chain(const JsonNode& list,
+                                                  const std::map<std::string, std::size_t>& ids,
+                                                  const VolumeSceneDesc& volume) {
+    std::vector<TextureChainLink> chain;
+    for (const JsonNode& e : list.array(1, kMaxChainLinks)) {
+        JsonObject o(e, {"target", "texture", "channel", "amount"});
+        TextureChainLink l;
+        const JsonNode target = o.at("target");
+        const std::size_t t = target.choice({"offset_u", "offset_v", "offset_w", "color",
+                                             "transparency", "ambient", "diffuse", "specular"});
+        if (t > 1)
+            target.fail("a 2D texture's modulate list moves its coordinates: expected offset_u or "
+                        "offset_v");
+        l.link.axis = int(t);
+        const JsonNode tex = o.at("texture");
+        if (tex.raw().is_object() && tex.raw().contains("ref") && tex.raw()["ref"].is_string()) {
+            const std::string ref = tex.raw()["ref"].get<std::string>();
+            for (const VolumeTextureDesc& d : volume.textures)
+                if (d.name == ref)
+                    tex.child("ref").fail("a 3D texture; a 2D texture's chain takes 2D textures");
+            if (tex.raw().contains("modulate"))
+                tex.child("modulate")
+                    .fail("a chain's texture has no chain of its own (2D chains are one link "
+                          "deep)");
+        }
+        l.texture = parse_binding(tex, ids);
+        if (auto n = o.get("channel")) l.link.channel = int(n->choice({"r", "g", "b", "t"}));
+        if (auto n = o.get("amount")) l.amount = n->number(-1, 1);
+        l.link.amount_raw = std::int32_t(std::llround(l.amount * 131072.0)); // ·2^17, exact
+        o.finish();
+        chain.push_back(l);
+    }
+    return chain;
+}
+
 ContourLayer parse_layer(const JsonNode& node, const std::map<std::string, std::size_t>& ids) {
     JsonObject o(node, {"texture", "color"});
     ContourLayer l;
@@ -297,7 +334,20 @@ Object parse_object(const JsonNode& node, const std::map<std::string, std::size_
     else
         parse_plane_keys(o, ob);
     if (auto n = o.get("color")) ob.color = color(*n);
-    if (auto n = o.get("texture")) ob.texture = parse_binding(*n, ids);
+    if (auto n = o.get("texture")) {
+        // A plane's texture may have a chain: its `modulate` key, taken out before the binding's
+        // own keys are checked.
+        nlohmann::json binding = n->raw();
+        if (binding.is_object() && binding.contains("modulate")) {
+            const JsonNode list = n->child("modulate");
+            if (is_free_form(ob.kind))
+                list.fail("2D chains are supported on planes (a free form's chains are its "
+                          "3D textures' modulate lists)");
+            ob.texture_chain = parse_texture_chain(list, ids, volume);
+            binding.erase("modulate");
+        }
+        ob.texture = parse_binding(JsonNode(binding, n->file(), n->path()), ids);
+    }
     if (auto n = o.get("contour")) {
         if (is_free_form(ob.kind)) n->fail("contour textures are supported on planes only");
         JsonObject c(*n, {"shape", "inside", "outside"});
