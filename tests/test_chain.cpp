@@ -74,14 +74,19 @@ TEST_CASE(
     const texsim::Scene chained =
         texsim::load_scene(source_path("scenes/regress/plane_chain.json"));
     texsim::Scene plain = chained;
-    plain.objects[0].texture_chain.clear();
+    for (texsim::Object& o : plain.objects) o.texture_chain.clear();
     const texsim::Pipeline p(chained), q(plain);
     const texsim::PlaneSetup& plane = p.planes()[0];
     REQUIRE(plane.chain.size() == 2);
     const texsim::MipLevel& l0 = plane.texture->chain->levels[0];
     const texsim::AddressUnit address(chained.hardware);
     const int w = chained.camera.width, h = chained.camera.height;
-    int textured = 0, moved = 0;
+    int textured = 0, moved = 0, surface = 0;
+    // The ellipsoid's globe (256 × 256), its V moved by one link.
+    const texsim::Object& ellipsoid = chained.objects[1];
+    REQUIRE(ellipsoid.texture_chain.size() == 1);
+    const texsim::AddressSetup globe =
+        texsim::make_address_setup(p.textures()[ellipsoid.texture->texture], *ellipsoid.texture);
     for (int y = 0; y < h; ++y) {
         auto rows = p.start_row(0, y);
         auto plain_rows = q.start_row(0, y);
@@ -89,8 +94,31 @@ TEST_CASE(
             const texsim::PixelResult a = p.evaluate(x, y, rows);
             const texsim::PixelResult b = q.evaluate(x, y, plain_rows);
             if (!a.texture) continue;
-            ++textured;
             INFO("pixel " << x << ", " << y);
+            if (a.freeform) {
+                // A free form's link reads the same mapped (U, V); the mapping and the LOD are
+                // those of the same object without the chain.
+                ++surface;
+                REQUIRE(a.chain_count == 1);
+                REQUIRE(b.freeform);
+                CHECK(a.freeform->map.u.raw() == b.freeform->map.u.raw());
+                CHECK(a.freeform->map.v.raw() == b.freeform->map.v.raw());
+                CHECK(a.texture->lod.lambda.raw() == b.texture->lod.lambda.raw());
+                const std::int64_t dv =
+                    expected_offset(a.chain[0].sample.tri.color[0],
+                                    ellipsoid.texture_chain[0].link.amount_raw, 256);
+                CHECK(a.offset.du.raw() == 0);
+                CHECK(a.offset.dv.raw() == dv);
+                CHECK(a.moved_u.raw() == texsim::mapped_to_texel(a.freeform->map.u, 256).raw());
+                CHECK(a.moved_v.raw() ==
+                      saturated(texsim::mapped_to_texel(a.freeform->map.v, 256).raw() + dv));
+                const texsim::AddressOut at =
+                    address.compute(globe, a.moved_u, a.moved_v, a.texture->lod);
+                CHECK(at.fine.addr == a.texture->addr.fine.addr);
+                CHECK(at.coarse.addr == a.texture->addr.coarse.addr);
+                continue;
+            }
+            ++textured;
             REQUIRE(a.chain_count == 2);
             REQUIRE(b.texture);
             CHECK(b.chain_count == 0);
@@ -118,6 +146,7 @@ TEST_CASE(
     }
     CHECK(textured > w * h / 3);
     CHECK(moved > textured / 2); // the links move most pixels
+    CHECK(surface > 50);
 }
 
 TEST_CASE("chain: the scene's errors name the key and the value") {
@@ -142,15 +171,10 @@ TEST_CASE("chain: the scene's errors name the key and the value") {
         {"objects[0].texture.modulate[1].texture.modulate", "one link deep"});
 }
 
-TEST_CASE("chain: a free form's texture and a 3D link are refused, naming the key") {
+TEST_CASE("chain: a 3D link is refused, naming the key") {
     const nlohmann::json base =
         nlohmann::json::parse(read_all(source_path("scenes/regress/two_ellipsoids.json")));
     const nlohmann::json link = {{"target", "offset_u"}, {"texture", {{"ref", "floor"}}}};
-    {
-        nlohmann::json s = base; // objects[0] is an ellipsoid
-        s["objects"][0]["texture"]["modulate"] = nlohmann::json::array({link});
-        expect_info_error(s.dump(), {"objects[0].texture.modulate", "supported on planes"});
-    }
     {
         nlohmann::json s = base; // objects[2] is the floor plane
         s["textures"]["cells"] = {{"type", "volume_checker"}, {"size", {4, 4, 4}}};

@@ -114,7 +114,7 @@ struct Object {
     glm::dvec3 v_axis{0, 0, 1};
     Rgba8 color{128, 128, 128, 255}; // answered when the object has no texture
     std::optional<TextureBinding> texture;
-    // Planes: textures that move `texture`'s coordinates (its `modulate` list), in order,
+    // Textures that move `texture`'s coordinates (its `modulate` list), in order,
     // 0 … kMaxChainLinks.
     std::vector<TextureChainLink> texture_chain;
     std::optional<ContourBinding> contour;

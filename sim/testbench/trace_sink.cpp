@@ -131,9 +131,10 @@ trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
     h.width = p.scene().camera.width;
     h.height = p.scene().camera.height;
     bool any_texture = false, any_shape = false, any_inside = false, any_outside = false;
-    std::size_t links = 0;
+    std::size_t links = 0, plane_links = 0; // the most links of any texture, of a plane's
+    for (const Object& o : p.scene().objects) links = std::max(links, o.texture_chain.size());
     for (const PlaneSetup& s : p.planes()) {
-        links = std::max(links, s.chain.size());
+        plane_links = std::max(plane_links, s.chain.size());
         any_texture = any_texture || s.texture.has_value();
         any_shape = any_shape || s.shape.has_value();
         any_inside = any_inside || s.inside.has_value();
@@ -168,7 +169,8 @@ trace::Header TraceSink::make_header(const Pipeline& p, bool with_timing) {
     // A chain's links are looked up before the texture they move.
     for (std::size_t k = 0; k < links; ++k) {
         const std::string l = "link" + std::to_string(k + 1);
-        h.stages.push_back(StageSpec{l + ".persp", persp_fields()});
+        // A free form's link has no perspective stage (its U, V are the mapping's).
+        if (k < plane_links) h.stages.push_back(StageSpec{l + ".persp", persp_fields()});
         h.stages.push_back(StageSpec{l + ".lod", lod_fields()});
         h.stages.push_back(StageSpec{l + ".addr", addr_fields()});
         h.stages.push_back(StageSpec{l + ".tri", tri_fields()});
@@ -265,8 +267,10 @@ void TraceSink::records(const PixelResult& px, Out& out) {
     for (int k = 0; k < px.chain_count; ++k) {
         const ChainLookup& c = px.chain[std::size_t(k)];
         const int first = kLink1Persp + k * kLinkSlots;
-        push_persp(bits_, c.persp);
-        emit(Slot(first));
+        if (!px.freeform) {
+            push_persp(bits_, c.persp);
+            emit(Slot(first));
+        }
         push_lod(bits_, c.sample.lod);
         emit(Slot(first + 1));
         push_addr(bits_, c.sample.addr);

@@ -112,6 +112,8 @@ void TextureMemory::describe(const PixelResult& px, PixelWork& w) const {
         if (px.texture && f && f->texture) {
             add_lookup(f->texture->chain, *px.texture, w);
             w.level = px.texture->addr.fine.level;
+            for (int k = 0; k < px.chain_count; ++k) // its 2D chain's links
+                add_lookup(f->chain[std::size_t(k)].chain, px.chain[std::size_t(k)].sample, w);
         }
         // What the free form asks beyond the lookup (docs/timing.md "Free forms"): the
         // mapping unit, the curved-surface LOD, its 3D lookups (two filter passes each; the

@@ -31,10 +31,10 @@ FreeformPath::FreeformPath(const Scene& scene, const View& view,
         f.object = int(i);
         f.transform = object_transform(o.placement);
         f.color = o.color;
-        if (o.texture) {
+        const auto bind = [&](const TextureBinding& binding) {
             FreeformBinding b;
-            b.chain = &chains[o.texture->texture];
-            b.binding = *o.texture;
+            b.chain = &chains[binding.texture];
+            b.binding = binding;
             const int levels = scene.effects.mipmap ? b.chain->levels_count() : 1;
             const MipLevel& l0 = b.chain->levels[0];
             b.address = make_address_setup(*b.chain, b.binding);
@@ -42,7 +42,12 @@ FreeformPath::FreeformPath(const Scene& scene, const View& view,
                                            scene.hardware);
             b.filter = filter_function(b.binding.filter);
             b.local_filter = local_filter_function(b.binding.filter);
-            f.texture = std::move(b);
+            return b;
+        };
+        if (o.texture) f.texture = bind(*o.texture);
+        for (std::size_t k = 0; k < o.texture_chain.size(); ++k) {
+            f.chain.push_back(bind(o.texture_chain[k].texture));
+            f.links[k] = o.texture_chain[k].link;
         }
         slot_[i] = int(objects_.size());
         objects_.push_back(std::move(f));
@@ -116,16 +121,30 @@ void FreeformPath::shade(const Hit& h, int x, int y, PixelResult& px, bool golde
 
     if (f.texture) {
         const FreeformBinding& b = *f.texture;
-        const MipLevel& l0 = b.chain->levels[0];
+        // A chain's links first, each a lookup at the same (U, V) in its own texels.
+        const bool chained = !f.chain.empty();
+        if (chained) {
+            px.chain_count = int(f.chain.size());
+            for (std::size_t k = 0; k < f.chain.size(); ++k) {
+                px.chain[k] = {}; // no perspective stage; nothing left from another pixel
+                SampleResult& ls = px.chain[k].sample;
+                look_up(f.chain[k], r, lod_.compute(f.chain[k].lod, r.hit).lod, nullptr, ls, px);
+                if (goldens) {
+                    FreeformResult scratch = r; // the study fields are the texture's
+                    add_goldens(f.chain[k], f, ob, h, scratch, ls, px, {0, 0});
+                }
+            }
+            const MipLevel& l0 = b.chain->levels[0];
+            set_chain_offsets(f.links.data(), l0.width, l0.height, goldens, px);
+        }
         SampleResult& s = px.texture.emplace();
         r.lod = lod_.compute(b.lod, r.hit);
-        s.lod = r.lod.lod;
-        const TexCoord u = mapped_to_texel(r.map.u, l0.width);
-        const TexCoord v = mapped_to_texel(r.map.v, l0.height);
-        s.addr = address_.compute(b.address, u, v, s.lod);
-        s.tri = b.filter(trilinear_, *b.chain, b.binding.border, s.addr, s.lod.gamma);
+        look_up(b, r, r.lod.lod, chained ? &px.offset : nullptr, s, px);
         px.color = s.tri.color;
-        if (goldens) add_goldens(b, f, ob, h, r, s, px);
+        if (goldens) {
+            add_goldens(b, f, ob, h, r, s, px, px.offset_e2e);
+            px.color_e2e = s.color_e2e;
+        }
     }
     px.freeform = r;
     if (volume_ && volume_->handles(h.object)) { // chains, Phong, ray march (volume_path.hpp)
@@ -136,9 +155,24 @@ void FreeformPath::shade(const Hit& h, int x, int y, PixelResult& px, bool golde
     }
 }
 
+void FreeformPath::look_up(const FreeformBinding& b, const FreeformResult& r, const LodOut& lod,
+                           const ChainOffset* moved, SampleResult& s, PixelResult& px) const {
+    const MipLevel& l0 = b.chain->levels[0];
+    s.lod = lod;
+    TexCoord u = mapped_to_texel(r.map.u, l0.width);
+    TexCoord v = mapped_to_texel(r.map.v, l0.height);
+    if (moved) {
+        u = px.moved_u = offset_coord(u, moved->du);
+        v = px.moved_v = offset_coord(v, moved->dv);
+    }
+    s.addr = address_.compute(b.address, u, v, s.lod);
+    s.tri = b.filter(trilinear_, *b.chain, b.binding.border, s.addr, s.lod.gamma);
+}
+
 void FreeformPath::add_goldens(const FreeformBinding& b, const FreeformSetup& f, const Object& ob,
                                const Hit& h, FreeformResult& r, SampleResult& s,
-                               PixelResult& px) const {
+                               const PixelResult& px,
+                               const std::array<double, 2>& moved_e2e) const {
     const MipLevel& l0 = b.chain->levels[0];
     const MappingIn& q = r.hit.coord;
     const glm::dvec3 dir = view_.ray(px.x, px.y);
@@ -174,13 +208,13 @@ void FreeformPath::add_goldens(const FreeformBinding& b, const FreeformSetup& f,
     }
     r.last_level = b.lod.select.levels - 1;
     s.study = {r.lambda_paper, r.lambda_paper, r.lambda_ellipse};
-    const double ue = r.map_e2e.u * l0.width, ve = r.map_e2e.v * l0.height;
+    const double ue = r.map_e2e.u * l0.width + moved_e2e[0];
+    const double ve = r.map_e2e.v * l0.height + moved_e2e[1];
     s.color_e2e = golden_level(b, ue, ve, g.select.fine);
     if (g.select.coarse != g.select.fine && g.select.gamma > 0) {
         const auto c = golden_level(b, ue, ve, g.select.coarse);
         for (int k = 0; k < 4; ++k) s.color_e2e[k] += g.select.gamma * (c[k] - s.color_e2e[k]);
     }
-    px.color_e2e = s.color_e2e;
 }
 
 } // namespace texsim

@@ -33,6 +33,9 @@ struct FreeformSetup {
     int object = -1; // index into Scene::objects
     ObjectTransform transform;
     std::optional<FreeformBinding> texture;
+    // Its 2D chain (texsim/chain.hpp): links read at the same mapped (U, V), in order.
+    std::vector<FreeformBinding> chain;
+    std::array<ChainLink, kMaxChainLinks> links{};
     Rgba8 color{};
 };
 
@@ -55,9 +58,15 @@ public:
 
 private:
     void shade(const Hit& h, int x, int y, PixelResult& px, bool goldens) const;
-    // The goldens of a textured free form's lookup s (and of r's mapping LOD study).
+    // A lookup of binding b at the hit's mapped coordinates (moved by `moved`, which then sets
+    // px.moved_u, px.moved_v), with its curved-surface LOD's outputs `lod`.
+    void look_up(const FreeformBinding& b, const FreeformResult& r, const LodOut& lod,
+                 const ChainOffset* moved, SampleResult& s, PixelResult& px) const;
+    // The goldens of a textured free form's lookup s (and of r's mapping LOD study), its exact
+    // coordinates moved by `moved_e2e` texels (a chain's).
     void add_goldens(const FreeformBinding& b, const FreeformSetup& f, const Object& ob,
-                     const Hit& h, FreeformResult& r, SampleResult& s, PixelResult& px) const;
+                     const Hit& h, FreeformResult& r, SampleResult& s, const PixelResult& px,
+                     const std::array<double, 2>& moved_e2e) const;
 
     const Scene& scene_;
     const View& view_;

@@ -184,8 +184,8 @@ std::vector<std::string> Pipeline::stage_names() const {
                           (freeform_ && freeform_->any_texture());
     if (planes) n.push_back("perspective");
     if (freeform_) n.insert(n.end(), {"hit", "mapping"});
-    if (std::any_of(planes_.begin(), planes_.end(),
-                    [](const PlaneSetup& p) { return !p.chain.empty(); }))
+    if (std::any_of(scene_.objects.begin(), scene_.objects.end(),
+                    [](const Object& o) { return !o.texture_chain.empty(); }))
         n.push_back("chain");
     if (textured) n.insert(n.end(), {"lod", "address", "fetch", "filter"});
     if (freeform_ && freeform_->volume()) {
@@ -244,6 +244,23 @@ Pipeline::Lookup Pipeline::sample(const BoundTexture& t, const PerspectiveNumera
     r.tri = t.filter(trilinear_, *t.chain, t.binding.border, r.addr, r.lod.gamma);
     if (options_.goldens) add_goldens(t, n, x, y, l, r, moved);
     return l;
+}
+
+void set_chain_offsets(const ChainLink* links, int width, int height, bool goldens,
+                       PixelResult& px) {
+    std::array<Rgba8, kMaxChainLinks> samples{};
+    std::array<std::array<double, 4>, kMaxChainLinks> fixed{}, e2e{};
+    for (int k = 0; k < px.chain_count; ++k) {
+        const SampleResult& s = px.chain[std::size_t(k)].sample;
+        samples[std::size_t(k)] = s.tri.color;
+        fixed[std::size_t(k)] = to_double(s.tri.color);
+        e2e[std::size_t(k)] = s.color_e2e;
+    }
+    px.offset = chain_offset(links, samples.data(), px.chain_count, width, height);
+    px.offset_local = px.offset_e2e = {};
+    if (!goldens) return;
+    px.offset_local = chain_offset_golden(links, fixed.data(), px.chain_count, width, height);
+    px.offset_e2e = chain_offset_golden(links, e2e.data(), px.chain_count, width, height);
 }
 
 ChainOffset Pipeline::chain_offset_of(const PlaneSetup& p, const Rgba8* links) const {
@@ -347,36 +364,25 @@ void Pipeline::compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const {
         Moved moved;
         const bool chained = !plane.chain.empty();
         if (chained) {
-            std::array<Rgba8, kMaxChainLinks> samples{};
-            std::array<std::array<double, 4>, kMaxChainLinks> goldens{};
             px.chain_count = int(plane.chain.size());
             for (std::size_t k = 0; k < plane.chain.size(); ++k) {
                 ChainLookup& c = px.chain[k];
+                c.sample = {}; // as the texture's emplace(): no field left from another pixel
                 const Lookup l = lookup(plane.chain[k].texture, c.sample, nullptr);
                 c.persp = l.persp;
                 c.persp_local = l.persp_local;
                 c.persp_e2e = l.persp_e2e;
-                samples[k] = c.sample.tri.color;
-                goldens[k] = c.sample.color_e2e;
             }
-            moved.offset = chain_offset_of(plane, samples.data());
-            if (options_.goldens) {
-                const MipLevel& l0 = plane.texture->chain->levels[0];
-                std::array<std::array<double, 4>, kMaxChainLinks> fixed{};
-                for (int k = 0; k < px.chain_count; ++k)
-                    fixed[std::size_t(k)] = to_double(samples[std::size_t(k)]);
-                px.offset_local = chain_offset_golden(plane.links.data(), fixed.data(),
-                                                      px.chain_count, l0.width, l0.height);
-                moved.e2e = chain_offset_golden(plane.links.data(), goldens.data(), px.chain_count,
-                                                l0.width, l0.height);
-            }
-            px.offset = moved.offset;
-            px.offset_e2e = moved.e2e;
+            const MipLevel& l0 = plane.texture->chain->levels[0];
+            set_chain_offsets(plane.links.data(), l0.width, l0.height, options_.goldens, px);
+            moved = {px.offset, px.offset_e2e};
         }
         const SampleResult& r = px.texture.emplace();
         report(lookup(*plane.texture, px.texture.value(), chained ? &moved : nullptr));
-        px.moved_u = offset_coord(px.persp.u, moved.offset.du);
-        px.moved_v = offset_coord(px.persp.v, moved.offset.dv);
+        if (chained) {
+            px.moved_u = offset_coord(px.persp.u, moved.offset.du);
+            px.moved_v = offset_coord(px.persp.v, moved.offset.dv);
+        }
         px.color = r.tri.color;
         px.color_e2e = r.color_e2e;
     }

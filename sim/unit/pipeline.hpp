@@ -85,6 +85,11 @@ struct PixelResult {
     std::array<double, 4> color_e2e{}; // end-to-end golden final colour, 0 … 255
 };
 
+// A texture's chain from its links' lookups px.chain[0 … px.chain_count): px.offset and, with
+// goldens, px.offset_local and px.offset_e2e (texsim/chain.hpp), for a texture of w × h texels.
+void set_chain_offsets(const ChainLink* links, int width, int height, bool goldens,
+                       PixelResult& px);
+
 struct BoundTexture;
 
 // The texture lookups of one pixel as evaluate() makes them (the plane's texture, then a

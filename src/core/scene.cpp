@@ -340,9 +340,6 @@ Object parse_object(const JsonNode& node, const std::map<std::string, std::size_
         nlohmann::json binding = n->raw();
         if (binding.is_object() && binding.contains("modulate")) {
             const JsonNode list = n->child("modulate");
-            if (is_free_form(ob.kind))
-                list.fail("2D chains are supported on planes (a free form's chains are its "
-                          "3D textures' modulate lists)");
             ob.texture_chain = parse_texture_chain(list, ids, volume);
             binding.erase("modulate");
         }
