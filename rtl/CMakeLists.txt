@@ -39,16 +39,24 @@ set(rtl_scene_paths "")
 foreach(s ${RTL_COSIM_SCENES})
   list(APPEND rtl_scene_paths ${PROJECT_SOURCE_DIR}/scenes/regress/${s}.json)
 endforeach()
-list(APPEND rtl_scene_paths ${PROJECT_SOURCE_DIR}/rtl/scenes/plane_horizon.json)
+list(APPEND rtl_scene_paths ${PROJECT_SOURCE_DIR}/rtl/scenes/plane_horizon.json
+     ${PROJECT_SOURCE_DIR}/rtl/scenes/lod_bindings.json)
 
-# One build of the perspective stage and its co-simulation harness at one knob setting:
-#   rtl_perspective(NAME CONFIG PLANT KNOB=VALUE...)
-# CONFIG: a configuration JSON whose knobs the parameters stand for ("-": the defaults); the
-# harness refuses to run when a parameter differs from the model's knob. PLANT: −1, or the bit
-# of N_u the planted data fault inverts (the build then also leaves its output register out, a
-# planted handshake fault). Its ROM file and test run in build/rtl/NAME.
-function(rtl_perspective name config plant)
-  set(dir ${CMAKE_CURRENT_BINARY_DIR}/${name})
+# The co-simulation harness every stage shares (handshakes, timing model, comparisons, traces,
+# waveforms); each stage's tb/STAGE_cosim.cpp gives its ports and its model calls.
+add_library(rtl_cosim_harness STATIC tb/cosim_harness.cpp)
+target_link_libraries(rtl_cosim_harness PUBLIC texsim_c texsim_timing)
+
+# One build of an RTL stage and its co-simulation harness at one knob setting:
+#   rtl_stage(STAGE NAME CONFIG PLANT KNOB=VALUE...)
+# STAGE: perspective or lod (rtl/STAGE/texsim_STAGE.sv, tb/STAGE_cosim.cpp). CONFIG: a
+# configuration JSON whose knobs the parameters stand for ("-": the defaults); the harness
+# refuses to run when a parameter differs from the model's knob. PLANT: −1, or the bit the
+# planted data fault inverts (the build then also leaves its output register out, a planted
+# handshake fault). Its ROM files (rtl_roms) and tests run in build/rtl/STAGE_NAME; the
+# executable is STAGE_cosim_NAME.
+function(rtl_stage stage name config plant)
+  set(dir ${CMAKE_CURRENT_BINARY_DIR}/${stage}_${name})
   file(MAKE_DIRECTORY ${dir})
   set(gargs "-GPLANT_BIT=${plant}")
   if(NOT plant EQUAL -1)
@@ -68,42 +76,44 @@ function(rtl_perspective name config plant)
     set(config_arg ${PROJECT_SOURCE_DIR}/${config})
     set(config_dep ${config_arg})
   endif()
-  add_custom_command(OUTPUT ${dir}/perspective_seeds.hex
+  set(roms ${dir}/perspective_seeds.hex ${dir}/lod_log2.hex ${dir}/perspective.ys ${dir}/lod.ys)
+  add_custom_command(OUTPUT ${roms}
                      COMMAND rtl_roms ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json
-                             ${config_arg} ${dir}/perspective_seeds.hex
+                             ${config_arg} ${dir}
                      DEPENDS rtl_roms ${config_dep}
-                     COMMENT "rtl_roms: the perspective seed ROM (${name})")
-  add_custom_target(rtl_roms_${name} DEPENDS ${dir}/perspective_seeds.hex)
-  set(target perspective_cosim_${name})
-  add_executable(${target} tb/perspective_cosim.cpp)
-  verilate(${target} SOURCES perspective/texsim_perspective.sv TOP_MODULE texsim_perspective
-           PREFIX Vtexsim_perspective DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/verilated_${name}
+                     COMMENT "rtl_roms: the ROMs of ${stage}_${name}")
+  add_custom_target(rtl_roms_${stage}_${name} DEPENDS ${roms})
+  set(target ${stage}_cosim_${name})
+  add_executable(${target} tb/${stage}_cosim.cpp)
+  verilate(${target} SOURCES common/texsim_pipe_control.sv ${stage}/texsim_${stage}.sv
+           TOP_MODULE texsim_${stage} PREFIX Vtexsim_${stage}
+           DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/verilated_${stage}_${name}
            VERILATOR_ARGS -Wall ${gargs})
   target_compile_definitions(${target} PRIVATE ${defs})
-  target_link_libraries(${target} PRIVATE texsim_c texsim_timing)
+  target_link_libraries(${target} PRIVATE rtl_cosim_harness)
   target_compile_options(${target} PRIVATE -Wno-error -Wno-unused-parameter)
-  add_dependencies(${target} rtl_roms_${name})
+  add_dependencies(${target} rtl_roms_${stage}_${name})
   set(test_config "")
   if(NOT config STREQUAL "-")
     set(test_config --config ${config_arg})
   endif()
-  set(${name}_cosim_command $<TARGET_FILE:${target}> ${test_config} ${rtl_scene_paths}
+  set(${stage}_${name}_cosim_command $<TARGET_FILE:${target}> ${test_config} ${rtl_scene_paths}
       PARENT_SCOPE)
-  set(${name}_cosim_dir ${dir} PARENT_SCOPE)
+  set(${stage}_${name}_cosim_dir ${dir} PARENT_SCOPE)
 endfunction()
 
 # The default knobs (include/texsim/config.hpp), another setting of every perspective knob, and
 # the defaults with one planted bit.
 set(RTL_DEFAULT_KNOBS COEF_BITS=32 SEED_INDEX_BITS=7 SEED_BITS=10 NEWTON_STEPS=2
                       RECIP_FRAC_BITS=32 UV_FRAC_BITS=8 MUL_LATENCY=3)
-rtl_perspective(default - -1 ${RTL_DEFAULT_KNOBS})
-rtl_perspective(alt rtl/configs/alt.json -1 COEF_BITS=40 SEED_INDEX_BITS=5 SEED_BITS=12
-                NEWTON_STEPS=3 RECIP_FRAC_BITS=36 UV_FRAC_BITS=6 MUL_LATENCY=2)
-rtl_perspective(planted - 9 ${RTL_DEFAULT_KNOBS})
+rtl_stage(perspective default - -1 ${RTL_DEFAULT_KNOBS})
+rtl_stage(perspective alt rtl/configs/alt.json -1 COEF_BITS=40 SEED_INDEX_BITS=5 SEED_BITS=12
+          NEWTON_STEPS=3 RECIP_FRAC_BITS=36 UV_FRAC_BITS=6 MUL_LATENCY=2)
+rtl_stage(perspective planted - 9 ${RTL_DEFAULT_KNOBS})
 
 foreach(name default alt)
-  add_test(NAME rtl.cosim.perspective.${name} COMMAND ${${name}_cosim_command}
-           WORKING_DIRECTORY ${${name}_cosim_dir})
+  add_test(NAME rtl.cosim.perspective.${name} COMMAND ${perspective_${name}_cosim_command}
+           WORKING_DIRECTORY ${perspective_${name}_cosim_dir})
   set_tests_properties(rtl.cosim.perspective.${name} PROPERTIES LABELS rtl
                        PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
 endforeach()
@@ -112,19 +122,61 @@ endforeach()
 # timing model's (under backpressure only).
 add_test(NAME rtl.cosim.perspective.planted_fault_caught
          COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field perspective.u: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
-                 sh ${planted_cosim_command}
-         WORKING_DIRECTORY ${planted_cosim_dir})
+                 sh ${perspective_planted_cosim_command}
+         WORKING_DIRECTORY ${perspective_planted_cosim_dir})
 set_tests_properties(rtl.cosim.perspective.planted_fault_caught PROPERTIES LABELS rtl)
 # The same faults through the traces and waveforms: texsim diff names the pixel, stage and
 # field; the RTL's handshake waveform differs from the timing model's.
 add_test(NAME rtl.cosim.perspective.planted_fault_traced
          COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage persp.o0.texture field u: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
                  sh $<TARGET_FILE:perspective_cosim_planted> $<TARGET_FILE:texsim>
-         WORKING_DIRECTORY ${planted_cosim_dir})
+         WORKING_DIRECTORY ${perspective_planted_cosim_dir})
 set_tests_properties(rtl.cosim.perspective.planted_fault_traced PROPERTIES LABELS rtl)
 # Without the faults the two traces are equal, and so are the two waveforms, byte for byte.
 add_test(NAME rtl.cosim.perspective.traces_and_waves_equal
          COMMAND sh -c "\"$1\" --trace default --vcd default ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
                  sh $<TARGET_FILE:perspective_cosim_default> $<TARGET_FILE:texsim>
-         WORKING_DIRECTORY ${default_cosim_dir})
+         WORKING_DIRECTORY ${perspective_default_cosim_dir})
 set_tests_properties(rtl.cosim.perspective.traces_and_waves_equal PROPERTIES LABELS rtl)
+
+# --- The LOD stage ------------------------------------------------------------------------------
+# The default knobs; another setting of every LOD knob (a 9-entry table, 16 log2 fraction bits,
+# 5 λ fraction bits, the paper's footprint, the exact-D term, a 2-cycle multiply); the table
+# without interpolation (latency 3: no multiplier), 1024 entries, 7 fraction bits, exact-D,
+# FIFOs of three entries; the defaults with a planted bit (bit 6 of W's ROM entry).
+set(RTL_LOD_DEFAULT_KNOBS LOG2_TABLE_BITS=6 LOG2_INTERPOLATE=1 LOG2_FRAC_BITS=12
+                          LAMBDA_FRAC_BITS=8 EXACT_DISTANCE=0 MUL_LATENCY=3)
+rtl_stage(lod default - -1 ${RTL_LOD_DEFAULT_KNOBS})
+rtl_stage(lod alt rtl/configs/lod_alt.json -1 LOG2_TABLE_BITS=3 LOG2_INTERPOLATE=1
+          LOG2_FRAC_BITS=16 LAMBDA_FRAC_BITS=5 EXACT_DISTANCE=1 MUL_LATENCY=2)
+rtl_stage(lod step rtl/configs/lod_step.json -1 LOG2_TABLE_BITS=10 LOG2_INTERPOLATE=0
+          LOG2_FRAC_BITS=7 LAMBDA_FRAC_BITS=8 EXACT_DISTANCE=1 MUL_LATENCY=4)
+rtl_stage(lod planted - 6 ${RTL_LOD_DEFAULT_KNOBS})
+
+foreach(name default alt step)
+  add_test(NAME rtl.cosim.lod.${name} COMMAND ${lod_${name}_cosim_command}
+           WORKING_DIRECTORY ${lod_${name}_cosim_dir})
+  set_tests_properties(rtl.cosim.lod.${name} PROPERTIES LABELS rtl
+                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
+endforeach()
+# The planted faults are caught and named: bit 6 of W's log2 table entry inverted, a pixel and
+# the field lod.lambda; the output register left out, a pixel handed on in another cycle than
+# the timing model's (under backpressure only).
+add_test(NAME rtl.cosim.lod.planted_fault_caught
+         COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field lod.lambda: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
+                 sh ${lod_planted_cosim_command}
+         WORKING_DIRECTORY ${lod_planted_cosim_dir})
+set_tests_properties(rtl.cosim.lod.planted_fault_caught PROPERTIES LABELS rtl)
+# Through the traces and waveforms: texsim diff names the pixel, stage and field; the RTL's
+# handshake waveform differs from the timing model's.
+add_test(NAME rtl.cosim.lod.planted_fault_traced
+         COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage lod.o0.texture field lambda: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
+                 sh $<TARGET_FILE:lod_cosim_planted> $<TARGET_FILE:texsim>
+         WORKING_DIRECTORY ${lod_planted_cosim_dir})
+set_tests_properties(rtl.cosim.lod.planted_fault_traced PROPERTIES LABELS rtl)
+# Without the faults the two traces are equal, and so are the two waveforms, byte for byte.
+add_test(NAME rtl.cosim.lod.traces_and_waves_equal
+         COMMAND sh -c "\"$1\" --trace default --vcd default ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
+                 sh $<TARGET_FILE:lod_cosim_default> $<TARGET_FILE:texsim>
+         WORKING_DIRECTORY ${lod_default_cosim_dir})
+set_tests_properties(rtl.cosim.lod.traces_and_waves_equal PROPERTIES LABELS rtl)

@@ -191,6 +191,36 @@ static void rtl_exports(const char* dir) {
             EXPECT(ldexp((double)p.w_mant_raw, p.w_exp - 40) ==
                    ldexp((double)n.n_w, -(pl.exp[2] + pl.scale_exp)));
     }
+
+    /* The LOD's log2 ROM: 2^6 + 1 entries log2(1 + i/64), rounded to u1.12 (the defaults). */
+    uint64_t table[128];
+    EXPECT(texsim_lod_log2_table(m, table, 128, &count) == TEXSIM_OK && count == 65);
+    for (int i = 0; i < count && i < 128; ++i)
+        EXPECT(fabs(ldexp((double)table[i], -12) - log2(1.0 + i / 64.0)) <= ldexp(1.0, -13));
+    EXPECT(texsim_lod_log2_table(m, NULL, 0, &count) == TEXSIM_OK && count == 65);
+    EXPECT(texsim_lod_log2_table(m, NULL, 4, &count) == TEXSIM_BAD_ARGUMENT);
+    /* Its constants: the scene's trilinear filter and screen, and λ = K_plane − 2·log2 W + bias
+     * where no clamp acts (to the table's error and the s5.8 rounding). */
+    texsim_lod_constants lc;
+    EXPECT(texsim_lod_setup(m, 0, TEXSIM_SHAPE, &lc) == TEXSIM_BAD_ARGUMENT);
+    EXPECT(texsim_lod_setup(m, 0, TEXSIM_TEXTURE, &lc) == TEXSIM_OK);
+    EXPECT(lc.trilinear == 1 && lc.width == 64 && lc.height == 48 && lc.levels >= 1);
+    int unclamped = 0;
+    for (int y = 24; y < 48; y += 3) {
+        texsim_numerators n;
+        texsim_perspective_out p;
+        texsim_lod_out l;
+        EXPECT(texsim_numerators_at(m, 0, TEXSIM_TEXTURE, 31, y, &n) == TEXSIM_OK);
+        EXPECT(texsim_perspective(m, 0, TEXSIM_TEXTURE, &n, &p) == TEXSIM_OK);
+        if (p.w_mant_raw == 0) continue;
+        EXPECT(texsim_lod(m, 0, TEXSIM_TEXTURE, p.w_mant_raw, p.w_exp, 31, y, &l) == TEXSIM_OK);
+        if (l.flags & 6) continue;
+        ++unclamped;
+        const double log2_w = log2(ldexp((double)p.w_mant_raw, p.w_exp - 40));
+        const double want = ldexp(lc.k_plane_raw, -16) - 2 * log2_w + ldexp(lc.bias_raw, -8);
+        EXPECT(fabs(ldexp(l.lambda_raw, -8) - want) <= ldexp(1.0, -9) + 2 * ldexp(1.0, -11));
+    }
+    EXPECT(unclamped > 0);
     texsim_model_destroy(m);
 }
 

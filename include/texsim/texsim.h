@@ -23,7 +23,7 @@
 extern "C" {
 #endif
 
-#define TEXSIM_API_VERSION 2
+#define TEXSIM_API_VERSION 3
 
 typedef enum texsim_status {
     TEXSIM_OK = 0,
@@ -111,6 +111,24 @@ typedef struct texsim_lod_out {
 texsim_status texsim_lod(const texsim_model* model, int32_t object, texsim_binding binding,
                          int64_t w_mant_raw, int32_t w_exp, int32_t x, int32_t y,
                          texsim_lod_out* out);
+
+/* What an RTL LOD stage is loaded with (rtl/, docs/rtl.md): the lookup's LOD constants, as the
+ * model's setup made them (docs/stage_lod.md). */
+typedef struct texsim_lod_constants {
+    int32_t k_plane_raw;                        /* s8.16, lod.log2_frac_bits used */
+    int32_t bias_raw, min_lod_raw, max_lod_raw; /* s5.8 */
+    uint64_t inv_focal2_raw, inv_focal2_x_raw;  /* u8.40: 1/f² and a²/f² (lod.distance exact) */
+    int32_t width, height;                      /* the screen, for the pixel's Xs, Ys */
+    uint8_t trilinear;                          /* 1: two levels; 0: Vulkan's nearest level */
+    uint8_t levels;                             /* the texture's mip levels, 1 … 15 */
+} texsim_lod_constants;
+texsim_status texsim_lod_setup(const texsim_model* model, int32_t object, texsim_binding binding,
+                               texsim_lod_constants* out);
+/* The LOD unit's log2 table, the ROM an RTL LOD reads: entry i = log2(1 + i/2^k) raw
+ * u1.lod.log2_frac_bits, k = lod.log2_table_bits. Writes min(capacity, 2^k + 1) entries to out
+ * and the table's size to *count. */
+texsim_status texsim_lod_log2_table(const texsim_model* model, uint64_t* out, int32_t capacity,
+                                    int32_t* count);
 
 /* Address: per level, the footprint, the paper's four-number split and the tiled addresses. */
 typedef struct texsim_coord_split {

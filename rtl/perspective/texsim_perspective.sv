@@ -170,10 +170,6 @@ module texsim_perspective #(
                 msb[(c+1)*WM +: WM] <= nx_msb;
                 behind[c+1] <= nx_behind;
             end
-        always_ff @(posedge clk)
-            if (!rst_n) valid[c+1] <= 1'b0;
-            else if (moves[c]) valid[c+1] <= 1'b1;
-            else if (moves[c+1]) valid[c+1] <= 1'b0;
     end
     // --- Cycle LATENCY − 1: u, v, and what leaves -------------------------------------------
     // One texture coordinate, {saturated, s16.8}: |num|·r rounded half up by 2^−k (k of any
@@ -231,34 +227,27 @@ module texsim_perspective #(
         last_flags = behind[L] ? 3'b001 : {fin_v[24], fin_u[24], 1'b0};
     end
 
-    // The output register: the LATENCY-th slot, filled when the last rank's pixel cannot leave.
-    logic skid_valid;
+    // The output register: the LATENCY-th slot, filled when the last rank's pixel cannot leave
+    // (the handshake: rtl/common/texsim_pipe_control.sv, shared by the stages).
+    logic skid_valid, load_skid;
     logic [23:0] skid_u, skid_v;
     logic [39:0] skid_w_mant;
     logic [31:0] skid_w_exp;
     logic [41:0] skid_recip;
     logic [2:0] skid_flags;
-    assign out_valid = skid_valid || valid[L];
+    texsim_pipe_control #(
+        .RANKS(RANKS),
+        .PLANT_NO_OUTPUT_REGISTER(PLANT_NO_OUTPUT_REGISTER)
+    ) control (
+        .clk, .rst_n, .in_valid, .in_ready, .out_valid, .out_ready, .moves, .valid,
+        .skid_valid, .load_skid
+    );
     assign out_u = skid_valid ? skid_u : last_u;
     assign out_v = skid_valid ? skid_v : last_v;
     assign out_w_mant = skid_valid ? skid_w_mant : last_w_mant;
     assign out_w_exp = skid_valid ? skid_w_exp : last_w_exp;
     assign out_recip = skid_valid ? skid_recip : last_recip;
     assign out_flags = skid_valid ? skid_flags : last_flags;
-
-    // A rank's pixel moves up when the next rank is free or moves; the last rank's leaves when
-    // the output register is free or leaves.
-    logic load_skid;
-    always_comb begin
-        moves[L] = valid[L] && (PLANT_NO_OUTPUT_REGISTER != 0 ? out_ready : !skid_valid || out_ready);
-        for (int c = L - 1; c >= 1; c--) moves[c] = valid[c] && (!valid[c+1] || moves[c+1]);
-        in_ready = !valid[1] || moves[1];
-        moves[0] = in_valid && in_ready;
-        load_skid = PLANT_NO_OUTPUT_REGISTER == 0 && valid[L] && (skid_valid ? out_ready : !out_ready);
-    end
-    always_ff @(posedge clk)
-        if (!rst_n) skid_valid <= 1'b0;
-        else if (!skid_valid || out_ready) skid_valid <= load_skid;
     always_ff @(posedge clk)
         if (load_skid) begin
             skid_u <= last_u;

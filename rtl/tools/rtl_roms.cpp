@@ -1,11 +1,15 @@
 // Writes the ROMs of the RTL stages (rtl/) as $readmemh files, from the model's own tables
-// through the C API, so that the C++ model stays their one source of truth (docs/rtl.md).
+// through the C API, so that the C++ model stays their one source of truth (docs/rtl.md), and
+// each stage's parameters as a Yosys command.
 //
-//   rtl_roms SCENE CONFIG|- PERSPECTIVE_SEEDS.hex [PARAMETERS.ys]
-// The knobs are the scene's, or CONFIG's ('-': none). The perspective seed table: one entry a
-// line, entry i on line i, in hex, raw u1.persp.seed_bits. PARAMETERS.ys: the Yosys command
-// that sets the stage's parameters to those knobs (scripts/rtl_area.sh). Exit 2 on bad input
-// (the model's message), no partial output (docs/outputs.md).
+//   rtl_roms SCENE CONFIG|- DIR
+// The knobs are the scene's, or CONFIG's ('-': none). Writes into DIR (which must exist):
+//   perspective_seeds.hex  the perspective seed table, raw u1.persp.seed_bits
+//   lod_log2.hex           the LOD's log2 table log2(1 + i/2^k), raw u1.lod.log2_frac_bits
+//   perspective.ys, lod.ys the Yosys `chparam` setting each stage's parameters to the knobs
+//                          (scripts/rtl_area.sh)
+// One entry a line, entry i on line i, in hex. Exit 2 on bad input (the model's message), no
+// partial output (docs/outputs.md).
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -16,13 +20,49 @@
 #include "texsim/error.hpp"
 #include "texsim/texsim.h"
 
+namespace {
+
+// A table through one of the C API's (model, out, capacity, &count) calls, as $readmemh text.
+template <class Get>
+std::string hex_table(const texsim_model* model, Get get) {
+    std::int32_t count = 0;
+    get(model, nullptr, 0, &count);
+    std::vector<std::uint64_t> entries(static_cast<std::size_t>(count));
+    get(model, entries.data(), count, &count);
+    std::string text;
+    char line[32];
+    for (std::uint64_t e : entries) {
+        std::snprintf(line, sizeof line, "%llx\n", (unsigned long long)e);
+        text += line;
+    }
+    return text;
+}
+
+struct Parameter {
+    const char* name; // the module's parameter
+    const char* knob; // the knob it stands for
+};
+
+// `chparam` of module `top`: each parameter set to its knob's value.
+std::string chparam(const texsim_model* model, const std::vector<Parameter>& parameters,
+                    const char* top) {
+    std::string ys = "chparam";
+    for (const Parameter& p : parameters) {
+        std::int64_t v = 0;
+        texsim_knob(model, p.knob, &v);
+        ys += std::string(" -set ") + p.name + " " + std::to_string(v);
+    }
+    return ys + " " + top + "\n";
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
-    if (argc != 4 && argc != 5) {
-        std::fprintf(stderr, "usage: rtl_roms SCENE CONFIG|- PERSPECTIVE_SEEDS.hex "
-                             "[PARAMETERS.ys]\n");
+    if (argc != 4) {
+        std::fprintf(stderr, "usage: rtl_roms SCENE CONFIG|- DIR\n");
         return 2;
     }
-    const std::string config = argv[2];
+    const std::string config = argv[2], dir = argv[3];
     texsim_model* model = nullptr;
     if (texsim_model_create(argv[1], config == "-" ? nullptr : config.c_str(), &model) !=
         TEXSIM_OK) {
@@ -30,34 +70,23 @@ int main(int argc, char** argv) {
         return 2;
     }
     const std::unique_ptr<texsim_model, void (*)(texsim_model*)> owner(model, texsim_model_destroy);
-    std::int32_t count = 0;
-    texsim_perspective_seeds(model, nullptr, 0, &count);
-    std::vector<std::uint64_t> seeds(static_cast<std::size_t>(count));
-    texsim_perspective_seeds(model, seeds.data(), count, &count);
-    std::string text;
-    char line[32];
-    for (std::uint64_t s : seeds) {
-        std::snprintf(line, sizeof line, "%llx\n", (unsigned long long)s);
-        text += line;
-    }
-    std::vector<texsim::OutputText> outputs{{argv[3], text}};
-    if (argc == 5) {
-        // The perspective stage's parameters and the knobs they stand for (rtl/perspective).
-        const char* const parameters[][2] = {{"COEF_BITS", "persp.coef_bits"},
-                                             {"SEED_INDEX_BITS", "persp.seed_index_bits"},
-                                             {"SEED_BITS", "persp.seed_bits"},
-                                             {"NEWTON_STEPS", "persp.newton_steps"},
-                                             {"RECIP_FRAC_BITS", "persp.recip_frac_bits"},
-                                             {"UV_FRAC_BITS", "persp.uv_frac_bits"},
-                                             {"MUL_LATENCY", "timing.mul_latency"}};
-        std::string ys = "chparam";
-        for (const auto& p : parameters) {
-            std::int64_t v = 0;
-            texsim_knob(model, p[1], &v);
-            ys += std::string(" -set ") + p[0] + " " + std::to_string(v);
-        }
-        outputs.push_back({argv[4], ys + " texsim_perspective\n"});
-    }
+    // Each stage's parameters and the knobs they stand for (rtl/perspective, rtl/lod).
+    const std::vector<Parameter> perspective = {{"COEF_BITS", "persp.coef_bits"},
+                                                {"SEED_INDEX_BITS", "persp.seed_index_bits"},
+                                                {"SEED_BITS", "persp.seed_bits"},
+                                                {"NEWTON_STEPS", "persp.newton_steps"},
+                                                {"RECIP_FRAC_BITS", "persp.recip_frac_bits"},
+                                                {"UV_FRAC_BITS", "persp.uv_frac_bits"},
+                                                {"MUL_LATENCY", "timing.mul_latency"}};
+    const std::vector<Parameter> lod = {
+        {"LOG2_TABLE_BITS", "lod.log2_table_bits"}, {"LOG2_INTERPOLATE", "lod.log2_interpolate"},
+        {"LOG2_FRAC_BITS", "lod.log2_frac_bits"},   {"LAMBDA_FRAC_BITS", "lod.lambda_frac_bits"},
+        {"EXACT_DISTANCE", "lod.distance"},         {"MUL_LATENCY", "timing.mul_latency"}};
+    const std::vector<texsim::OutputText> outputs{
+        {dir + "/perspective_seeds.hex", hex_table(model, texsim_perspective_seeds)},
+        {dir + "/lod_log2.hex", hex_table(model, texsim_lod_log2_table)},
+        {dir + "/perspective.ys", chparam(model, perspective, "texsim_perspective")},
+        {dir + "/lod.ys", chparam(model, lod, "texsim_lod")}};
     try {
         texsim::write_outputs(outputs);
     } catch (const texsim::InputError& e) {

@@ -234,6 +234,36 @@ texsim_status texsim_lod(const texsim_model* model, int32_t object, texsim_bindi
     return TEXSIM_OK;
 }
 
+texsim_status texsim_lod_setup(const texsim_model* model, int32_t object, texsim_binding binding,
+                               texsim_lod_constants* out) {
+    const texsim::BoundTexture* t = binding_of(model, object, binding);
+    if (!t) return TEXSIM_BAD_ARGUMENT;
+    if (!out) return fail(TEXSIM_BAD_ARGUMENT, "texsim_lod_setup: null out");
+    const texsim::LodSetup& s = t->lod;
+    *out = {int32_t(s.k_plane.raw()),
+            int32_t(s.bias.raw()),
+            int32_t(s.min_lod.raw()),
+            int32_t(s.max_lod.raw()),
+            uint64_t(s.inv_focal2.raw()),
+            uint64_t(s.inv_focal2_x.raw()),
+            s.width,
+            s.height,
+            uint8_t(s.filter == texsim::Filter::Trilinear),
+            uint8_t(s.levels)};
+    return TEXSIM_OK;
+}
+
+texsim_status texsim_lod_log2_table(const texsim_model* model, uint64_t* out, int32_t capacity,
+                                    int32_t* count) {
+    if (!model || !count || (capacity > 0 && !out))
+        return fail(TEXSIM_BAD_ARGUMENT, "texsim_lod_log2_table: null argument");
+    const std::vector<std::int64_t>& table = model->lod.log2_table();
+    *count = int32_t(table.size());
+    for (std::size_t i = 0; i < table.size() && int64_t(i) < int64_t(capacity); ++i)
+        out[i] = uint64_t(table[i]);
+    return TEXSIM_OK;
+}
+
 texsim_status texsim_address(const texsim_model* model, int32_t object, texsim_binding binding,
                              int32_t u_raw, int32_t v_raw, const texsim_lod_out* lod,
                              texsim_address_out* out) {

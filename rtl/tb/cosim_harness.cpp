@@ -1,0 +1,449 @@
+// The co-simulation harness (rtl/tb/cosim_harness.hpp): the handshake driving, the timing
+// model beside the RTL, the comparisons, the traces and the waveforms, for every stage.
+#include "cosim_harness.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <stdexcept>
+
+#include "texsim/config.hpp"
+#include "texsim/error.hpp"
+#include "texsim/scene.hpp"
+#include "timing/stage_timing.hpp"
+#include "timing/timed_fifo.hpp"
+#include "timing/transaction_pool.hpp"
+#include "timing/vcd_writer.hpp"
+
+namespace texsim::rtl {
+
+std::uint64_t bits(std::int64_t v, int n) {
+    return std::uint64_t(v) & (n >= 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << n) - 1);
+}
+std::int64_t sign_extend(std::uint64_t v, int n) {
+    const std::uint64_t m = std::uint64_t(1) << (n - 1);
+    return std::int64_t((bits(std::int64_t(v), n) ^ m) - m);
+}
+
+namespace {
+
+struct Options {
+    std::string config;
+    std::uint32_t seed = 1;
+    int max_report = 10;
+    std::string trace; // PREFIX of the two traces, or empty
+    std::string vcd;   // PREFIX of the two waveforms, or empty
+    std::vector<std::string> scenes;
+};
+
+// One lookup's pixels through the RTL and the timing model under one regime.
+struct Run {
+    const char* regime;
+    double offer, take; // per-cycle probability that the producer offers / the consumer takes
+};
+
+// A stage record of either side, for the traces.
+struct TraceRecord {
+    int y, x;
+    std::size_t stage;
+    std::vector<std::uint64_t> bits;
+    bool operator<(const TraceRecord& o) const {
+        return y != o.y ? y < o.y : x != o.x ? x < o.x : stage < o.stage;
+    }
+};
+
+const char* const kBindingNames[] = {"texture", "shape", "inside", "outside"};
+
+constexpr std::uint64_t kVcdCycles = 1024;
+
+// One side's handshakes under the timing model's VCD names (sim/timing/vcd_writer.cpp): the
+// stage's input (scope `stage`) and its output FIFO's consumer, the next stage's input (scope
+// `next`); x, y of the pixel at each FIFO's head (0xffff: none). Two VCD times a cycle.
+class HandshakeVcd {
+public:
+    HandshakeVcd(const std::string& path, const char* stage, const char* next) : vcd_(path) {
+        clk_ = timing::begin_texsim_scope(vcd_);
+        for (const char* name : {stage, next})
+            wires_.push_back(timing::add_handshake_wires(vcd_, name));
+        vcd_.end_scope();
+        vcd_.end_definitions();
+    }
+    void rise(std::uint64_t t) { vcd_.set(2 * t, clk_, 1); }
+    // Scope k (0 the stage, 1 the next) at cycle t: the handshake and the head of `fifo`.
+    void stage(std::uint64_t t, int k, bool valid, bool ready, const timing::TimedFifo& fifo,
+               int width) {
+        stage(t, k, valid, ready, fifo.has_entry(), fifo.has_entry() ? fifo.front().seq : 0, width);
+    }
+    // The same with the head given: pixel `seq`, when `head`.
+    void stage(std::uint64_t t, int k, bool valid, bool ready, bool head, std::uint64_t seq,
+               int width) {
+        const std::int64_t x = head ? std::int64_t(seq % std::uint64_t(width)) : -1;
+        const std::int64_t y = head ? std::int64_t(seq / std::uint64_t(width)) : -1;
+        timing::set_handshake(vcd_, 2 * t, wires_[std::size_t(k)], valid, ready, x, y);
+    }
+    void fall(std::uint64_t t) { vcd_.set(2 * t + 1, clk_, 0); }
+    void seal() { vcd_.seal(); }
+    void publish() { vcd_.publish(); }
+
+private:
+    timing::VcdWriter vcd_;
+    int clk_ = 0;
+    std::vector<timing::HandshakeWires> wires_;
+};
+
+// The two waveforms of --vcd.
+struct Waves {
+    Waves(const std::string& prefix, const char* stage, const char* next)
+        : rtl(prefix + ".rtl.vcd", stage, next), model(prefix + ".model.vcd", stage, next) {}
+    HandshakeVcd rtl, model;
+};
+
+struct Counts {
+    std::uint64_t pixels = 0, field_mismatches = 0, cycle_differences = 0;
+    std::vector<std::uint64_t> tallies; // the model's hard cases covered
+};
+
+class Cosim {
+public:
+    Cosim(StageCosim& st, const Options& o)
+        : st_(st), opt_(o), tallies_(st.tallies()), fields_(st.fields()) {
+        counts_.tallies.assign(tallies_.size(), 0);
+    }
+
+    int run_scene(const std::string& scene_path) {
+        texsim_model* model = nullptr;
+        if (texsim_model_create(scene_path.c_str(),
+                                opt_.config.empty() ? nullptr : opt_.config.c_str(),
+                                &model) != TEXSIM_OK) {
+            std::fprintf(stderr, "%s: %s\n", st_.tool(), texsim_last_error());
+            return 2;
+        }
+        const std::unique_ptr<texsim_model, void (*)(texsim_model*)> owner(model,
+                                                                           texsim_model_destroy);
+        for (const Parameter& p : st_.parameters()) {
+            std::int64_t v = 0;
+            if (texsim_knob(model, p.knob, &v) != TEXSIM_OK || v != p.value) {
+                std::fprintf(stderr,
+                             "%s: %s: %s is %lld, the RTL was built with %lld "
+                             "(rtl/CMakeLists.txt)\n",
+                             st_.tool(), scene_path.c_str(), p.knob, (long long)v,
+                             (long long)p.value);
+                return 2;
+            }
+        }
+        // The timing model's stage at the same knobs.
+        Scene scene = load_scene(scene_path);
+        if (!opt_.config.empty()) scene.hardware = load_config_file(opt_.config);
+        timing_ = timing::stage_timing(scene.hardware);
+        fifo_depth_ = int(scene.hardware.timing_fifo_depth);
+
+        texsim_scene_info info{};
+        texsim_scene(model, &info);
+        scene_ = scene_path;
+        width_ = info.width;
+        height_ = info.height;
+        const Counts before = counts_;
+        int lookups = 0;
+        header_ = trace::Header{};
+        header_.model_version = TEXSIM_VERSION;
+        header_.config_hash = config_hash(scene.hardware);
+        header_.scene = scene_path;
+        header_.width = width_;
+        header_.height = height_;
+        records_[0].clear();
+        records_[1].clear();
+        for (int object = 0; object < info.objects; ++object) {
+            texsim_object_info oi{};
+            texsim_object(model, object, &oi);
+            if (!oi.plane) continue;
+            for (int b = TEXSIM_TEXTURE; b <= TEXSIM_OUTSIDE; ++b) {
+                const texsim_binding binding = texsim_binding(b);
+                if (!st_.open(model, object, binding, width_, height_))
+                    continue; // the plane has no such lookup
+                ++lookups;
+                stage_ = header_.stages.size();
+                header_.stages.push_back({std::string(st_.trace_stage()) + ".o" +
+                                              std::to_string(object) + "." + kBindingNames[b],
+                                          fields_});
+                const Run runs[] = {{"free-running", 1.0, 1.0},
+                                    {"random backpressure", 0.5, 0.5},
+                                    {"heavy backpressure", 1.0, 0.25}};
+                for (const Run& r : runs) {
+                    tracing_ = !opt_.trace.empty() && &r == &runs[0];
+                    const bool waves = !opt_.vcd.empty() && lookups == 1 && &r == &runs[1];
+                    if (waves)
+                        waves_ = std::make_unique<Waves>(opt_.vcd, st_.stage(), st_.next_stage());
+                    run_lookup(model, object, binding, r, waves ? waves_.get() : nullptr);
+                    if (waves) {
+                        waves_->rtl.seal();
+                        waves_->model.seal();
+                        waves_->rtl.publish();
+                        waves_->model.publish();
+                    }
+                }
+            }
+        }
+        if (!opt_.trace.empty()) write_traces();
+        std::string hard;
+        for (std::size_t i = 0; i < tallies_.size(); ++i)
+            hard += (i ? ", " : "") + std::to_string(counts_.tallies[i] - before.tallies[i]) + " " +
+                    tallies_[i];
+        std::printf("%s: %s: %d lookups, %llu pixel passes (%s), %llu mismatching fields, %llu "
+                    "cycle differences\n",
+                    st_.tool(), scene_path.c_str(), lookups,
+                    (unsigned long long)(counts_.pixels - before.pixels), hard.c_str(),
+                    (unsigned long long)(counts_.field_mismatches - before.field_mismatches),
+                    (unsigned long long)(counts_.cycle_differences - before.cycle_differences));
+        return 0;
+    }
+
+    const Counts& counts() const { return counts_; }
+
+private:
+    // Both sides' records in scanline order, a pixel's lookups in scene order.
+    void write_traces() {
+        const char* const side[] = {".rtl.trace", ".model.trace"};
+        std::vector<trace::Writer> writers;
+        for (int k = 0; k < 2; ++k) {
+            std::sort(records_[k].begin(), records_[k].end());
+            writers.emplace_back(opt_.trace + side[k], header_);
+            for (const TraceRecord& r : records_[k])
+                writers.back().write(r.x, r.y, r.stage, r.bits);
+            writers.back().seal();
+        }
+        for (auto& w : writers) w.publish();
+    }
+
+    void report(const char* what, const std::string& text) {
+        if (reported_[what]++ < opt_.max_report)
+            std::printf("%s: %s: %s %s\n", st_.tool(), scene_.c_str(), what, text.c_str());
+    }
+
+    std::string lookup_name(int object, texsim_binding binding) const {
+        return "object " + std::to_string(object) + " binding " + std::to_string(int(binding));
+    }
+
+    void run_lookup(texsim_model* model, int object, texsim_binding binding, const Run& run,
+                    Waves* waves) {
+        using namespace timing;
+        const std::unique_ptr<StageRtl> rtl = st_.open(model, object, binding, width_, height_);
+        const std::uint64_t n = std::uint64_t(width_) * std::uint64_t(height_);
+        // The pixels' cycles: accepted by the stage, handed on (RTL and timing model).
+        std::vector<std::uint64_t> rtl_in(n), rtl_out(n), model_in(n), model_out(n);
+        TimedFifo rtl_src(fifo_depth_), rtl_dst(fifo_depth_), model_src(fifo_depth_),
+            model_dst(fifo_depth_);
+        PipeStage stage(st_.stage(), st_.kind(), timing_, &model_src, &model_dst);
+        TransactionPool pool(1);
+        std::mt19937 rng(opt_.seed ^ std::uint32_t(object * 131 + int(binding)));
+        std::bernoulli_distribution offer(run.offer), take(run.take);
+        std::uint64_t rtl_next = 0, model_next = 0, rtl_done = 0, model_done = 0;
+        std::uint64_t model_accepted = 0;
+        const auto no_retire = [](std::uint64_t, std::uint64_t) {};
+        const std::uint64_t limit = 64 * (n + 64) + 1000;
+        for (std::uint64_t t = 0; (rtl_done < n || model_done < n) && t < limit; ++t) {
+            // The producer and the consumer: one draw each per cycle, for both.
+            const bool o = offer(rng), k = take(rng);
+            const bool vcd = waves && t < kVcdCycles;
+            if (vcd) {
+                waves->rtl.rise(t);
+                waves->model.rise(t);
+                waves->rtl.stage(t, 1, rtl_dst.can_pop(t), k, rtl_dst, width_);
+                waves->model.stage(t, 1, model_dst.can_pop(t), k, model_dst, width_);
+            }
+            if (o && rtl_next < n && rtl_src.can_push(t)) rtl_src.push({rtl_next++, t + 1}, t);
+            if (o && model_next < n && model_src.can_push(t))
+                model_src.push({model_next++, t + 1}, t);
+            if (k && rtl_dst.can_pop(t)) rtl_dst.pop(t);
+            if (k && model_dst.can_pop(t)) model_dst.pop(t);
+
+            // The RTL's cycle t: the handshakes, then the clock edge.
+            const bool in_valid = rtl_src.can_pop(t);
+            const bool out_ready = rtl_dst.can_push(t);
+            rtl->drive(in_valid, in_valid ? rtl_src.front().seq : 0, out_ready);
+            if (vcd) waves->rtl.stage(t, 0, in_valid, rtl->in_ready(), rtl_src, width_);
+            if (rtl->out_valid() && out_ready) {
+                check_output(model, object, binding, *rtl, rtl_done);
+                rtl_out[rtl_done] = t;
+                rtl_dst.push({rtl_done++, t + 1}, t);
+            }
+            if (in_valid && rtl->in_ready()) rtl_in[rtl_src.pop(t).seq] = t;
+            rtl->rise();
+
+            // The timing model's cycle t (the head's x, y taken before the step pops it).
+            StageSignals sig;
+            CycleSignals cycle;
+            const FifoEntry head = model_src.has_entry() ? model_src.front() : FifoEntry{};
+            const bool had = model_src.has_entry();
+            const int did =
+                stage.step<true, PipeStage::Work::Fixed, false>(t, pool, no_retire, &sig, &cycle);
+            if (vcd) waves->model.stage(t, 0, sig.valid, sig.ready, had, head.seq, width_);
+            if (vcd) {
+                waves->rtl.fall(t);
+                waves->model.fall(t);
+            }
+            if (did & PipeStage::kPopped) model_in[model_accepted++] = t;
+            if (did & PipeStage::kPushed) model_out[model_done++] = t;
+        }
+        compare_cycles(object, binding, run, "accepted", rtl_in, model_in, n, model_accepted);
+        compare_cycles(object, binding, run, "handed on", rtl_out, model_out, rtl_done, model_done);
+        if (run.offer == 1.0 && run.take == 1.0)
+            check_free_running(object, binding, rtl_in, rtl_out, n,
+                               std::uint64_t(stage.latency(PixelWork{})));
+    }
+
+    // The cycles in which the RTL and the timing model did `what` with each pixel.
+    void compare_cycles(int object, texsim_binding binding, const Run& run, const char* what,
+                        const std::vector<std::uint64_t>& rtl_out,
+                        const std::vector<std::uint64_t>& model_out, std::uint64_t rtl_done,
+                        std::uint64_t model_done) {
+        if (rtl_done != model_done) {
+            ++counts_.cycle_differences;
+            report("CYCLES", lookup_name(object, binding) + " (" + run.regime + "): the RTL " +
+                                 what + " " + std::to_string(rtl_done) +
+                                 " pixels, the timing model " + std::to_string(model_done));
+            return;
+        }
+        for (std::uint64_t i = 0; i < rtl_done; ++i)
+            if (rtl_out[i] != model_out[i]) {
+                ++counts_.cycle_differences;
+                report("CYCLES", lookup_name(object, binding) + " (" + run.regime + ") pixel (" +
+                                     std::to_string(i % std::uint64_t(width_)) + ", " +
+                                     std::to_string(i / std::uint64_t(width_)) + ") " + what +
+                                     " in cycle " + std::to_string(rtl_out[i]) + " by the RTL, " +
+                                     std::to_string(model_out[i]) + " by the timing model");
+            }
+    }
+
+    // Without backpressure every pixel takes exactly the stage's latency, one per cycle.
+    void check_free_running(int object, texsim_binding binding,
+                            const std::vector<std::uint64_t>& in,
+                            const std::vector<std::uint64_t>& out, std::uint64_t n,
+                            std::uint64_t latency) {
+        for (std::uint64_t i = 0; i < n; ++i) {
+            const bool late = out[i] + 1 - in[i] != latency;
+            const bool gap = i > 0 && in[i] != in[i - 1] + 1;
+            if (late || gap) {
+                ++counts_.cycle_differences;
+                report("CYCLES", lookup_name(object, binding) + " pixel " + std::to_string(i) +
+                                     ": latency " + std::to_string(out[i] + 1 - in[i]) +
+                                     " (timing model " + std::to_string(latency) + "), accepted " +
+                                     std::to_string(i > 0 ? in[i] - in[i - 1] : 1) +
+                                     " cycles after the previous (II 1)");
+            }
+        }
+    }
+
+    void check_output(texsim_model* model, int object, texsim_binding binding, const StageRtl& rtl,
+                      std::uint64_t seq) {
+        const int x = int(seq % std::uint64_t(width_)), y = int(seq / std::uint64_t(width_));
+        std::vector<std::int64_t> got(fields_.size()), want(fields_.size());
+        rtl.outputs(got.data());
+        const unsigned hard = st_.expected(model, object, binding, x, y, want.data());
+        ++counts_.pixels;
+        for (std::size_t i = 0; i < tallies_.size(); ++i) counts_.tallies[i] += hard >> i & 1;
+        if (tracing_) {
+            std::vector<std::uint64_t> r, m;
+            for (std::size_t i = 0; i < fields_.size(); ++i) {
+                r.push_back(std::uint64_t(got[i]) & fields_[i].mask());
+                m.push_back(std::uint64_t(want[i]) & fields_[i].mask());
+            }
+            records_[0].push_back({y, x, stage_, r});
+            records_[1].push_back({y, x, stage_, m});
+        }
+        for (std::size_t i = 0; i < fields_.size(); ++i)
+            if (got[i] != want[i]) {
+                ++counts_.field_mismatches;
+                char text[256];
+                std::snprintf(text, sizeof text,
+                              "object %d binding %d pixel (%d, %d) field %s.%s: rtl %lld (0x%llx), "
+                              "model %lld (0x%llx)",
+                              object, int(binding), x, y, st_.stage(), fields_[i].name.c_str(),
+                              (long long)got[i], (unsigned long long)got[i], (long long)want[i],
+                              (unsigned long long)want[i]);
+                report("MISMATCH", text);
+            }
+    }
+
+    StageCosim& st_;
+    Options opt_;
+    std::vector<std::string> tallies_;
+    std::vector<trace::FieldSpec> fields_;
+    timing::StageTiming timing_;
+    int fifo_depth_ = 2;
+    std::string scene_;
+    int width_ = 0, height_ = 0;
+    Counts counts_;
+    std::map<std::string, int> reported_; // lines printed, per kind (MISMATCH, CYCLES)
+    trace::Header header_;
+    std::size_t stage_ = 0; // the lookup's stage in header_
+    bool tracing_ = false;
+    std::unique_ptr<Waves> waves_;
+    std::vector<TraceRecord> records_[2]; // RTL, model
+};
+
+// A decimal option value, or exit 2 naming the option.
+long number(const char* tool, const char* option, const char* text) {
+    char* end = nullptr;
+    const long v = std::strtol(text, &end, 10);
+    if (*text == '\0' || *end != '\0' || v < 0 || v > 0x7fffffffL) {
+        std::fprintf(stderr, "%s: %s: bad value '%s' (a decimal integer)\n", tool, option, text);
+        std::exit(2);
+    }
+    return v;
+}
+
+} // namespace
+
+int cosim_main(StageCosim& stage, int argc, char** argv) {
+    const char* tool = stage.tool();
+    Options opt;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        const bool has_value = i + 1 < argc;
+        if (a == "--config" && has_value)
+            opt.config = argv[++i];
+        else if (a == "--seed" && has_value)
+            opt.seed = std::uint32_t(number(tool, "--seed", argv[++i]));
+        else if (a == "--max-report" && has_value)
+            opt.max_report = int(number(tool, "--max-report", argv[++i]));
+        else if (a == "--trace" && has_value)
+            opt.trace = argv[++i];
+        else if (a == "--vcd" && has_value)
+            opt.vcd = argv[++i];
+        else if (!a.empty() && a[0] != '-')
+            opt.scenes.push_back(a);
+        else {
+            std::fprintf(stderr,
+                         "%s: unknown argument %s\nusage: %s [--config FILE] [--seed N] "
+                         "[--max-report N] [--trace PREFIX] [--vcd PREFIX] SCENE...\n",
+                         tool, a.c_str(), tool);
+            return 2;
+        }
+    }
+    if (opt.scenes.empty() ||
+        ((!opt.trace.empty() || !opt.vcd.empty()) && opt.scenes.size() != 1)) {
+        std::fprintf(stderr, "%s: %s\n", tool,
+                     opt.scenes.empty() ? "no scene given" : "--trace and --vcd take one scene");
+        return 2;
+    }
+    Cosim cosim(stage, opt);
+    try {
+        for (const std::string& s : opt.scenes)
+            if (const int rc = cosim.run_scene(s); rc != 0) return rc;
+    } catch (const InputError& e) {
+        std::fprintf(stderr, "%s: %s\n", tool, e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "%s: %s\n", tool, e.what());
+        return 1;
+    }
+    const Counts& c = cosim.counts();
+    std::printf("%s: %llu pixel passes, %llu mismatching fields, %llu cycle differences\n", tool,
+                (unsigned long long)c.pixels, (unsigned long long)c.field_mismatches,
+                (unsigned long long)c.cycle_differences);
+    return c.field_mismatches == 0 && c.cycle_differences == 0 && c.pixels > 0 ? 0 : 1;
+}
+
+} // namespace texsim::rtl

@@ -1,0 +1,81 @@
+// The co-simulation harness every RTL stage shares (docs/rtl.md): it runs every pixel of every
+// lookup of a scene through one Verilated stage and through the timing model's PipeStage of
+// the same kind, on the same input and output FIFOs, and checks
+//   - each output field the RTL hands on, bit for bit, against the model (through the C API);
+//   - the cycle in which the RTL accepts and hands on each pixel, against the timing model's,
+//     in three regimes: free-running (also latency = the timing model's and initiation
+//     interval 1 on every pixel), seeded random backpressure (the producer offers and the
+//     consumer takes with probability 1/2 each cycle, the same draws for both) and heavy
+//     backpressure (a pixel offered every cycle, taken with probability 1/4);
+// and names a mismatch: scene, object, binding, pixel, field, the RTL's and the model's value.
+// It writes the traces (--trace) and handshake waveforms (--vcd) of docs/rtl.md. A stage
+// provides what differs: its Verilated ports (StageRtl) and its model calls (StageCosim).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "texsim/texsim.h"
+#include "texsim/trace.hpp"
+#include "timing/pipe_stage.hpp"
+
+namespace texsim::rtl {
+
+// An RTL parameter, as rtl/CMakeLists.txt verilated it, and the knob it stands for: the
+// harness refuses to run (exit 2) when the model's knob differs.
+struct Parameter {
+    const char* knob;
+    std::int64_t value;
+};
+
+// One lookup's Verilated stage, reset and loaded with the lookup's setup. Each cycle the
+// harness calls drive() (clock low: the inputs, then the logic settles), reads the handshake
+// and the outputs, then rise() (the clock edge).
+class StageRtl {
+public:
+    virtual ~StageRtl() = default;
+    // Pixel `seq` (x = seq mod width, y = seq / width) offered when in_valid, and out_ready.
+    virtual void drive(bool in_valid, std::uint64_t seq, bool out_ready) = 0;
+    virtual bool in_ready() const = 0;
+    virtual bool out_valid() const = 0;
+    // The output ports in the order of StageCosim::fields(), as the model's values (signed
+    // fields sign-extended).
+    virtual void outputs(std::int64_t* fields) const = 0;
+    virtual void rise() = 0;
+};
+
+// What one stage's co-simulation provides.
+class StageCosim {
+public:
+    virtual ~StageCosim() = default;
+    virtual const char* tool() const = 0;        // the executable, the prefix of its lines
+    virtual const char* stage() const = 0;       // its timing-model stage: VCD scope, field prefix
+    virtual const char* next_stage() const = 0;  // the next stage's: its output FIFO's consumer
+    virtual const char* trace_stage() const = 0; // the trace's stage prefix ("persp")
+    virtual timing::StageKind kind() const = 0;
+    virtual std::vector<Parameter> parameters() const = 0;
+    virtual std::vector<trace::FieldSpec> fields() const = 0;
+    // The hard cases the model's outputs are counted under ("behind the eye").
+    virtual std::vector<std::string> tallies() const = 0;
+    // The stage loaded with lookup (object, binding) of a width × height frame; null when the
+    // object has no such lookup.
+    virtual std::unique_ptr<StageRtl> open(texsim_model* model, int object, texsim_binding binding,
+                                           int width, int height) = 0;
+    // The model's output fields for pixel (x, y) of the lookup, in fields()'s order; returns
+    // the tallies it counts under (bit i: tallies()[i]).
+    virtual unsigned expected(texsim_model* model, int object, texsim_binding binding, int x, int y,
+                              std::int64_t* fields) = 0;
+};
+
+// The command line of docs/rtl.md:
+//   TOOL [--config FILE] [--seed N] [--max-report N] [--trace PREFIX] [--vcd PREFIX] SCENE...
+// Exit 0 when every field and cycle agrees, 1 on any difference, 2 on bad input.
+int cosim_main(StageCosim& stage, int argc, char** argv);
+
+// The low n bits of v; the n-bit two's complement v as a signed value.
+std::uint64_t bits(std::int64_t v, int n);
+std::int64_t sign_extend(std::uint64_t v, int n);
+
+} // namespace texsim::rtl
