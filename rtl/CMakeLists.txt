@@ -30,6 +30,7 @@ set_tests_properties(rtl.dpi_scoreboard.bad_scene PROPERTIES LABELS rtl)
 # rtl_roms writes each stage's ROMs from the model's tables (the C API), at build time.
 add_executable(rtl_roms tools/rtl_roms.cpp)
 target_link_libraries(rtl_roms PRIVATE texsim_c texsim_testbench)
+target_include_directories(rtl_roms PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The planar regression scenes: every plane lookup of each goes through the RTL. None of them
 # saturates u or v, so rtl/scenes/plane_horizon.json (plane_checker with a texture 80 times
@@ -44,12 +45,21 @@ list(APPEND rtl_scene_paths ${PROJECT_SOURCE_DIR}/rtl/scenes/plane_horizon.json
 
 # The co-simulation harness every stage shares (handshakes, timing model, comparisons, traces,
 # waveforms); each stage's tb/STAGE_cosim.cpp gives its ports and its model calls.
-add_library(rtl_cosim_harness STATIC tb/cosim_harness.cpp)
+add_library(rtl_cosim_harness STATIC tb/cosim_harness.cpp tb/stage_ports.cpp)
 target_link_libraries(rtl_cosim_harness PUBLIC texsim_c texsim_timing)
+target_include_directories(rtl_cosim_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Each design's SystemVerilog (its top is texsim_STAGE): a stage alone, or stages chained.
+set(rtl_sources_perspective common/texsim_pipe_control.sv perspective/texsim_perspective.sv)
+set(rtl_sources_lod common/texsim_pipe_control.sv lod/texsim_lod.sv)
+set(rtl_sources_persp_lod common/texsim_pipe_control.sv common/texsim_fifo.sv
+    perspective/texsim_perspective.sv lod/texsim_lod.sv chain/texsim_persp_lod.sv)
 
 # One build of an RTL stage and its co-simulation harness at one knob setting:
 #   rtl_stage(STAGE NAME CONFIG PLANT KNOB=VALUE...)
-# STAGE: perspective or lod (rtl/STAGE/texsim_STAGE.sv, tb/STAGE_cosim.cpp). CONFIG: a
+# STAGE: perspective, lod or persp_lod (rtl_sources_STAGE, top texsim_STAGE;
+# tb/STAGE_cosim.cpp). KNOB=VALUE: the top's knob parameters (rtl/tools/rtl_parameters.hpp),
+# also handed to the harness as RTL_PARAMETERS and each as RTL_KNOB. CONFIG: a
 # configuration JSON whose knobs the parameters stand for ("-": the defaults); the harness
 # refuses to run when a parameter differs from the model's knob. PLANT: −1, or the bit the
 # planted data fault inverts (the build then also leaves its output register out, a planted
@@ -63,6 +73,8 @@ function(rtl_stage stage name config plant)
     list(APPEND gargs -GPLANT_NO_OUTPUT_REGISTER=1)
   endif()
   set(defs "")
+  string(REPLACE ";" "," parameters "${ARGN}")
+  list(APPEND defs "RTL_PARAMETERS=\"${parameters}\"")
   foreach(kv ${ARGN})
     string(REPLACE "=" ";" pair ${kv})
     list(GET pair 0 k)
@@ -85,13 +97,14 @@ function(rtl_stage stage name config plant)
   add_custom_target(rtl_roms_${stage}_${name} DEPENDS ${roms})
   set(target ${stage}_cosim_${name})
   add_executable(${target} tb/${stage}_cosim.cpp)
-  verilate(${target} SOURCES common/texsim_pipe_control.sv ${stage}/texsim_${stage}.sv
+  verilate(${target} SOURCES ${rtl_sources_${stage}}
            TOP_MODULE texsim_${stage} PREFIX Vtexsim_${stage}
            DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/verilated_${stage}_${name}
            VERILATOR_ARGS -Wall ${gargs})
   target_compile_definitions(${target} PRIVATE ${defs})
   target_link_libraries(${target} PRIVATE rtl_cosim_harness)
-  target_compile_options(${target} PRIVATE -Wno-error -Wno-unused-parameter)
+  target_compile_options(${target} PRIVATE -Wno-error -Wno-unused-parameter
+                         -Wno-unused-but-set-variable)
   add_dependencies(${target} rtl_roms_${stage}_${name})
   set(test_config "")
   if(NOT config STREQUAL "-")
@@ -180,3 +193,35 @@ add_test(NAME rtl.cosim.lod.traces_and_waves_equal
                  sh $<TARGET_FILE:lod_cosim_default> $<TARGET_FILE:texsim>
          WORKING_DIRECTORY ${lod_default_cosim_dir})
 set_tests_properties(rtl.cosim.lod.traces_and_waves_equal PROPERTIES LABELS rtl)
+
+# --- The perspective and LOD stages chained through a FIFO ------------------------------------
+# The default knobs (FIFO_DEPTH = timing.fifo_depth 4); every knob of both stages changed with
+# FIFOs of one entry (a pixel every two cycles: the FIFO's registered flags against the timing
+# model's); the defaults with the LOD's planted bit and missing output register inside the pair.
+set(RTL_LOD_STAGE_KNOBS LOG2_TABLE_BITS=6 LOG2_INTERPOLATE=1 LOG2_FRAC_BITS=12
+                        LAMBDA_FRAC_BITS=8 EXACT_DISTANCE=0)
+rtl_stage(persp_lod default - -1 ${RTL_DEFAULT_KNOBS} ${RTL_LOD_STAGE_KNOBS} FIFO_DEPTH=4)
+rtl_stage(persp_lod alt rtl/configs/chain_alt.json -1 COEF_BITS=40 SEED_INDEX_BITS=5
+          SEED_BITS=12 NEWTON_STEPS=3 RECIP_FRAC_BITS=36 UV_FRAC_BITS=6 MUL_LATENCY=2
+          LOG2_TABLE_BITS=3 LOG2_INTERPOLATE=1 LOG2_FRAC_BITS=16 LAMBDA_FRAC_BITS=5
+          EXACT_DISTANCE=1 FIFO_DEPTH=1)
+rtl_stage(persp_lod planted - 6 ${RTL_DEFAULT_KNOBS} ${RTL_LOD_STAGE_KNOBS} FIFO_DEPTH=4)
+
+foreach(name default alt)
+  add_test(NAME rtl.cosim.persp_lod.${name} COMMAND ${persp_lod_${name}_cosim_command}
+           WORKING_DIRECTORY ${persp_lod_${name}_cosim_dir})
+  set_tests_properties(rtl.cosim.persp_lod.${name} PROPERTIES LABELS rtl
+                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
+endforeach()
+# A fault inside the pair is caught at its output and named: the LOD's planted bit as field
+# lod.lambda, its missing output register as the pixel that leaves the pair in another cycle.
+add_test(NAME rtl.cosim.persp_lod.planted_fault_caught
+         COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field lod.lambda: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
+                 sh ${persp_lod_planted_cosim_command}
+         WORKING_DIRECTORY ${persp_lod_planted_cosim_dir})
+set_tests_properties(rtl.cosim.persp_lod.planted_fault_caught PROPERTIES LABELS rtl)
+add_test(NAME rtl.cosim.persp_lod.traces_and_waves_equal
+         COMMAND sh -c "\"$1\" --trace default --vcd default ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
+                 sh $<TARGET_FILE:persp_lod_cosim_default> $<TARGET_FILE:texsim>
+         WORKING_DIRECTORY ${persp_lod_default_cosim_dir})
+set_tests_properties(rtl.cosim.persp_lod.traces_and_waves_equal PROPERTIES LABELS rtl)

@@ -16,6 +16,7 @@
 #include "timing/timed_fifo.hpp"
 #include "timing/transaction_pool.hpp"
 #include "timing/vcd_writer.hpp"
+#include "tools/rtl_parameters.hpp"
 
 namespace texsim::rtl {
 
@@ -122,18 +123,8 @@ public:
         }
         const std::unique_ptr<texsim_model, void (*)(texsim_model*)> owner(model,
                                                                            texsim_model_destroy);
-        for (const Parameter& p : st_.parameters()) {
-            std::int64_t v = 0;
-            if (texsim_knob(model, p.knob, &v) != TEXSIM_OK || v != p.value) {
-                std::fprintf(stderr,
-                             "%s: %s: %s is %lld, the RTL was built with %lld "
-                             "(rtl/CMakeLists.txt)\n",
-                             st_.tool(), scene_path.c_str(), p.knob, (long long)v,
-                             (long long)p.value);
-                return 2;
-            }
-        }
-        // The timing model's stage at the same knobs.
+        if (const int rc = check_parameters(model, scene_path); rc != 0) return rc;
+        // The timing model's stages at the same knobs.
         Scene scene = load_scene(scene_path);
         if (!opt_.config.empty()) scene.hardware = load_config_file(opt_.config);
         timing_ = timing::stage_timing(scene.hardware);
@@ -202,6 +193,34 @@ public:
     const Counts& counts() const { return counts_; }
 
 private:
+    // Each parameter of the build against the knob it stands for: 0, or 2 after the message.
+    int check_parameters(texsim_model* model, const std::string& scene_path) const {
+        const std::string built = st_.parameters();
+        for (std::size_t at = 0; at < built.size();) {
+            std::size_t end = built.find(',', at);
+            if (end == std::string::npos) end = built.size();
+            const std::string item = built.substr(at, end - at);
+            at = end + 1;
+            const std::size_t eq = item.find('=');
+            const std::string name = item.substr(0, eq);
+            const char* knob = knob_of(name);
+            if (eq == std::string::npos || !knob)
+                throw std::logic_error("built with parameter '" + item +
+                                       "', which no knob stands for (rtl_parameters.hpp)");
+            const long long value = std::stoll(item.substr(eq + 1));
+            std::int64_t v = 0;
+            if (texsim_knob(model, knob, &v) != TEXSIM_OK || v != value) {
+                std::fprintf(stderr,
+                             "%s: %s: %s is %lld, the RTL was built with %s=%lld "
+                             "(rtl/CMakeLists.txt)\n",
+                             st_.tool(), scene_path.c_str(), knob, (long long)v, name.c_str(),
+                             value);
+                return 2;
+            }
+        }
+        return 0;
+    }
+
     // Both sides' records in scanline order, a pixel's lookups in scene order.
     void write_traces() {
         const char* const side[] = {".rtl.trace", ".model.trace"};
@@ -232,9 +251,23 @@ private:
         const std::uint64_t n = std::uint64_t(width_) * std::uint64_t(height_);
         // The pixels' cycles: accepted by the stage, handed on (RTL and timing model).
         std::vector<std::uint64_t> rtl_in(n), rtl_out(n), model_in(n), model_out(n);
-        TimedFifo rtl_src(fifo_depth_), rtl_dst(fifo_depth_), model_src(fifo_depth_),
-            model_dst(fifo_depth_);
-        PipeStage stage(st_.stage(), st_.kind(), timing_, &model_src, &model_dst);
+        TimedFifo rtl_src(fifo_depth_), rtl_dst(fifo_depth_);
+        // The timing model's stages: FIFO k feeds stage k, the last FIFO takes the last
+        // stage's output.
+        const std::vector<StageKind> kinds = st_.kinds();
+        std::vector<std::unique_ptr<TimedFifo>> fifos;
+        std::vector<std::unique_ptr<PipeStage>> stages;
+        for (std::size_t k = 0; k <= kinds.size(); ++k)
+            fifos.push_back(std::make_unique<TimedFifo>(fifo_depth_));
+        std::uint64_t latency = 0;
+        for (std::size_t k = 0; k < kinds.size(); ++k) {
+            stages.push_back(std::make_unique<PipeStage>("stage" + std::to_string(k), kinds[k],
+                                                         timing_, fifos[k].get(),
+                                                         fifos[k + 1].get()));
+            latency += std::uint64_t(stages.back()->latency(PixelWork{}));
+        }
+        TimedFifo& model_src = *fifos.front();
+        TimedFifo& model_dst = *fifos.back();
         TransactionPool pool(1);
         std::mt19937 rng(opt_.seed ^ std::uint32_t(object * 131 + int(binding)));
         std::bernoulli_distribution offer(run.offer), take(run.take);
@@ -271,26 +304,32 @@ private:
             if (in_valid && rtl->in_ready()) rtl_in[rtl_src.pop(t).seq] = t;
             rtl->rise();
 
-            // The timing model's cycle t (the head's x, y taken before the step pops it).
-            StageSignals sig;
-            CycleSignals cycle;
+            // The timing model's cycle t (the head's x, y taken before the step pops it). Its
+            // FIFOs' registered flags make the stages' order within a cycle irrelevant.
             const FifoEntry head = model_src.has_entry() ? model_src.front() : FifoEntry{};
             const bool had = model_src.has_entry();
-            const int did =
-                stage.step<true, PipeStage::Work::Fixed, false>(t, pool, no_retire, &sig, &cycle);
-            if (vcd) waves->model.stage(t, 0, sig.valid, sig.ready, had, head.seq, width_);
+            for (std::size_t k = 0; k < stages.size(); ++k) {
+                StageSignals sig;
+                CycleSignals cycle;
+                const int did = stages[k]->step<true, PipeStage::Work::Fixed, false>(
+                    t, pool, no_retire, &sig, &cycle);
+                if (k == 0 && vcd)
+                    waves->model.stage(t, 0, sig.valid, sig.ready, had, head.seq, width_);
+                if (k == 0 && (did & PipeStage::kPopped)) model_in[model_accepted++] = t;
+                if (k + 1 == stages.size() && (did & PipeStage::kPushed))
+                    model_out[model_done++] = t;
+            }
             if (vcd) {
                 waves->rtl.fall(t);
                 waves->model.fall(t);
             }
-            if (did & PipeStage::kPopped) model_in[model_accepted++] = t;
-            if (did & PipeStage::kPushed) model_out[model_done++] = t;
         }
         compare_cycles(object, binding, run, "accepted", rtl_in, model_in, n, model_accepted);
         compare_cycles(object, binding, run, "handed on", rtl_out, model_out, rtl_done, model_done);
-        if (run.offer == 1.0 && run.take == 1.0)
-            check_free_running(object, binding, rtl_in, rtl_out, n,
-                               std::uint64_t(stage.latency(PixelWork{})));
+        // Free-running, FIFOs of two or more entries sustain one pixel a cycle (one entry: one
+        // every two cycles, docs/timing.md), so the stages' own latency and II show.
+        if (run.offer == 1.0 && run.take == 1.0 && fifo_depth_ >= 2)
+            check_free_running(object, binding, rtl_in, rtl_out, n, latency);
     }
 
     // The cycles in which the RTL and the timing model did `what` with each pixel.
@@ -316,7 +355,9 @@ private:
             }
     }
 
-    // Without backpressure every pixel takes exactly the stage's latency, one per cycle.
+    // Without backpressure every pixel takes exactly the stages' latencies (each FIFO between
+    // two stages adds none: a stage pushes in its latency's last cycle, the next accepts in
+    // the cycle after), one per cycle.
     void check_free_running(int object, texsim_binding binding,
                             const std::vector<std::uint64_t>& in,
                             const std::vector<std::uint64_t>& out, std::uint64_t n,
@@ -359,8 +400,9 @@ private:
                 std::snprintf(text, sizeof text,
                               "object %d binding %d pixel (%d, %d) field %s.%s: rtl %lld (0x%llx), "
                               "model %lld (0x%llx)",
-                              object, int(binding), x, y, st_.stage(), fields_[i].name.c_str(),
-                              (long long)got[i], (unsigned long long)got[i], (long long)want[i],
+                              object, int(binding), x, y, st_.output_stage(),
+                              fields_[i].name.c_str(), (long long)got[i],
+                              (unsigned long long)got[i], (long long)want[i],
                               (unsigned long long)want[i]);
                 report("MISMATCH", text);
             }

@@ -1,6 +1,7 @@
-// The co-simulation harness every RTL stage shares (docs/rtl.md): it runs every pixel of every
-// lookup of a scene through one Verilated stage and through the timing model's PipeStage of
-// the same kind, on the same input and output FIFOs, and checks
+// The co-simulation harness every RTL design shares (docs/rtl.md): it runs every pixel of
+// every lookup of a scene through one Verilated design (a stage, or stages chained by FIFOs)
+// and through the timing model's PipeStages of the same kinds (TimedFifos between them), fed
+// by and feeding the same input and output FIFOs, and checks
 //   - each output field the RTL hands on, bit for bit, against the model (through the C API);
 //   - the cycle in which the RTL accepts and hands on each pixel, against the timing model's,
 //     in three regimes: free-running (also latency = the timing model's and initiation
@@ -8,7 +9,7 @@
 //     consumer takes with probability 1/2 each cycle, the same draws for both) and heavy
 //     backpressure (a pixel offered every cycle, taken with probability 1/4);
 // and names a mismatch: scene, object, binding, pixel, field, the RTL's and the model's value.
-// It writes the traces (--trace) and handshake waveforms (--vcd) of docs/rtl.md. A stage
+// It writes the traces (--trace) and handshake waveforms (--vcd) of docs/rtl.md. A design
 // provides what differs: its Verilated ports (StageRtl) and its model calls (StageCosim).
 #pragma once
 
@@ -22,13 +23,6 @@
 #include "timing/pipe_stage.hpp"
 
 namespace texsim::rtl {
-
-// An RTL parameter, as rtl/CMakeLists.txt verilated it, and the knob it stands for: the
-// harness refuses to run (exit 2) when the model's knob differs.
-struct Parameter {
-    const char* knob;
-    std::int64_t value;
-};
 
 // One lookup's Verilated stage, reset and loaded with the lookup's setup. Each cycle the
 // harness calls drive() (clock low: the inputs, then the logic settles), reads the handshake
@@ -46,16 +40,23 @@ public:
     virtual void rise() = 0;
 };
 
-// What one stage's co-simulation provides.
+// What one stage's co-simulation provides (a stage alone, or stages chained with FIFOs).
 class StageCosim {
 public:
     virtual ~StageCosim() = default;
-    virtual const char* tool() const = 0;        // the executable, the prefix of its lines
-    virtual const char* stage() const = 0;       // its timing-model stage: VCD scope, field prefix
-    virtual const char* next_stage() const = 0;  // the next stage's: its output FIFO's consumer
-    virtual const char* trace_stage() const = 0; // the trace's stage prefix ("persp")
-    virtual timing::StageKind kind() const = 0;
-    virtual std::vector<Parameter> parameters() const = 0;
+    virtual const char* tool() const = 0; // the executable, the prefix of its lines
+    // The timing model's stages the RTL stands for, in order (FIFOs of timing.fifo_depth
+    // between them, as in the timing model).
+    virtual std::vector<timing::StageKind> kinds() const = 0;
+    virtual const char* stage() const = 0;        // the first one's name: its input's VCD scope
+    virtual const char* next_stage() const = 0;   // the stage after the last: the output FIFO's
+                                                  // consumer's VCD scope
+    virtual const char* output_stage() const = 0; // the last one's: the prefix of its fields
+    virtual const char* trace_stage() const = 0;  // the trace's stage prefix ("persp")
+    // The parameters the RTL was verilated with, "NAME=VALUE,…" (rtl/CMakeLists.txt's
+    // RTL_PARAMETERS): the harness refuses to run (exit 2) when one differs from the knob it
+    // stands for (rtl/tools/rtl_parameters.hpp).
+    virtual const char* parameters() const = 0;
     virtual std::vector<trace::FieldSpec> fields() const = 0;
     // The hard cases the model's outputs are counted under ("behind the eye").
     virtual std::vector<std::string> tallies() const = 0;

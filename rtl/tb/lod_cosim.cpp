@@ -17,11 +17,9 @@
 
 #include "Vtexsim_lod.h"
 #include "cosim_harness.hpp"
+#include "stage_ports.hpp"
 
 namespace {
-
-using texsim::rtl::bits;
-using texsim::rtl::sign_extend;
 
 // A pixel's input from the perspective stage.
 struct WIn {
@@ -33,24 +31,8 @@ class LodRtl final : public texsim::rtl::StageRtl {
 public:
     LodRtl(const texsim_lod_constants& c, std::vector<WIn> w, int width)
         : top_(std::make_unique<Vtexsim_lod>(context_.get())), w_(std::move(w)), width_(width) {
-        top_->setup_k_plane = std::uint32_t(bits(c.k_plane_raw, 24));
-        top_->setup_bias = std::uint16_t(bits(c.bias_raw, 13));
-        top_->setup_min_lod = std::uint16_t(bits(c.min_lod_raw, 13));
-        top_->setup_max_lod = std::uint16_t(bits(c.max_lod_raw, 13));
-        top_->setup_inv_focal2 = c.inv_focal2_raw;
-        top_->setup_inv_focal2_x = c.inv_focal2_x_raw;
-        top_->setup_width = std::uint16_t(c.width);
-        top_->setup_height = std::uint16_t(c.height);
-        top_->setup_trilinear = c.trilinear;
-        top_->setup_last_level = std::uint8_t(c.levels - 1);
-        top_->in_valid = 0;
-        top_->out_ready = 0;
-        top_->rst_n = 0;
-        top_->clk = 0;
-        top_->eval();
-        top_->clk = 1;
-        top_->eval();
-        top_->rst_n = 1;
+        texsim::rtl::load_lod_constants(*top_, c);
+        texsim::rtl::reset(*top_);
     }
     ~LodRtl() override { top_->final(); }
     void drive(bool in_valid, std::uint64_t seq, bool out_ready) override {
@@ -66,13 +48,7 @@ public:
     }
     bool in_ready() const override { return top_->in_ready; }
     bool out_valid() const override { return top_->out_valid; }
-    void outputs(std::int64_t* f) const override {
-        f[0] = sign_extend(top_->out_lambda, 13);
-        f[1] = top_->out_fine;
-        f[2] = top_->out_coarse;
-        f[3] = top_->out_gamma;
-        f[4] = top_->out_flags;
-    }
+    void outputs(std::int64_t* f) const override { texsim::rtl::read_lod_outputs(*top_, f); }
     void rise() override {
         top_->clk = 1;
         top_->eval();
@@ -91,24 +67,15 @@ public:
     const char* stage() const override { return "lod"; }
     const char* next_stage() const override { return "address"; }
     const char* trace_stage() const override { return "lod"; }
-    texsim::timing::StageKind kind() const override { return texsim::timing::StageKind::Lod; }
-    std::vector<texsim::rtl::Parameter> parameters() const override {
-        return {{"lod.log2_table_bits", RTL_LOG2_TABLE_BITS},
-                {"lod.log2_interpolate", RTL_LOG2_INTERPOLATE},
-                {"lod.log2_frac_bits", RTL_LOG2_FRAC_BITS},
-                {"lod.lambda_frac_bits", RTL_LAMBDA_FRAC_BITS},
-                {"lod.distance", RTL_EXACT_DISTANCE},
-                {"timing.mul_latency", RTL_MUL_LATENCY}};
+    std::vector<texsim::timing::StageKind> kinds() const override {
+        return {texsim::timing::StageKind::Lod};
     }
+    const char* output_stage() const override { return "lod"; }
+    const char* parameters() const override { return RTL_PARAMETERS; }
     std::vector<texsim::trace::FieldSpec> fields() const override {
-        using texsim::trace::FieldSpec;
-        return {FieldSpec{"lambda", 5, 8, true}, FieldSpec{"fine", 4, 0, false},
-                FieldSpec{"coarse", 4, 0, false}, FieldSpec{"gamma", 0, 8, false},
-                FieldSpec{"flags", 4, 0, false}};
+        return texsim::rtl::lod_fields();
     }
-    std::vector<std::string> tallies() const override {
-        return {"without W", "magnified", "clamped", "blended"};
-    }
+    std::vector<std::string> tallies() const override { return texsim::rtl::lod_tallies(); }
     std::unique_ptr<texsim::rtl::StageRtl>
     open(texsim_model* model, int object, texsim_binding binding, int width, int height) override {
         texsim_lod_constants c{};
@@ -132,16 +99,7 @@ public:
     unsigned expected(texsim_model* model, int object, texsim_binding binding, int x, int y,
                       std::int64_t* f) override {
         const WIn& in = w_[std::size_t(y) * std::size_t(width_) + std::size_t(x)];
-        texsim_lod_out want{};
-        if (texsim_lod(model, object, binding, in.w_mant, in.w_exp, x, y, &want) != TEXSIM_OK)
-            throw std::runtime_error(texsim_last_error());
-        f[0] = want.lambda_raw;
-        f[1] = want.fine;
-        f[2] = want.coarse;
-        f[3] = want.gamma_raw;
-        f[4] = want.flags;
-        return ((want.flags & 8) != 0 ? 1u : 0u) | ((want.flags & 1) != 0 ? 2u : 0u) |
-               ((want.flags & 6) != 0 ? 4u : 0u) | (want.gamma_raw != 0 ? 8u : 0u);
+        return texsim::rtl::lod_expected(model, object, binding, in.w_mant, in.w_exp, x, y, f);
     }
 
 private:

@@ -16,38 +16,18 @@
 
 #include "Vtexsim_perspective.h"
 #include "cosim_harness.hpp"
+#include "stage_ports.hpp"
 
 namespace {
 
-using texsim::rtl::bits;
 using texsim::rtl::sign_extend;
 
 class PerspectiveRtl final : public texsim::rtl::StageRtl {
 public:
     PerspectiveRtl(const texsim_perspective_plane& plane, int width)
         : top_(std::make_unique<Vtexsim_perspective>(context_.get())), width_(width) {
-        const int cb = RTL_COEF_BITS;
-        top_->plane_a_u = bits(plane.a[0], cb);
-        top_->plane_b_u = bits(plane.b[0], cb);
-        top_->plane_c_u = bits(plane.c[0], cb);
-        top_->plane_a_v = bits(plane.a[1], cb);
-        top_->plane_b_v = bits(plane.b[1], cb);
-        top_->plane_c_v = bits(plane.c[1], cb);
-        top_->plane_a_w = bits(plane.a[2], cb);
-        top_->plane_b_w = bits(plane.b[2], cb);
-        top_->plane_c_w = bits(plane.c[2], cb);
-        top_->plane_exp_u = std::uint16_t(plane.exp[0]);
-        top_->plane_exp_v = std::uint16_t(plane.exp[1]);
-        top_->plane_exp_w = std::uint16_t(plane.exp[2]);
-        top_->plane_scale_exp = std::uint16_t(plane.scale_exp);
-        top_->in_valid = 0;
-        top_->out_ready = 0;
-        top_->rst_n = 0;
-        top_->clk = 0;
-        top_->eval();
-        top_->clk = 1;
-        top_->eval();
-        top_->rst_n = 1;
+        texsim::rtl::load_plane(*top_, plane, RTL_COEF_BITS);
+        texsim::rtl::reset(*top_);
     }
     ~PerspectiveRtl() override { top_->final(); }
     void drive(bool in_valid, std::uint64_t seq, bool out_ready) override {
@@ -85,18 +65,11 @@ public:
     const char* stage() const override { return "perspective"; }
     const char* next_stage() const override { return "lod"; }
     const char* trace_stage() const override { return "persp"; }
-    texsim::timing::StageKind kind() const override {
-        return texsim::timing::StageKind::Perspective;
+    std::vector<texsim::timing::StageKind> kinds() const override {
+        return {texsim::timing::StageKind::Perspective};
     }
-    std::vector<texsim::rtl::Parameter> parameters() const override {
-        return {{"persp.coef_bits", RTL_COEF_BITS},
-                {"persp.seed_index_bits", RTL_SEED_INDEX_BITS},
-                {"persp.seed_bits", RTL_SEED_BITS},
-                {"persp.newton_steps", RTL_NEWTON_STEPS},
-                {"persp.recip_frac_bits", RTL_RECIP_FRAC_BITS},
-                {"persp.uv_frac_bits", RTL_UV_FRAC_BITS},
-                {"timing.mul_latency", RTL_MUL_LATENCY}};
-    }
+    const char* output_stage() const override { return "perspective"; }
+    const char* parameters() const override { return RTL_PARAMETERS; }
     std::vector<texsim::trace::FieldSpec> fields() const override {
         using texsim::trace::FieldSpec;
         return {FieldSpec{"u", 16, 8, true},       FieldSpec{"v", 16, 8, true},

@@ -19,6 +19,7 @@
 #include "testbench/pending_file.hpp"
 #include "texsim/error.hpp"
 #include "texsim/texsim.h"
+#include "tools/rtl_parameters.hpp"
 
 namespace {
 
@@ -38,16 +39,12 @@ std::string hex_table(const texsim_model* model, Get get) {
     return text;
 }
 
-struct Parameter {
-    const char* name; // the module's parameter
-    const char* knob; // the knob it stands for
-};
-
 // `chparam` of module `top`: each parameter set to its knob's value.
-std::string chparam(const texsim_model* model, const std::vector<Parameter>& parameters,
+template <std::size_t N>
+std::string chparam(const texsim_model* model, const texsim::rtl::KnobParameter (&parameters)[N],
                     const char* top) {
     std::string ys = "chparam";
-    for (const Parameter& p : parameters) {
+    for (const texsim::rtl::KnobParameter& p : parameters) {
         std::int64_t v = 0;
         texsim_knob(model, p.knob, &v);
         ys += std::string(" -set ") + p.name + " " + std::to_string(v);
@@ -70,23 +67,12 @@ int main(int argc, char** argv) {
         return 2;
     }
     const std::unique_ptr<texsim_model, void (*)(texsim_model*)> owner(model, texsim_model_destroy);
-    // Each stage's parameters and the knobs they stand for (rtl/perspective, rtl/lod).
-    const std::vector<Parameter> perspective = {{"COEF_BITS", "persp.coef_bits"},
-                                                {"SEED_INDEX_BITS", "persp.seed_index_bits"},
-                                                {"SEED_BITS", "persp.seed_bits"},
-                                                {"NEWTON_STEPS", "persp.newton_steps"},
-                                                {"RECIP_FRAC_BITS", "persp.recip_frac_bits"},
-                                                {"UV_FRAC_BITS", "persp.uv_frac_bits"},
-                                                {"MUL_LATENCY", "timing.mul_latency"}};
-    const std::vector<Parameter> lod = {
-        {"LOG2_TABLE_BITS", "lod.log2_table_bits"}, {"LOG2_INTERPOLATE", "lod.log2_interpolate"},
-        {"LOG2_FRAC_BITS", "lod.log2_frac_bits"},   {"LAMBDA_FRAC_BITS", "lod.lambda_frac_bits"},
-        {"EXACT_DISTANCE", "lod.distance"},         {"MUL_LATENCY", "timing.mul_latency"}};
     const std::vector<texsim::OutputText> outputs{
         {dir + "/perspective_seeds.hex", hex_table(model, texsim_perspective_seeds)},
         {dir + "/lod_log2.hex", hex_table(model, texsim_lod_log2_table)},
-        {dir + "/perspective.ys", chparam(model, perspective, "texsim_perspective")},
-        {dir + "/lod.ys", chparam(model, lod, "texsim_lod")}};
+        {dir + "/perspective.ys",
+         chparam(model, texsim::rtl::kPerspectiveParameters, "texsim_perspective")},
+        {dir + "/lod.ys", chparam(model, texsim::rtl::kLodParameters, "texsim_lod")}};
     try {
         texsim::write_outputs(outputs);
     } catch (const texsim::InputError& e) {

@@ -1,0 +1,44 @@
+// The RTL's knob parameters (rtl/, docs/rtl.md): which hardware knob each module parameter
+// stands for. One table for rtl_roms (the Yosys parameters of a configuration) and the
+// co-simulation harness (which refuses a build whose parameters differ from the model's knobs).
+#pragma once
+
+#include <span>
+#include <string_view>
+
+namespace texsim::rtl {
+
+struct KnobParameter {
+    const char* name; // the module's parameter
+    const char* knob; // the knob it stands for (docs/configuration.md)
+};
+
+// rtl/perspective/texsim_perspective.sv
+inline constexpr KnobParameter kPerspectiveParameters[] = {
+    {"COEF_BITS", "persp.coef_bits"},
+    {"SEED_INDEX_BITS", "persp.seed_index_bits"},
+    {"SEED_BITS", "persp.seed_bits"},
+    {"NEWTON_STEPS", "persp.newton_steps"},
+    {"RECIP_FRAC_BITS", "persp.recip_frac_bits"},
+    {"UV_FRAC_BITS", "persp.uv_frac_bits"},
+    {"MUL_LATENCY", "timing.mul_latency"}};
+// rtl/lod/texsim_lod.sv
+inline constexpr KnobParameter kLodParameters[] = {
+    {"LOG2_TABLE_BITS", "lod.log2_table_bits"}, {"LOG2_INTERPOLATE", "lod.log2_interpolate"},
+    {"LOG2_FRAC_BITS", "lod.log2_frac_bits"},   {"LAMBDA_FRAC_BITS", "lod.lambda_frac_bits"},
+    {"EXACT_DISTANCE", "lod.distance"},         {"MUL_LATENCY", "timing.mul_latency"}};
+// rtl/common/texsim_fifo.sv, as the chains instantiate it
+inline constexpr KnobParameter kFifoParameters[] = {{"FIFO_DEPTH", "timing.fifo_depth"}};
+
+// The knob parameter `name` of any module stands for, or null.
+inline const char* knob_of(std::string_view name) {
+    for (std::span<const KnobParameter> table :
+         {std::span<const KnobParameter>(kPerspectiveParameters),
+          std::span<const KnobParameter>(kLodParameters),
+          std::span<const KnobParameter>(kFifoParameters)})
+        for (const KnobParameter& p : table)
+            if (name == p.name) return p.knob;
+    return nullptr;
+}
+
+} // namespace texsim::rtl
