@@ -88,7 +88,8 @@ function(rtl_stage stage name config plant)
     set(config_arg ${PROJECT_SOURCE_DIR}/${config})
     set(config_dep ${config_arg})
   endif()
-  set(roms ${dir}/perspective_seeds.hex ${dir}/lod_log2.hex ${dir}/perspective.ys ${dir}/lod.ys)
+  set(roms ${dir}/perspective_seeds.hex ${dir}/lod_log2.hex ${dir}/perspective.ys ${dir}/lod.ys
+      ${dir}/persp_lod.ys)
   add_custom_command(OUTPUT ${roms}
                      COMMAND rtl_roms ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json
                              ${config_arg} ${dir}

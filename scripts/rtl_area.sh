@@ -4,7 +4,7 @@
 # Prints one line per stage: name, cells, flip-flops.
 #   scripts/rtl_area.sh [BUILD_DIR] [CONFIG.json] [STAGE...]
 # CONFIG: a hardware configuration (docs/configuration.md); none or '-': the default knobs.
-# STAGE: perspective, lod (default: both).
+# STAGE: perspective, lod (default: both), or persp_lod (the two chained through a FIFO).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -21,9 +21,15 @@ cfg=$config
 [ "$config" = - ] || cfg=$(realpath "$config")
 "$roms" scenes/regress/plane_checker.json "$cfg" "$work"
 for stage in "${stages[@]}"; do
-  [ -f "$src/$stage/texsim_$stage.sv" ] || { echo "rtl_area.sh: no stage '$stage' (rtl/$stage/texsim_$stage.sv)" >&2; exit 2; }
+  # Each design's files, as rtl/CMakeLists.txt's rtl_sources_STAGE.
+  case "$stage" in
+    perspective|lod) files="$src/common/texsim_pipe_control.sv $src/$stage/texsim_$stage.sv" ;;
+    persp_lod) files="$src/common/texsim_pipe_control.sv $src/common/texsim_fifo.sv
+      $src/perspective/texsim_perspective.sv $src/lod/texsim_lod.sv $src/chain/texsim_persp_lod.sv" ;;
+    *) echo "rtl_area.sh: no design '$stage' (perspective, lod, persp_lod)" >&2; exit 2 ;;
+  esac
+  files=$(echo $files)
   # The design reads its ROM file relative to the working directory, as under Verilator.
-  files="$src/common/texsim_pipe_control.sv $src/$stage/texsim_$stage.sv"
   (cd "$work" && yosys -q -p "read_verilog -sv -defer $files; $(cat $stage.ys);
     hierarchy -top texsim_$stage; synth -flatten -top texsim_$stage;
     tee -q -o $stage.stat stat" > yosys.log 2>&1) ||

@@ -6,13 +6,17 @@
 // The knobs are the scene's, or CONFIG's ('-': none). Writes into DIR (which must exist):
 //   perspective_seeds.hex  the perspective seed table, raw u1.persp.seed_bits
 //   lod_log2.hex           the LOD's log2 table log2(1 + i/2^k), raw u1.lod.log2_frac_bits
-//   perspective.ys, lod.ys the Yosys `chparam` setting each stage's parameters to the knobs
+//   perspective.ys, lod.ys, persp_lod.ys
+//                          the Yosys `chparam` setting each design's parameters to the knobs
 //                          (scripts/rtl_area.sh)
 // One entry a line, entry i on line i, in hex. Exit 2 on bad input (the model's message), no
 // partial output (docs/outputs.md).
 #include <cstdint>
 #include <cstdio>
+#include <initializer_list>
 #include <memory>
+#include <set>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -39,16 +43,19 @@ std::string hex_table(const texsim_model* model, Get get) {
     return text;
 }
 
-// `chparam` of module `top`: each parameter set to its knob's value.
-template <std::size_t N>
-std::string chparam(const texsim_model* model, const texsim::rtl::KnobParameter (&parameters)[N],
+// `chparam` of module `top`: each parameter of the tables (once) set to its knob's value.
+std::string chparam(const texsim_model* model,
+                    std::initializer_list<std::span<const texsim::rtl::KnobParameter>> tables,
                     const char* top) {
     std::string ys = "chparam";
-    for (const texsim::rtl::KnobParameter& p : parameters) {
-        std::int64_t v = 0;
-        texsim_knob(model, p.knob, &v);
-        ys += std::string(" -set ") + p.name + " " + std::to_string(v);
-    }
+    std::set<std::string> set;
+    for (std::span<const texsim::rtl::KnobParameter> table : tables)
+        for (const texsim::rtl::KnobParameter& p : table) {
+            if (!set.insert(p.name).second) continue; // MUL_LATENCY of both stages
+            std::int64_t v = 0;
+            texsim_knob(model, p.knob, &v);
+            ys += std::string(" -set ") + p.name + " " + std::to_string(v);
+        }
     return ys + " " + top + "\n";
 }
 
@@ -71,8 +78,12 @@ int main(int argc, char** argv) {
         {dir + "/perspective_seeds.hex", hex_table(model, texsim_perspective_seeds)},
         {dir + "/lod_log2.hex", hex_table(model, texsim_lod_log2_table)},
         {dir + "/perspective.ys",
-         chparam(model, texsim::rtl::kPerspectiveParameters, "texsim_perspective")},
-        {dir + "/lod.ys", chparam(model, texsim::rtl::kLodParameters, "texsim_lod")}};
+         chparam(model, {texsim::rtl::kPerspectiveParameters}, "texsim_perspective")},
+        {dir + "/lod.ys", chparam(model, {texsim::rtl::kLodParameters}, "texsim_lod")},
+        {dir + "/persp_lod.ys", chparam(model,
+                                        {texsim::rtl::kPerspectiveParameters,
+                                         texsim::rtl::kLodParameters, texsim::rtl::kFifoParameters},
+                                        "texsim_persp_lod")}};
     try {
         texsim::write_outputs(outputs);
     } catch (const texsim::InputError& e) {
