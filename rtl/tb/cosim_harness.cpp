@@ -235,9 +235,12 @@ private:
         for (auto& w : writers) w.publish();
     }
 
-    void report(const char* what, const std::string& text) {
+    // One line of kind `what` (MISMATCH, CYCLES), the first max_report of each: text() makes it
+    // only then (a planted fault gives tens of thousands).
+    template <class Text>
+    void report(const char* what, Text text) {
         if (reported_[what]++ < opt_.max_report)
-            std::printf("%s: %s: %s %s\n", st_.tool(), scene_.c_str(), what, text.c_str());
+            std::printf("%s: %s: %s %s\n", st_.tool(), scene_.c_str(), what, text().c_str());
     }
 
     std::string lookup_name(int object, texsim_binding binding) const {
@@ -339,19 +342,23 @@ private:
                         std::uint64_t model_done) {
         if (rtl_done != model_done) {
             ++counts_.cycle_differences;
-            report("CYCLES", lookup_name(object, binding) + " (" + run.regime + "): the RTL " +
-                                 what + " " + std::to_string(rtl_done) +
-                                 " pixels, the timing model " + std::to_string(model_done));
+            report("CYCLES", [&] {
+                return lookup_name(object, binding) + " (" + run.regime + "): the RTL " + what +
+                       " " + std::to_string(rtl_done) + " pixels, the timing model " +
+                       std::to_string(model_done);
+            });
             return;
         }
         for (std::uint64_t i = 0; i < rtl_done; ++i)
             if (rtl_out[i] != model_out[i]) {
                 ++counts_.cycle_differences;
-                report("CYCLES", lookup_name(object, binding) + " (" + run.regime + ") pixel (" +
-                                     std::to_string(i % std::uint64_t(width_)) + ", " +
-                                     std::to_string(i / std::uint64_t(width_)) + ") " + what +
-                                     " in cycle " + std::to_string(rtl_out[i]) + " by the RTL, " +
-                                     std::to_string(model_out[i]) + " by the timing model");
+                report("CYCLES", [&] {
+                    return lookup_name(object, binding) + " (" + run.regime + ") pixel (" +
+                           std::to_string(i % std::uint64_t(width_)) + ", " +
+                           std::to_string(i / std::uint64_t(width_)) + ") " + what + " in cycle " +
+                           std::to_string(rtl_out[i]) + " by the RTL, " +
+                           std::to_string(model_out[i]) + " by the timing model";
+                });
             }
     }
 
@@ -367,11 +374,13 @@ private:
             const bool gap = i > 0 && in[i] != in[i - 1] + 1;
             if (late || gap) {
                 ++counts_.cycle_differences;
-                report("CYCLES", lookup_name(object, binding) + " pixel " + std::to_string(i) +
-                                     ": latency " + std::to_string(out[i] + 1 - in[i]) +
-                                     " (timing model " + std::to_string(latency) + "), accepted " +
-                                     std::to_string(i > 0 ? in[i] - in[i - 1] : 1) +
-                                     " cycles after the previous (II 1)");
+                report("CYCLES", [&] {
+                    return lookup_name(object, binding) + " pixel " + std::to_string(i) +
+                           ": latency " + std::to_string(out[i] + 1 - in[i]) + " (timing model " +
+                           std::to_string(latency) + "), accepted " +
+                           std::to_string(i > 0 ? in[i] - in[i - 1] : 1) +
+                           " cycles after the previous (II 1)";
+                });
             }
         }
     }
@@ -379,7 +388,12 @@ private:
     void check_output(texsim_model* model, int object, texsim_binding binding, const StageRtl& rtl,
                       std::uint64_t seq) {
         const int x = int(seq % std::uint64_t(width_)), y = int(seq / std::uint64_t(width_));
-        std::vector<std::int64_t> got(fields_.size()), want(fields_.size());
+        // Buffers kept from pixel to pixel (an allocation per pixel is most of the time under
+        // the sanitizers' malloc unwinding).
+        std::vector<std::int64_t>& got = got_;
+        std::vector<std::int64_t>& want = want_;
+        got.assign(fields_.size(), 0);
+        want.assign(fields_.size(), 0);
         rtl.outputs(got.data());
         const unsigned hard = st_.expected(model, object, binding, x, y, want.data());
         ++counts_.pixels;
@@ -396,15 +410,17 @@ private:
         for (std::size_t i = 0; i < fields_.size(); ++i)
             if (got[i] != want[i]) {
                 ++counts_.field_mismatches;
-                char text[256];
-                std::snprintf(text, sizeof text,
-                              "object %d binding %d pixel (%d, %d) field %s.%s: rtl %lld (0x%llx), "
-                              "model %lld (0x%llx)",
-                              object, int(binding), x, y, st_.output_stage(),
-                              fields_[i].name.c_str(), (long long)got[i],
-                              (unsigned long long)got[i], (long long)want[i],
-                              (unsigned long long)want[i]);
-                report("MISMATCH", text);
+                report("MISMATCH", [&] {
+                    char text[256];
+                    std::snprintf(text, sizeof text,
+                                  "object %d binding %d pixel (%d, %d) field %s.%s: rtl %lld "
+                                  "(0x%llx), model %lld (0x%llx)",
+                                  object, int(binding), x, y, st_.output_stage(),
+                                  fields_[i].name.c_str(), (long long)got[i],
+                                  (unsigned long long)got[i], (long long)want[i],
+                                  (unsigned long long)want[i]);
+                    return std::string(text);
+                });
             }
     }
 
@@ -423,6 +439,7 @@ private:
     bool tracing_ = false;
     std::unique_ptr<Waves> waves_;
     std::vector<TraceRecord> records_[2]; // RTL, model
+    std::vector<std::int64_t> got_, want_;
 };
 
 // A decimal option value, or exit 2 naming the option.
