@@ -505,14 +505,10 @@ void Pipeline::evaluate_span(int x0, int y, int count, PixelResult* out) const {
                 nums.v = sc.v.data();
                 nums.w = sc.w.data();
                 if (s == texture_slot && texture_slot > 0) {
-                    for (int c = 0; c < seen; ++c) {
-                        std::array<Rgba8, kMaxChainLinks> links{};
-                        for (std::size_t l = 0; l < texture_slot; ++l)
-                            links[l] = sc.stages[l][std::size_t(c)].tri.color;
-                        const ChainOffset o = chain_offset_of(plane, links.data());
-                        sc.du[std::size_t(c)] = o.du.raw();
-                        sc.dv[std::size_t(c)] = o.dv.raw();
-                    }
+                    chain_offsets(
+                        plane, seen,
+                        [&](std::size_t l, std::size_t c) { return sc.stages[l][c].tri.color; },
+                        sc.du.data(), sc.dv.data());
                     nums.du = sc.du.data();
                     nums.dv = sc.dv.data();
                 }

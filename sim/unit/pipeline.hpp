@@ -239,6 +239,19 @@ private:
                      SampleResult& r, const Moved* moved) const;
     // The offsets of plane p's chain from its links' colours (links[k]: link k's sample).
     ChainOffset chain_offset_of(const PlaneSetup& p, const Rgba8* links) const;
+    // The same for a batch's pixels c < count, link l's colour colour(l, c): raw TexCoord
+    // offsets into du[c], dv[c] (what FastSampler::Numerators takes).
+    template <class ColourOf>
+    void chain_offsets(const PlaneSetup& p, int count, ColourOf colour, std::int64_t* du,
+                       std::int64_t* dv) const {
+        for (int c = 0; c < count; ++c) {
+            std::array<Rgba8, kMaxChainLinks> links{};
+            for (std::size_t l = 0; l < p.chain.size(); ++l) links[l] = colour(l, std::size_t(c));
+            const ChainOffset o = chain_offset_of(p, links.data());
+            du[c] = o.du.raw();
+            dv[c] = o.dv.raw();
+        }
+    }
     // A pixel of (x, y) as the background leaves it: no object, the background colour.
     void reset(PixelResult& px, int x, int y) const;
     // The rest of a pixel whose visible plane px.object is set: its lookups (`lookup(t, r,

@@ -120,14 +120,10 @@ bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out,
             const std::size_t chained = plane.chain.size();
             for (std::size_t l = 0; l < chained; ++l)
                 batch(plane.chain[l].texture, links[l].data(), FastSampler::Outputs::All, false);
-            for (int c = 0; c < seen && chained > 0; ++c) {
-                std::array<Rgba8, kMaxChainLinks> colours{};
-                for (std::size_t l = 0; l < chained; ++l)
-                    colours[l] = links[l][std::size_t(c)].color;
-                const ChainOffset o = chain_offset_of(plane, colours.data());
-                du[std::size_t(c)] = o.du.raw();
-                dv[std::size_t(c)] = o.dv.raw();
-            }
+            if (chained > 0)
+                chain_offsets(
+                    plane, seen, [&](std::size_t l, std::size_t c) { return links[l][c].color; },
+                    du.data(), dv.data());
             batch(*plane.texture, samples.data(), outputs, chained > 0);
             add(*plane.texture, samples.data());
             for (std::size_t l = 0; l < chained; ++l) add(plane.chain[l].texture, links[l].data());
@@ -259,14 +255,11 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
                 const std::size_t chained = plane.chain.size();
                 for (std::size_t l = 0; l < chained; ++l)
                     lookups(plane.chain[l].texture, {link_colours[l].data()});
-                for (int c = 0; c < seen && chained > 0; ++c) {
-                    std::array<Rgba8, kMaxChainLinks> colours{};
-                    for (std::size_t l = 0; l < chained; ++l)
-                        colours[l] = link_colours[l][std::size_t(c)];
-                    const ChainOffset o = chain_offset_of(plane, colours.data());
-                    du[std::size_t(c)] = o.du.raw();
-                    dv[std::size_t(c)] = o.dv.raw();
-                }
+                if (chained > 0)
+                    chain_offsets(
+                        plane, seen,
+                        [&](std::size_t l, std::size_t c) { return link_colours[l][c]; }, du.data(),
+                        dv.data());
                 if (all) {
                     lookups(*plane.texture, {out + base}, chained > 0);
                     continue;
