@@ -14,6 +14,7 @@ packages=(
   verilator                           # rtl/: the DPI-C scoreboard and the RTL co-simulation
   yosys                               # rtl/: area of the RTL stages (scripts/rtl_area.sh)
   libzstd-dev zstd                    # .zst traces; the zstd CLI checks them independently
+  libsquish-dev                       # BC1/BC3: the reference decoder, the tests' DDS files
   slurmctld slurmd slurm-client munge # texsim regress --slurm; the slurm test starts its own
   gtkwave                             # opens the timing model's VCD waveforms; vcd2fst checks them
   python3-openvdb dcmtk               # tests write the .vdb and DICOM volume files they load

@@ -20,6 +20,9 @@ set(TEXSIM_MODEL_SOURCES
     lod/lod_setup.cpp
     lod/lod_unit.cpp
     lod/surface_lod.cpp
+    blockcodec/block_decode.cpp
+    blockcodec/block_decode_golden.cpp
+    blockcodec/dds.cpp
     address/texture.cpp
     address/glyphs.cpp
     address/address.cpp

@@ -10,7 +10,7 @@ target_link_libraries(texsim_doctest_main PUBLIC doctest::doctest)
 # Either may add `slow` (over a minute on a 2-core machine, Release). `ctest -L unit` is the
 # quick subset, `ctest -LE slow` everything but the slow ones.
 set(TEXSIM_UNIT_TESTS
-  test_address test_contour test_contour_lanes test_fast_sampler test_fixed_exhaustive
+  test_address test_blockcodec test_contour test_contour_lanes test_fast_sampler test_fixed_exhaustive
   test_fixed_random test_geometry test_lod test_oiio_crosscheck test_perspective
   test_properties test_shading test_texture test_timing test_trace test_trilinear
   test_volume_mapping test_volume_texture)
@@ -52,6 +52,24 @@ endforeach()
 foreach(name ${TEXSIM_E2E_TESTS})
   texsim_add_doctest(${name} e2e)
 endforeach()
+# libsquish (Debian's libsquish-dev, a static library): the BC1/BC3 reference decoder the block
+# decoder is checked against, and the compressor of the DDS files the tests write
+# (tests/dds_writer.hpp); make_dds writes the scenes' DDS textures (docs/scenes.md).
+find_path(TEXSIM_SQUISH_INCLUDE squish.h REQUIRED)
+find_library(TEXSIM_SQUISH_LIBRARY squish REQUIRED)
+add_library(texsim_squish INTERFACE)
+target_include_directories(texsim_squish INTERFACE ${TEXSIM_SQUISH_INCLUDE})
+target_link_libraries(texsim_squish INTERFACE ${TEXSIM_SQUISH_LIBRARY})
+target_link_libraries(test_blockcodec PRIVATE texsim_squish)
+target_include_directories(test_blockcodec PRIVATE ${PROJECT_SOURCE_DIR}/src)
+add_executable(make_dds make_dds.cpp)
+target_link_libraries(make_dds PRIVATE texsim_model texsim_squish)
+# The committed scene texture is what make_dds writes today (its bytes, not just its pixels).
+add_test(NAME make_dds.scene_texture
+  COMMAND sh -c "\"$1\" bc1 64 64 \"$2\" && cmp \"$2\" scenes/plane_bc1.dds"
+          sh $<TARGET_FILE:make_dds> ${CMAKE_CURRENT_BINARY_DIR}/plane_bc1.dds
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(make_dds.scene_texture PROPERTIES LABELS unit)
 # The image I/O module's loader, in-process and by path (src/image_io/image_io.hpp).
 target_include_directories(test_image_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(test_image_io PRIVATE TEXSIM_IMAGE_IO_MODULE="$<TARGET_FILE:texsim_oiio>")

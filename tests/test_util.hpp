@@ -119,9 +119,9 @@ inline std::string read_all(const std::string& path) {
 
 // The regression scenes of the planar pipeline (SPEC §7's accuracy rows apply to them).
 inline const std::vector<std::string>& planar_regression_scenes() {
-    static const std::vector<std::string> scenes{"scenes/regress/plane_checker.json",
-                                                 "scenes/regress/plane_mips.json",
-                                                 "scenes/regress/plane_contour.json"};
+    static const std::vector<std::string> scenes{
+        "scenes/regress/plane_checker.json", "scenes/regress/plane_mips.json",
+        "scenes/regress/plane_contour.json", "scenes/regress/plane_bc1.json"};
     return scenes;
 }
 

@@ -10,8 +10,13 @@
 //   local  = i & 7 (3 bits) at the fine level, i & 3 (2 bits) at the coarse level
 //   weight = α, address.subtexel_bits
 //   drop   = the fraction bits below α, dropped
-// with the paper's grid offset du = 0 (uncompressed maps): fu = ((fiu − du) & 7) + (du & 3).
-// i is the wrapped i0 (−1 for a border texel: block −1, local all ones).
+// of i − du_L, du_L = du >> L the offset of a compressed map's block grid at level L (0 for
+// uncompressed maps): the paper's fu = ((fiu − du) & 7) + (du & 3) is local + (du_L & 3), its
+// cu = ((ciu − du/2) & 3) + ((du/2) & 3) the coarse local + (du_L & 3) (du/2 of the fine level
+// is the coarse level's du_L). i is the wrapped i0 (−1 for a border texel: block −1).
+//
+// A block-compressed texture's addresses are those of the compressed blocks (8 or 16 bytes)
+// holding the texels, levels one after another as the DDS stores them (compressed_block_offset).
 //
 // Addresses are byte offsets of 4-byte texels in the tiled layout: 4×4 blocks (texel index =
 // one nibble: v1 u1 v0 u0), blocks in Morton order inside 8×8-block superblocks (32×32
@@ -21,6 +26,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "texsim/fixed.hpp"
@@ -35,8 +41,8 @@ namespace texsim {
 using TexelWeight = UFixed<8, 0>;
 
 struct CoordSplit {
-    std::int32_t block = 0; // i >> 3 (fine) or i >> 2 (coarse), after wrapping
-    std::uint8_t local = 0; // i & 7 (fine) or i & 3 (coarse)
+    std::int32_t block = 0; // (i − du_L) >> 3 (fine) or >> 2 (coarse), after wrapping
+    std::uint8_t local = 0; // (i − du_L) & 7 (fine) or & 3 (coarse)
     TexelWeight weight;     // α
     std::uint32_t drop = 0; // fraction bits below α (8 + L − subtexel_bits of them, ≤ 22)
 };
@@ -71,6 +77,11 @@ struct AddressSetup {
     // 4×4 (80 texels, 320 bytes); byte offset of each pair's region (one per level).
     std::vector<std::uint32_t> pair_base;
     std::uint32_t pair_bytes = 0;
+    // A block-compressed chain: its format and grid offset, and each level's first block's
+    // byte offset (levels one after another, blocks row-major: the DDS's order).
+    std::optional<BlockGrid> grid;
+    std::vector<std::uint32_t> block_base;
+    std::uint32_t block_bytes_total = 0;
 };
 
 // What the address lane code (src/address/footprint-inl.h) reads, for the unit here and the
@@ -153,6 +164,14 @@ constexpr std::uint32_t tiled_row(int j, int width) {
 }
 constexpr std::uint32_t tiled_offset(int i, int j, int width) {
     return tiled_column(i) + tiled_row(j, width);
+}
+// A compressed chain's (s.grid set): byte offset of the block holding texel (i, j), 0 … size−1,
+// of level L: block_base[L] + the stored block's index (stored_texel) · block_bytes.
+inline std::uint32_t compressed_block_offset(const AddressSetup& s, int level, int i, int j) {
+    const auto& size = s.level_size[std::size_t(level)];
+    const StoredTexel t = stored_texel(*s.grid, level, i, j, size[0], size[1]);
+    return s.block_base[std::size_t(level)] +
+           std::uint32_t(t.block) * std::uint32_t(block_bytes(s.grid->format));
 }
 // Row-major byte offset of texel (i, j) inside a level of width w.
 constexpr std::uint32_t row_major_offset(int i, int j, int width) {

@@ -32,13 +32,14 @@ struct Camera {
     double pixel_aspect = 1;
 };
 
-enum class TextureKind { Image, Checker, MipColors, ContourGlyphs };
+enum class TextureKind { Image, Checker, MipColors, ContourGlyphs, Dds };
 
 struct TextureDesc {
     std::string name;
     TextureKind kind = TextureKind::Checker;
-    std::string file; // Image: resolved path
-    int width = 256;  // procedural kinds: level-0 size in texels, 1..16384
+    std::string file;                      // Image, Dds: resolved path
+    std::array<int, 2> block_offset{0, 0}; // Dds: du, dv, 0 … 3 (the block grid's offset)
+    int width = 256;                       // procedural kinds: level-0 size in texels, 1..16384
     int height = 256;
     int squares = 8; // Checker: squares along each side
     std::array<Rgba8, 2> colors{Rgba8{255, 255, 255, 255}, Rgba8{0, 0, 0, 255}}; // Checker

@@ -9,9 +9,11 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "texsim/blockcodec.hpp"
 #include "texsim/texel.hpp"
 
 namespace texsim {
@@ -20,22 +22,58 @@ struct TextureDesc; // texsim/scene.hpp
 
 struct MipLevel {
     int width = 0, height = 0;
-    std::vector<Rgba8> texels; // row-major, row 0 = t 0 (top)
+    // Row-major, row 0 = t 0 (top). A block-compressed level: every texel decoded once when
+    // the texture is built, by texel_at (the decoder stage), for the batched path's gathers.
+    std::vector<Rgba8> texels;
+    // A block-compressed level: its blocks as the DDS stores them (row-major, ⌈w/4⌉ × ⌈h/4⌉,
+    // block_bytes(format) each); empty for an uncompressed level.
+    std::vector<std::uint8_t> blocks;
     const Rgba8& at(int i, int j) const { return texels[std::size_t(j) * width + i]; }
     Rgba8& at(int i, int j) { return texels[std::size_t(j) * width + i]; }
 };
 
+// A block-compressed chain's format and the offset of its block grid against the texel grid
+// (the paper's du, dv; docs/stage_blockcodec.md): at level L the grid is offset by du >> L,
+// dv >> L (the paper's du/2 one level down), so the texture's texel (i, j) of level L is the
+// stored texel ((i − (du >> L)) mod w_L, (j − (dv >> L)) mod h_L).
+struct BlockGrid {
+    BlockFormat format = BlockFormat::Bc1;
+    int du = 0, dv = 0; // level 0's offset, 0 … 3 each
+};
+
 struct MipChain {
     std::string name;
-    std::vector<MipLevel> levels; // level 0 first
+    std::vector<MipLevel> levels;        // level 0 first
+    std::optional<BlockGrid> compressed; // a "dds" texture: levels hold blocks
     int levels_count() const { return int(levels.size()); }
 };
+
+// Where texel (i, j) (0 … w−1, 0 … h−1) of level L of a compressed chain is stored: its
+// block (row-major in the level) and its position (x, y) in the block.
+struct StoredTexel {
+    int block = 0, x = 0, y = 0;
+};
+constexpr int grid_offset(int offset, int level) {
+    return offset >> level;
+}
+constexpr StoredTexel stored_texel(const BlockGrid& g, int level, int i, int j, int w, int h) {
+    const int si = ((i - grid_offset(g.du, level)) % w + w) % w;
+    const int sj = ((j - grid_offset(g.dv, level)) % h + h) % h;
+    return {(sj >> 2) * ((w + 3) >> 2) + (si >> 2), si & 3, sj & 3};
+}
+// The texel the functional fetch reads: an uncompressed level's texel, or a compressed
+// level's decoded from its block by decode_texel.
+Rgba8 texel_at(const MipChain& chain, int level, int i, int j);
 
 // (sum of the four + 2) >> 2 per channel; the same in the golden (exact integers).
 MipLevel box_filter(const MipLevel& fine);
 MipChain build_mip_chain(std::string name, MipLevel level0);
 // Sizes of every level of a w × h chain (the rule above), level 0 first.
 std::vector<std::array<int, 2>> mip_sizes(int width, int height);
+// A "dds" texture: the file's blocks and every stored level (no box filter; the chain has as
+// many levels as the file), the grid offset (du, dv), the decoded texels.
+MipChain make_compressed_chain(std::string name, const std::string& file, int du, int dv,
+                               const std::string& where = "");
 // From the scene's description: loads the image or runs the generator; an InputError names
 // desc.where (the scene file and JSON path) and the image file. MipColors gives each level its
 // own flat colour (palette in docs).

@@ -33,6 +33,9 @@ void print_scene(std::ostream& out, const Scene& s) {
         out << "  " << t.name << ": " << to_string(t.kind);
         if (t.kind == TextureKind::Image)
             out << " " << t.file;
+        else if (t.kind == TextureKind::Dds)
+            out << " " << t.file << ", block_offset " << t.block_offset[0] << " "
+                << t.block_offset[1];
         else
             out << " " << t.width << "x" << t.height;
         out << "\n";

@@ -45,12 +45,13 @@ struct RenderArgs {
     }
 };
 
-// The files a run reads: the scene, its hardware file, its image textures and height images.
+// The files a run reads: the scene, its hardware file, its image and DDS textures and height
+// images.
 std::vector<std::string> scene_inputs(const Scene& s) {
     std::vector<std::string> in{s.file};
     if (!s.hardware_file.empty()) in.push_back(s.hardware_file);
     for (const TextureDesc& t : s.textures)
-        if (t.kind == TextureKind::Image) in.push_back(t.file);
+        if (t.kind == TextureKind::Image || t.kind == TextureKind::Dds) in.push_back(t.file);
     for (const Object& o : s.objects)
         if (!o.heights.file.empty()) in.push_back(o.heights.file);
     return in;

@@ -27,23 +27,29 @@ TextureMemory::TextureMemory(const Pipeline& p, Layout layout, int line_bytes)
         r.base = next;
         r.size = setup.level_size;
         std::uint64_t bytes = 0;
-        switch (layout) {
-        case Layout::RowMajor: {
-            for (const auto& s : setup.level_size) {
-                r.level_base.push_back(bytes);
-                bytes += std::uint64_t(s[0]) * std::uint64_t(s[1]) * 4;
+        if (setup.grid) {
+            // Compressed blocks in the DDS's order whatever the layout of the others.
+            r.level_base.assign(setup.block_base.begin(), setup.block_base.end());
+            bytes = setup.block_bytes_total;
+            r.compressed = setup;
+        } else
+            switch (layout) {
+            case Layout::RowMajor: {
+                for (const auto& s : setup.level_size) {
+                    r.level_base.push_back(bytes);
+                    bytes += std::uint64_t(s[0]) * std::uint64_t(s[1]) * 4;
+                }
+                break;
             }
-            break;
-        }
-        case Layout::Tiled:
-            r.level_base.assign(setup.level_base.begin(), setup.level_base.end());
-            bytes = setup.tiled_bytes;
-            break;
-        case Layout::MipPair:
-            r.level_base.assign(setup.pair_base.begin(), setup.pair_base.end());
-            bytes = setup.pair_bytes;
-            break;
-        }
+            case Layout::Tiled:
+                r.level_base.assign(setup.level_base.begin(), setup.level_base.end());
+                bytes = setup.tiled_bytes;
+                break;
+            case Layout::MipPair:
+                r.level_base.assign(setup.pair_base.begin(), setup.pair_base.end());
+                bytes = setup.pair_bytes;
+                break;
+            }
         next = align_up(next + bytes);
         textures_.push_back(std::move(r));
     }
@@ -71,7 +77,9 @@ void TextureMemory::add_level(std::size_t texture, int level, const std::array<s
     for (int k = 0; k < 4; ++k) {
         const std::int32_t ti = i[std::size_t(k & 1)], tj = j[std::size_t(k >> 1)];
         if (ti < 0 || tj < 0) continue; // the border colour: no texel fetched
-        const std::uint64_t addr = address<L>(r, level, ti, tj, pair_fine);
+        const std::uint64_t addr =
+            r.compressed ? r.base + compressed_block_offset(*r.compressed, level, ti, tj)
+                         : address<L>(r, level, ti, tj, pair_fine);
         w.lines.add_distinct(addr / std::uint64_t(line_bytes_));
     }
 }

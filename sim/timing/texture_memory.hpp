@@ -7,11 +7,16 @@
 //   mip_pair:  a lookup of level L alone, or the fine level L of a trilinear pair, reads pair
 //              region L (fine texels); the coarse level L+1 of that pair reads the same region
 //              (its 16 coarse texels per 8×8 block): pair_base[L] + mip_pair_offset(…)
+//   a block-compressed texture (BC1 0.5, BC3 1 byte a texel), in any layout: its blocks as the
+//              DDS stores them, level L at AddressSetup::block_base[L], a texel's block at
+//              + compressed_block_offset(…) (the address stage's, the grid offset du, dv
+//              included); a line holds line_bytes / 8 BC1 or line_bytes / 16 BC3 blocks.
 // Texture k starts at the sum of the sizes of textures 0 … k−1 in this layout, each rounded up
 // to 4 KiB. Border texels are not fetched.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "timing/transaction.hpp"
@@ -39,8 +44,9 @@ public:
 private:
     struct TextureRange {
         std::uint64_t base = 0;
-        std::vector<std::array<int, 2>> size;  // (w, h) per level
-        std::vector<std::uint64_t> level_base; // per level, in this layout
+        std::vector<std::array<int, 2>> size;   // (w, h) per level
+        std::vector<std::uint64_t> level_base;  // per level, in this layout
+        std::optional<AddressSetup> compressed; // a block-compressed chain's address setup
     };
     void add_lookup(const MipChain* chain, const SampleResult& s, PixelWork& w) const;
     template <class Level>

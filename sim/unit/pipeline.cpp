@@ -91,10 +91,11 @@ LocalFilterFn local_filter_function(Filter f) {
 }
 
 Quad fetch_quad(const MipChain& chain, const LevelAddress& a, const Rgba8& border) {
-    const MipLevel& l = chain.levels[a.level];
     Quad q;
     for (int k = 0; k < 4; ++k) {
-        q[k] = (a.border_mask >> k & 1) ? border : l.at(a.i[k & 1], a.j[k >> 1]);
+        // texel_at: a compressed level's texel through the block decoder.
+        q[k] =
+            (a.border_mask >> k & 1) ? border : texel_at(chain, a.level, a.i[k & 1], a.j[k >> 1]);
     }
     return q;
 }

@@ -66,6 +66,15 @@ AddressSetup make_address_setup(const MipChain& chain, const TextureBinding& b) 
     }
     s.tiled_bytes = tiled;
     s.pair_bytes = pair;
+    if (chain.compressed) {
+        s.grid = chain.compressed;
+        std::uint32_t blocks = 0;
+        for (const MipLevel& l : chain.levels) {
+            s.block_base.push_back(blocks);
+            blocks += std::uint32_t(l.blocks.size());
+        }
+        s.block_bytes_total = blocks;
+    }
     return s;
 }
 

@@ -100,8 +100,11 @@ void AddressUnit::complete(const AddressSetup& s, LevelAddress& out,
                            const std::array<std::uint32_t, 2>& frac, bool fine) const {
     const int level = out.level;
     const int w = s.level_size[std::size_t(level)][0];
-    // The four numbers: block and local of the wrapped i0 (j0), du = dv = 0; the weight is α
-    // (β), `drop` the fraction bits below it.
+    // The four numbers: block and local of the wrapped i0 (j0) in the level's block grid,
+    // offset by du_L, dv_L (0 unless compressed); the weight is α (β), `drop` the fraction
+    // bits below it.
+    const int du = s.grid ? grid_offset(s.grid->du, level) : 0;
+    const int dv = s.grid ? grid_offset(s.grid->dv, level) : 0;
     const bool nearest = s.filter == Filter::Nearest;
     const int drop_bits = TexCoord::frac_bits + level - (nearest ? 0 : subtexel_bits_);
     const std::uint32_t drop_mask = nearest ? ~0u : (std::uint32_t(1) << drop_bits) - 1;
@@ -110,10 +113,11 @@ void AddressUnit::complete(const AddressSetup& s, LevelAddress& out,
     out.su.drop = frac[0] & drop_mask;
     out.sv.drop = frac[1] & drop_mask;
     const int shift = fine ? 3 : 2;
-    out.su.block = out.i[0] >> shift;
-    out.sv.block = out.j[0] >> shift;
-    out.su.local = std::uint8_t(fine ? paper_fine_local(out.i[0]) : paper_coarse_local(out.i[0]));
-    out.sv.local = std::uint8_t(fine ? paper_fine_local(out.j[0]) : paper_coarse_local(out.j[0]));
+    const int local_mask = fine ? 7 : 3;
+    out.su.block = (out.i[0] - du) >> shift;
+    out.sv.block = (out.j[0] - dv) >> shift;
+    out.su.local = std::uint8_t((out.i[0] - du) & local_mask);
+    out.sv.local = std::uint8_t((out.j[0] - dv) & local_mask);
     const std::uint32_t base = s.level_base[std::size_t(level)];
     const std::array<std::uint32_t, 2> column = {tiled_column(out.i[0]), tiled_column(out.i[1])};
     const std::array<std::uint32_t, 2> row = {tiled_row(out.j[0], w), tiled_row(out.j[1], w)};
@@ -122,6 +126,8 @@ void AddressUnit::complete(const AddressSetup& s, LevelAddress& out,
         if (out.i[k & 1] < 0 || out.j[k >> 1] < 0) {
             out.border_mask = std::uint8_t(out.border_mask | (1 << k));
             out.addr[k] = 0;
+        } else if (s.grid) {
+            out.addr[k] = compressed_block_offset(s, level, out.i[k & 1], out.j[k >> 1]);
         } else {
             out.addr[k] = base + column[k & 1] + row[k >> 1];
         }

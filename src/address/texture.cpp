@@ -8,6 +8,7 @@
 
 #include "core/strict_json.hpp"
 #include "image_io/image_io.hpp"
+#include "texsim/dds.hpp"
 #include "texsim/error.hpp"
 #include "texsim/scene.hpp"
 
@@ -163,8 +164,43 @@ MipLevel load_image(const std::string& file, const std::string& where) {
     return l;
 }
 
+Rgba8 texel_at(const MipChain& chain, int level, int i, int j) {
+    const MipLevel& l = chain.levels[std::size_t(level)];
+    if (!chain.compressed) return l.at(i, j);
+    const BlockFormat f = chain.compressed->format;
+    const StoredTexel t = stored_texel(*chain.compressed, level, i, j, l.width, l.height);
+    return decode_texel(f, load_block(f, &l.blocks[std::size_t(t.block) * block_bytes(f)]), t.x,
+                        t.y);
+}
+
+MipChain make_compressed_chain(std::string name, const std::string& file, int du, int dv,
+                               const std::string& where) {
+    DdsImage dds = read_dds(file, where);
+    MipChain chain;
+    chain.name = std::move(name);
+    chain.compressed = BlockGrid{dds.format, du, dv};
+    for (DdsLevel& d : dds.levels) {
+        MipLevel l;
+        l.width = d.width;
+        l.height = d.height;
+        l.blocks = std::move(d.bytes);
+        chain.levels.push_back(std::move(l));
+    }
+    // The batched path gathers decoded texels: each made by the one decoder, through texel_at.
+    for (int L = 0; L < chain.levels_count(); ++L) {
+        MipLevel& l = chain.levels[std::size_t(L)];
+        l.texels.resize(std::size_t(l.width) * std::size_t(l.height));
+        for (int j = 0; j < l.height; ++j)
+            for (int i = 0; i < l.width; ++i) l.at(i, j) = texel_at(chain, L, i, j);
+    }
+    return chain;
+}
+
 MipChain make_texture(const TextureDesc& desc) {
     switch (desc.kind) {
+    case TextureKind::Dds:
+        return make_compressed_chain(desc.name, desc.file, desc.block_offset[0],
+                                     desc.block_offset[1], desc.where);
     case TextureKind::Image:
         return build_mip_chain(desc.name, load_image(desc.file, desc.where));
     case TextureKind::Checker:

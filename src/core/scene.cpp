@@ -9,6 +9,7 @@
 #include "core/scene_volume_parse.hpp"
 #include "core/strict_json.hpp"
 #include "image_io/image_io.hpp"
+#include "texsim/dds.hpp"
 #include "texsim/error.hpp"
 #include "texsim/texture.hpp"
 
@@ -69,17 +70,29 @@ void require_regular_file(const JsonNode& node, const std::string& path, const c
 }
 
 TextureDesc parse_texture(const std::string& name, const JsonNode& node) {
-    JsonObject o(node, {"type", "file", "size", "squares", "colors", "text"});
+    JsonObject o(node, {"type", "file", "size", "squares", "colors", "text", "block_offset"});
     TextureDesc t;
     t.name = name;
     t.where = node.where();
-    t.kind = TextureKind(o.at("type").choice({"image", "checker", "mip_colors", "contour_glyphs"}));
+    t.kind = TextureKind(
+        o.at("type").choice({"image", "checker", "mip_colors", "contour_glyphs", "dds"}));
     if (t.kind == TextureKind::Image) {
         const JsonNode f = o.at("file");
         t.file = resolve(node.file(), f.string());
         t.where = f.where();
         check_image_header(t.file, t.where); // the pixels are read when the pipeline is built
+    } else if (t.kind == TextureKind::Dds) {
+        const JsonNode f = o.at("file");
+        t.file = resolve(node.file(), f.string());
+        t.where = f.where();
+        require_regular_file(f, t.file, "DDS file");
+        read_dds(t.file, t.where, /*header_only=*/true); // the blocks: when the pipeline is built
+        if (auto n = o.get("block_offset")) {
+            const auto e = n->array(2, 2);
+            t.block_offset = {int(e[0].integer(0, 3)), int(e[1].integer(0, 3))};
+        }
     } else {
+        if (auto n = o.get("block_offset")) n->fail("'block_offset' applies to type \"dds\" only");
         const auto sz = size2(o.at("size"), 1, kMaxTextureSize);
         t.width = sz[0];
         t.height = sz[1];
@@ -399,6 +412,8 @@ const char* to_string(TextureKind k) {
         return "checker";
     case TextureKind::MipColors:
         return "mip_colors";
+    case TextureKind::Dds:
+        return "dds";
     case TextureKind::ContourGlyphs:
         return "contour_glyphs";
     }
