@@ -314,8 +314,8 @@ std::vector<std::uint8_t> oiio_pixels(const std::string& path, int w, int h) {
 
 } // namespace
 
-TEST_CASE("DDS files: libsquish's blocks read back, every level; OpenImageIO's pixels as "
-          "its measured rule, within 1 of ours") {
+TEST_CASE("DDS files: libsquish's blocks read back at every level, OpenImageIO's pixels "
+          "as its measured rule and within 1 of ours") {
     TempDir dir;
     for (BlockFormat f : {BlockFormat::Bc1, BlockFormat::Bc3}) {
         // The pattern (libsquish's compression, every level) at two sizes, and 256 × 256 texels
@@ -545,11 +545,24 @@ TEST_CASE("timing: compressed blocks through the cache - BC1 0.5 and BC3 1 byte 
     // i = (x, x + 1) for x = 0 … 62 at level 0, 64-byte lines:
     //   BC1: texel i's block is i >> 2, at byte 8·(i >> 2) of row 0 of blocks (j < 4): line
     //        i >> 5. x = 0 … 30 touch line 0 only; x = 31 touches lines 0 and 1 (texels 31,
-    //        32); with du = 1 stored column i − 1: x = 31 reads columns 30, 31 (line 0 only)
-    //        and x = 32 reads 31, 32 (lines 0 and 1).
-    //   BC3: 16-byte blocks: line i >> 4; x = 15, 31, 47 straddle two lines.
+    //        32); with du = 1 stored column (i − 1) mod 64: x = 0 reads columns 63 and 0
+    //        (lines 1 and 0), x = 31 reads 30, 31 (line 0 only), x = 32 reads 31, 32 (lines 0
+    //        and 1).
+    //   BC3: 16-byte blocks: line i >> 4; x = 15, 31, 47 straddle two lines (du = 1: x = 0
+    //        (lines 3 and 0), 16, 32, 48).
     // A sweep of all 63 footprints reads 2 lines (BC1, 128 bytes) or 4 (BC3, 256 bytes) once
     // each: cold misses only, in a cache that holds them all.
+    // Cycles (default knobs, test_timing.cpp's header): pixel k issued at k has its tag check
+    // at 26 + k (1 + 17 + 6 + 2) and, were it a hit, its read at 27 + k. Pixel 0 misses line 0 at
+    // its tag check (26): the request leaves at 27, data from 227, usable at 231 (4 transfer
+    // cycles), 204 cycles late; the
+    // pixels behind it read one per cycle from 231, pixel k at 231 + k (the fragment FIFO of
+    // 256 holds them all). A line first needed by pixel k misses at 26 + k and is usable at
+    // 26 + k + 1 + 200 + 4 = 231 + k, exactly its read slot (the bus is free: one line per ≥ 15
+    // pixels), so no later miss adds a cycle: cycles = 63 + 31 + 204 = 298 for BC1 and BC3 with
+    // du = 0. With du = 1 pixel 0's texel 0 is stored in column 63 (the last block of the
+    // row: line 1 of BC1, line 3 of BC3), so pixel 0 misses two lines and the second waits for
+    // the bus: usable at 235, + 4: 302.
     TempDir dir;
     for (BlockFormat f : {BlockFormat::Bc1, BlockFormat::Bc3}) {
         dir.write("t.dds", texsim::testing::dds_test_file(f, 64, 64));
@@ -603,6 +616,8 @@ TEST_CASE("timing: compressed blocks through the cache - BC1 0.5 and BC3 1 byte 
             const std::uint64_t lines = f == BlockFormat::Bc1 ? 2 : 4;
             CHECK(st.cache_misses == lines);
             CHECK(st.bytes_read == 64 * lines);
+            CAPTURE(du);
+            CHECK(st.cycles == 63u + 31 + 204 + (du == 1 ? 4 : 0));
         }
     }
 }
