@@ -57,8 +57,10 @@ constexpr int grid_offset(int offset, int level) {
     return offset >> level;
 }
 constexpr StoredTexel stored_texel(const BlockGrid& g, int level, int i, int j, int w, int h) {
-    const int si = ((i - grid_offset(g.du, level)) % w + w) % w;
-    const int sj = ((j - grid_offset(g.dv, level)) % h + h) % h;
+    // i − du_L is below 0 only for the first du_L ≤ 3 texels: the modulus only there.
+    int si = i - grid_offset(g.du, level), sj = j - grid_offset(g.dv, level);
+    if (si < 0) si = (si % w + w) % w;
+    if (sj < 0) sj = (sj % h + h) % h;
     return {(sj >> 2) * ((w + 3) >> 2) + (si >> 2), si & 3, sj & 3};
 }
 // The texel the functional fetch reads: an uncompressed level's texel, or a compressed
