@@ -21,6 +21,9 @@ set(TEXSIM_MODEL_SOURCES
     lod/lod_unit.cpp
     lod/surface_lod.cpp
     chain/chain.cpp
+    blockcodec/block_decode.cpp
+    blockcodec/block_decode_golden.cpp
+    blockcodec/dds.cpp
     address/texture.cpp
     address/glyphs.cpp
     address/address.cpp
