@@ -119,10 +119,8 @@ ErrorStats::ErrorStats(const Pipeline& p) {
     // texture's colour against its golden read at the golden offsets (report: a coordinate
     // moved by an 8-bit sample is only as exact as that sample).
     chain_first_ = stats_.size();
-    bool chained = std::any_of(p.planes().begin(), p.planes().end(),
-                               [](const PlaneSetup& s) { return !s.chain.empty(); });
-    for (const Object& o : p.scene().objects) chained = chained || !o.texture_chain.empty();
-    if (chained) {
+    if (std::any_of(p.scene().objects.begin(), p.scene().objects.end(),
+                    [](const Object& o) { return !o.texture_chain.empty(); })) {
         const std::size_t n = stats_.size();
         stats_.resize(n + kChainStats);
         set(int(n + kChainDuLocal), "chain.du local", "1/256 texel (s16.8)", 1.0, std::nullopt);

@@ -150,7 +150,7 @@ void TextureMemory::describe(const PixelResult& px, PixelWork& w) const {
     }
     // Its chain's links (texsim/chain.hpp), after it, as Pipeline::lookups lists them.
     for (int k = 0; k < px.chain_count; ++k)
-        add_lookup(plane.chain[std::size_t(k)].texture.chain, px.chain[std::size_t(k)].sample, w);
+        add_lookup(plane.chain[std::size_t(k)].chain, px.chain[std::size_t(k)].sample, w);
     if (px.contour && plane.shape) {
         add_lookup(plane.shape->chain, px.contour->shape, w);
         if (!px.texture) w.level = px.contour->shape.addr.fine.level;

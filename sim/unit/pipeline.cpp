@@ -137,7 +137,7 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
         if (o.texture) p.texture = bind(o, *o.texture);
         for (std::size_t k = 0; k < o.texture_chain.size(); ++k) {
             const TextureChainLink& l = o.texture_chain[k];
-            p.chain.push_back({bind(o, l.texture), l.link});
+            p.chain.push_back(bind(o, l.texture));
             p.links[k] = l.link;
         }
         if (o.contour) {
@@ -163,9 +163,9 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
             (*t)->rows = row_sets_.size();
             row_sets_.push_back(&(*t)->persp);
         }
-        for (ChainedTexture& c : p.chain) {
-            c.texture.rows = row_sets_.size();
-            row_sets_.push_back(&c.texture.persp);
+        for (BoundTexture& c : p.chain) {
+            c.rows = row_sets_.size();
+            row_sets_.push_back(&c.persp);
         }
     }
     for (const Object& o : scene_.objects) {
@@ -205,7 +205,7 @@ std::vector<Filter> Pipeline::filters() const {
             for (const std::optional<BoundTexture>* t :
                  {&p.texture, &p.shape, &p.inside, &p.outside})
                 uses = uses || (*t && (*t)->binding.filter == f);
-            for (const ChainedTexture& c : p.chain) uses = uses || c.texture.binding.filter == f;
+            for (const BoundTexture& c : p.chain) uses = uses || c.binding.filter == f;
             if (uses) {
                 used.push_back(f);
                 break;
@@ -369,7 +369,7 @@ void Pipeline::compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const {
             for (std::size_t k = 0; k < plane.chain.size(); ++k) {
                 ChainLookup& c = px.chain[k];
                 c.sample = {}; // as the texture's emplace(): no field left from another pixel
-                const Lookup l = lookup(plane.chain[k].texture, c.sample, nullptr);
+                const Lookup l = lookup(plane.chain[k], c.sample, nullptr);
                 c.persp = l.persp;
                 c.persp_local = l.persp_local;
                 c.persp_e2e = l.persp_e2e;
@@ -484,7 +484,7 @@ void Pipeline::evaluate_span(int x0, int y, int count, PixelResult* out) const {
             // The bindings in lookup order; slot s's stage outputs are sc.stages[s].
             std::array<const BoundTexture*, kSlots> slots{};
             std::size_t used = 0;
-            for (const ChainedTexture& c : plane.chain) slots[used++] = &c.texture;
+            for (const BoundTexture& c : plane.chain) slots[used++] = &c;
             const std::size_t texture_slot = used;
             for (const std::optional<BoundTexture>* t :
                  {&plane.texture, &plane.shape, &plane.inside, &plane.outside})

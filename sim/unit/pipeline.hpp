@@ -131,20 +131,15 @@ struct BoundTexture {
     std::optional<FastSampler> fast; // the same lookup's colour path (shade())
 };
 
-// A link of a plane texture's chain: the link's texture, bound to the same plane, and how its
-// sample moves the texture's coordinates.
-struct ChainedTexture {
-    BoundTexture texture;
-    ChainLink link;
-};
-
 struct PlaneSetup {
     bool free_form = false; // a free form's slot (freeform.hpp traces it): no plane rows
     PerspectiveSetup persp; // in units of the plane's (s, t): decides visibility
     std::size_t rows = 0;
     std::optional<BoundTexture> texture;
-    std::vector<ChainedTexture> chain; // textures that move `texture`'s coordinates, in order
-    std::array<ChainLink, kMaxChainLinks> links{};      // chain[k].link, as chain_offset reads them
+    // Its chain: the links' textures, bound to the same plane, in order, and how each one's
+    // sample moves `texture`'s coordinates (links[k] for chain[k], as chain_offset reads them).
+    std::vector<BoundTexture> chain;
+    std::array<ChainLink, kMaxChainLinks> links{};
     std::optional<BoundTexture> shape, inside, outside; // contour
     Rgba8 color{};
 };

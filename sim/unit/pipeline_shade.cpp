@@ -26,7 +26,7 @@ Rgba8 Pipeline::shade(int x, int y, const std::vector<PerspectiveNumerators>& ro
         if (plane.chain.empty()) return lookup(*plane.texture).color;
         std::array<Rgba8, kMaxChainLinks> links{};
         for (std::size_t k = 0; k < plane.chain.size(); ++k)
-            links[k] = lookup(plane.chain[k].texture).color;
+            links[k] = lookup(plane.chain[k]).color;
         const ChainOffset moved = chain_offset_of(plane, links.data());
         return lookup(*plane.texture, &moved).color;
     }
@@ -50,7 +50,7 @@ bool Pipeline::lookups(int x, int y, const std::vector<PerspectiveNumerators>& r
     std::array<FastSample, kMaxChainLinks> links;
     std::array<Rgba8, kMaxChainLinks> colours{};
     for (std::size_t k = 0; k < plane.chain.size(); ++k) {
-        const BoundTexture& b = plane.chain[k].texture;
+        const BoundTexture& b = plane.chain[k];
         links[k] = b.fast->sample(rows[b.rows], x, y);
         colours[k] = links[k].color;
     }
@@ -64,7 +64,7 @@ bool Pipeline::lookups(int x, int y, const std::vector<PerspectiveNumerators>& r
         ChainOffset moved;
         if (!plane.chain.empty()) moved = chain_offset_of(plane, colours.data());
         add(b, b.fast->sample(rows[b.rows], x, y, plane.chain.empty() ? nullptr : &moved));
-        for (std::size_t k = 0; k < plane.chain.size(); ++k) add(plane.chain[k].texture, links[k]);
+        for (std::size_t k = 0; k < plane.chain.size(); ++k) add(plane.chain[k], links[k]);
     }
     for (const std::optional<BoundTexture>* t : {&plane.shape, &plane.inside, &plane.outside})
         if (*t) add(**t, (*t)->fast->sample(rows[(*t)->rows], x, y));
@@ -119,14 +119,14 @@ bool Pipeline::lookups_span(int x0, int y, int count, PixelLookups* out,
             // The chain's links with their colours (the offsets need them), then the texture.
             const std::size_t chained = plane.chain.size();
             for (std::size_t l = 0; l < chained; ++l)
-                batch(plane.chain[l].texture, links[l].data(), FastSampler::Outputs::All, false);
+                batch(plane.chain[l], links[l].data(), FastSampler::Outputs::All, false);
             if (chained > 0)
                 chain_offsets(
                     plane, seen, [&](std::size_t l, std::size_t c) { return links[l][c].color; },
                     du.data(), dv.data());
             batch(*plane.texture, samples.data(), outputs, chained > 0);
             add(*plane.texture, samples.data());
-            for (std::size_t l = 0; l < chained; ++l) add(plane.chain[l].texture, links[l].data());
+            for (std::size_t l = 0; l < chained; ++l) add(plane.chain[l], links[l].data());
         }
         for (const std::optional<BoundTexture>* t : {&plane.shape, &plane.inside, &plane.outside}) {
             if (!*t || seen == 0) continue;
@@ -254,7 +254,7 @@ void Pipeline::shade_span(int x0, int y, int count, Rgba8* out) const {
                 // The chain's links, then the texture at the coordinates they move.
                 const std::size_t chained = plane.chain.size();
                 for (std::size_t l = 0; l < chained; ++l)
-                    lookups(plane.chain[l].texture, {link_colours[l].data()});
+                    lookups(plane.chain[l], {link_colours[l].data()});
                 if (chained > 0)
                     chain_offsets(
                         plane, seen,

@@ -323,8 +323,8 @@ void Verifier::add(const PixelResult& px) {
         } else {
             ++report_.chained;
             for (int k = 0; k < px.chain_count; ++k)
-                check_lookup(plane.chain[std::size_t(k)].texture, px.chain[std::size_t(k)].sample,
-                             px, false, c);
+                check_lookup(plane.chain[std::size_t(k)], px.chain[std::size_t(k)].sample, px,
+                             false, c);
         }
     }
     if (plane.shape && px.contour) {
