@@ -28,6 +28,7 @@ set(TEXSIM_MODEL_SOURCES
     address/glyphs.cpp
     address/address.cpp
     address/address_unit.cpp
+    fetch/fetch.cpp
     trilinear/trilinear.cpp
     contour/contour.cpp
     contour/contour_golden.cpp

@@ -10,7 +10,7 @@ target_link_libraries(texsim_doctest_main PUBLIC doctest::doctest)
 # Either may add `slow` (over a minute on a 2-core machine, Release). `ctest -L unit` is the
 # quick subset, `ctest -LE slow` everything but the slow ones.
 set(TEXSIM_UNIT_TESTS
-  test_address test_blockcodec test_contour test_contour_lanes test_fast_sampler test_fixed_exhaustive
+  test_address test_mip_pair test_blockcodec test_contour test_contour_lanes test_fast_sampler test_fixed_exhaustive
   test_fixed_random test_geometry test_lod test_oiio_crosscheck test_perspective
   test_properties test_shading test_texture test_timing test_trace test_trilinear
   test_volume_mapping test_volume_texture)

@@ -77,12 +77,13 @@ MipChain flat_chain(int w, int h) {
     return build_mip_chain("t", l0);
 }
 
-AddressSetup setup_for(int w, int h, Wrap ws, Wrap wt, Filter f = Filter::Trilinear) {
+AddressSetup setup_for(int w, int h, Wrap ws, Wrap wt, Filter f = Filter::Trilinear,
+                       Layout layout = Layout::MipPair) {
     TextureBinding b;
     b.wrap_s = ws;
     b.wrap_t = wt;
     b.filter = f;
-    return make_address_setup(flat_chain(w, h), b);
+    return make_address_setup(flat_chain(w, h), b, layout);
 }
 
 AddressUnit unit_with(int subtexel_bits) {
@@ -95,12 +96,60 @@ TexCoord coord_raw(std::int64_t raw) {
     return TexCoord::from_raw(raw);
 }
 
+// Bit k of x at bit 2k + at (the layouts' interleave, written bit by bit).
+std::uint32_t interleave(int x, int bits, int at) {
+    std::uint32_t r = 0;
+    for (int k = 0; k < bits; ++k) r |= std::uint32_t(x >> k & 1) << (2 * k + at);
+    return r;
+}
+
+// The byte offset of texel (i, j) of `level` in region `region` by the layouts' formulas as
+// docs/stage_address.md writes them, from the level sizes alone (not the setup's tables).
+std::uint32_t expected_offset(const AddressSetup& s, int level, int region, int i, int j) {
+    if (s.layout != Layout::MipPair) region = level; // every level its own region
+    std::uint32_t base = 0;
+    const auto size = [&](int L) { return s.level_size[std::size_t(L)]; };
+    const auto region_bytes = [&](int L) -> std::uint32_t {
+        const int w = size(L)[0], h = size(L)[1];
+        switch (s.layout) {
+        case Layout::RowMajor:
+            return std::uint32_t(w * h * 4);
+        case Layout::Tiled:
+            return std::uint32_t(((w + 31) / 32) * ((h + 31) / 32) * 4096);
+        case Layout::MipPair:
+            break;
+        }
+        return std::uint32_t(((w + 7) / 8) * ((h + 7) / 8) * 320);
+    };
+    for (int L = 0; L < region; ++L) base += region_bytes(L);
+    const int w = size(region)[0];
+    switch (s.layout) {
+    case Layout::RowMajor:
+        return base + std::uint32_t(4 * (j * w + i));
+    case Layout::Tiled:
+        return base + std::uint32_t(((j / 32) * ((w + 31) / 32) + i / 32) * 4096) +
+               interleave(i % 32, 5, 2) + interleave(j % 32, 5, 3);
+    case Layout::MipPair:
+        break;
+    }
+    const std::uint32_t blocks_per_row = std::uint32_t((w + 7) / 8);
+    if (level == region) // fine: 8×8 texels a block
+        return base + ((std::uint32_t(j / 8) * blocks_per_row + std::uint32_t(i / 8)) * 320) +
+               interleave(i % 8, 3, 2) + interleave(j % 8, 3, 3);
+    // coarse parent: 4×4 texels, after the block's 64 fine ones
+    return base + ((std::uint32_t(j / 4) * blocks_per_row + std::uint32_t(i / 4)) * 320) + 256 +
+           interleave(i % 4, 2, 2) + interleave(j % 4, 2, 3);
+}
+
 // Checks one level address against the golden and the split's own invariants; returns the
-// number of failures.
+// number of failures. `fine`: the level is the lookup's fine level, else a coarse parent of
+// the level above (level 0 has none: fine).
 int check_level(const AddressUnit& unit, const AddressSetup& s, std::int64_t ur, std::int64_t vr,
                 int level, bool fine) {
     const int sb = unit.subtexel_bits();
-    const LevelAddress a = unit.level(s, coord_raw(ur), coord_raw(vr), level, fine);
+    const int region = fine ? level : std::max(level - 1, 0);
+    fine = region == level;
+    const LevelAddress a = unit.level(s, coord_raw(ur), coord_raw(vr), level, region);
     const AddressGolden g =
         address_golden(s, std::ldexp(double(ur), -8), std::ldexp(double(vr), -8), level);
     int bad = 0;
@@ -129,13 +178,11 @@ int check_level(const AddressUnit& unit, const AddressSetup& s, std::int64_t ur,
     bad += a.sv.block * scale + a.sv.local != a.j[0];
     bad += a.su.local >= scale || a.sv.local >= scale;
     // Addresses and border mask.
-    const int w = s.level_size[std::size_t(level)][0];
     for (int k = 0; k < 4; ++k) {
         const int ti = a.i[std::size_t(k & 1)], tj = a.j[std::size_t(k >> 1)];
         const bool border = ti < 0 || tj < 0;
         bad += bool(a.border_mask >> k & 1) != border;
-        bad += a.addr[std::size_t(k)] !=
-               (border ? 0u : s.level_base[std::size_t(level)] + tiled_offset(ti, tj, w));
+        bad += a.addr[std::size_t(k)] != (border ? 0u : expected_offset(s, level, region, ti, tj));
     }
     return bad;
 }
@@ -182,8 +229,9 @@ TEST_CASE("address unit against the golden: random coordinates over all of s16.8
         for (const auto& sz : sizes)
             for (Wrap ws : kWraps)
                 for (Filter f : {Filter::Bilinear, Filter::Nearest}) {
-                    const AddressSetup s =
-                        setup_for(sz[0], sz[1], ws, kWraps[(int(ws) + 1) % 4], f);
+                    // Each layout in turn (the addresses against expected_offset).
+                    const AddressSetup s = setup_for(sz[0], sz[1], ws, kWraps[(int(ws) + 1) % 4], f,
+                                                     Layout((int(ws) + int(f)) % 3));
                     for (int n = 0; n < 600; ++n) {
                         // Half anywhere in s16.8, half within a few texels of the texture.
                         const std::int64_t span =
@@ -213,20 +261,20 @@ TEST_CASE("texel centres, texel boundaries and the extremes of s16.8") {
         for (int i = -70; i < 70; ++i) {
             // Centre of texel i at this level: u = (i + 1/2)·2^L → i0 = i, α = 0.
             const std::int64_t centre = (std::int64_t(2 * i + 1) << (7 + level));
-            LevelAddress a = unit.level(s, coord_raw(centre), coord_raw(0), level, true);
+            LevelAddress a = unit.level(s, coord_raw(centre), coord_raw(0), level, level);
             CHECK(a.i[0] == wrap_index(Wrap::Repeat, i, 64 >> level));
             CHECK(a.alpha.raw() == 0);
             CHECK(a.su.drop == 0);
             // Left boundary of texel i: u = i·2^L → halfway between i − 1 and i.
             const std::int64_t edge = std::int64_t(i) << (8 + level);
-            a = unit.level(s, coord_raw(edge), coord_raw(0), level, true);
+            a = unit.level(s, coord_raw(edge), coord_raw(0), level, level);
             CHECK(a.i[0] == wrap_index(Wrap::Repeat, i - 1, 64 >> level));
             CHECK(a.i[1] == wrap_index(Wrap::Repeat, i, 64 >> level));
             CHECK(a.alpha.raw() == 128);
             // NEAREST on the boundary takes texel i, on the LSB below it texel i − 1.
-            CHECK(unit.level(sn, coord_raw(edge), coord_raw(0), level, true).i[0] ==
+            CHECK(unit.level(sn, coord_raw(edge), coord_raw(0), level, level).i[0] ==
                   wrap_index(Wrap::Repeat, i, 64 >> level));
-            CHECK(unit.level(sn, coord_raw(edge - 1), coord_raw(0), level, true).i[0] ==
+            CHECK(unit.level(sn, coord_raw(edge - 1), coord_raw(0), level, level).i[0] ==
                   wrap_index(Wrap::Repeat, i - 1, 64 >> level));
             CHECK(check_level(unit, s, centre, edge, level, level % 2 == 0) == 0);
         }
@@ -248,7 +296,7 @@ TEST_CASE("1×1, 1×64 and 256×2 textures: every wrap mode stays inside the lev
             for (int level = 0; level < int(s.level_size.size()); ++level)
                 for (std::int64_t r = -3000; r < 3000; r += 37) {
                     const LevelAddress a =
-                        unit.level(s, coord_raw(r * 64), coord_raw(-r * 11), level, true);
+                        unit.level(s, coord_raw(r * 64), coord_raw(-r * 11), level, level);
                     const int lw = s.level_size[std::size_t(level)][0],
                               lh = s.level_size[std::size_t(level)][1];
                     for (int k = 0; k < 2; ++k) {
@@ -302,7 +350,8 @@ TEST_CASE("the paper's local coordinates with du = 0 are the low index bits") {
     CHECK(paper_coarse_local(5, 2) == ((5 - 1) & 3) + 1);
 }
 
-TEST_CASE("tiled layout: a bijection onto each level with nibble, Morton and superblock fields") {
+TEST_CASE("tiled and row-major layouts: a bijection onto each level with nibble, Morton and "
+          "superblock fields") {
     // Z order written as recursive quadrant numbering (independent of bit interleaving).
     auto z_order = [](int bx, int by) {
         int m = 0;
@@ -313,30 +362,34 @@ TEST_CASE("tiled layout: a bijection onto each level with nibble, Morton and sup
              {{64, 64}, {100, 37}, {1, 64}, {256, 2}, {33, 33}, {1, 1}}}) {
         TextureBinding b;
         const MipChain chain = flat_chain(sz[0], sz[1]);
-        const AddressSetup s = make_address_setup(chain, b);
+        const AddressSetup s = make_address_setup(chain, b, Layout::Tiled);
+        const AddressSetup r = make_address_setup(chain, b, Layout::RowMajor);
         std::set<std::uint32_t> all;
         long bad = 0;
-        std::uint32_t expect_base = 0;
+        std::uint32_t expect_base = 0, row_base = 0;
         for (int L = 0; L < chain.levels_count(); ++L) {
             const int w = s.level_size[std::size_t(L)][0], h = s.level_size[std::size_t(L)][1];
             const std::uint32_t supers_x = std::uint32_t((w + 31) / 32),
                                 supers_y = std::uint32_t((h + 31) / 32);
             const std::uint32_t level_bytes = supers_x * supers_y * 4096;
-            bad += s.level_base[std::size_t(L)] != expect_base;
+            bad += s.region_base[std::size_t(L)] != expect_base;
+            bad += r.region_base[std::size_t(L)] != row_base;
             for (int j = 0; j < h; ++j)
                 for (int i = 0; i < w; ++i) {
-                    const std::uint32_t off = tiled_offset(i, j, w);
+                    const std::uint32_t off = texel_offset(s, L, L, i, j) - expect_base;
                     bad += off % 4 != 0 || off >= level_bytes;
                     const std::uint32_t t = off / 4;
                     bad += int(t & 15) != ((j & 2) << 2 | (i & 2) << 1 | (j & 1) << 1 | (i & 1));
                     bad += int(t >> 4 & 63) != z_order((i / 4) % 8, (j / 4) % 8);
                     bad += t >> 10 != std::uint32_t(j / 32) * supers_x + std::uint32_t(i / 32);
                     bad += !all.insert(expect_base + off).second; // distinct across all levels
-                    bad += row_major_offset(i, j, w) != std::uint32_t(4 * (j * w + i));
+                    bad += texel_offset(r, L, L, i, j) != row_base + std::uint32_t(4 * (j * w + i));
                 }
             expect_base += level_bytes;
+            row_base += std::uint32_t(4 * w * h);
         }
-        bad += s.tiled_bytes != expect_base;
+        bad += s.image_bytes != expect_base;
+        bad += r.image_bytes != row_base;
         INFO("size ", sz[0], "x", sz[1]);
         CHECK(bad == 0);
     }
@@ -347,7 +400,7 @@ TEST_CASE("mip-pair layout: fine 8×8 region and its coarse 4×4 parent share on
          std::array<std::array<int, 2>, 4>{{{64, 64}, {100, 37}, {1, 64}, {17, 3}}}) {
         TextureBinding b;
         const MipChain chain = flat_chain(sz[0], sz[1]);
-        const AddressSetup s = make_address_setup(chain, b);
+        const AddressSetup s = make_address_setup(chain, b, Layout::MipPair);
         long bad = 0;
         for (int L = 0; L + 1 < chain.levels_count(); ++L) {
             const int w = s.level_size[std::size_t(L)][0], h = s.level_size[std::size_t(L)][1];
@@ -355,22 +408,24 @@ TEST_CASE("mip-pair layout: fine 8×8 region and its coarse 4×4 parent share on
                       ch = s.level_size[std::size_t(L + 1)][1];
             const std::uint32_t region =
                 std::uint32_t((w + 7) / 8) * std::uint32_t((h + 7) / 8) * 320;
-            bad += s.pair_base[std::size_t(L + 1)] != s.pair_base[std::size_t(L)] + region;
+            const std::uint32_t base = std::uint32_t(s.region_base[std::size_t(L)]);
+            bad += s.region_base[std::size_t(L + 1)] != base + region;
             std::set<std::uint32_t> seen;
             for (int j = 0; j < h; ++j)
                 for (int i = 0; i < w; ++i) {
-                    const std::uint32_t off = mip_pair_offset(i, j, false, w);
+                    const std::uint32_t off = texel_offset(s, L, L, i, j) - base;
                     bad += off >= region || !seen.insert(off).second;
                     bad += (off / 4) % 80 >= 64; // fine part of the block
                     bad += (off / 4) % 16 !=
                            std::uint32_t((j & 2) << 2 | (i & 2) << 1 | (j & 1) << 1 | (i & 1));
                     // The coarse parent, when the coarse level has it, is in the same block.
                     if ((i >> 1) < cw && (j >> 1) < ch)
-                        bad += mip_pair_offset(i >> 1, j >> 1, true, w) / 320 != off / 320;
+                        bad +=
+                            (texel_offset(s, L + 1, L, i >> 1, j >> 1) - base) / 320 != off / 320;
                 }
             for (int j = 0; j < ch; ++j)
                 for (int i = 0; i < cw; ++i) {
-                    const std::uint32_t off = mip_pair_offset(i, j, true, w);
+                    const std::uint32_t off = texel_offset(s, L + 1, L, i, j) - base;
                     bad += off >= region || !seen.insert(off).second;
                     bad += (off / 4) % 80 < 64;
                 }

@@ -507,17 +507,18 @@ TEST_CASE("block grid offset du, dv: the texel the fetch reads, the address fiel
         }
         // The address unit: block and local in the offset grid, the paper's fu, cu from them,
         // the addresses those of the stored blocks.
-        const AddressSetup s = make_address_setup(chain, TextureBinding{});
+        const AddressSetup s = make_address_setup(chain, TextureBinding{}, Layout::MipPair);
         REQUIRE(s.grid);
         CHECK(s.block_base == std::vector<std::uint32_t>{0, 1024, 1280, 1344, 1360, 1368, 1376});
         const AddressUnit unit{HardwareConfig{}};
-        for (int L = 0; L < 2; ++L)
+        for (int L = 0; L < 3; ++L)
             for (int x = 0; x < 64; ++x) {
                 // u such that s = u·2^−L − 0.5 has i0 = x (α = 0.5): u = (x + 1)·2^L texels.
                 const TexCoord u = TexCoord::from_raw(std::int64_t(x + 1) << (8 + L));
                 const TexCoord v = TexCoord::from_raw(std::int64_t(5) << (8 + L));
-                const LevelAddress fine = unit.level(s, u, v, L, true);
-                const LevelAddress coarse = unit.level(s, u, v, L, false);
+                const LevelAddress fine = unit.level(s, u, v, L, L);
+                // Level L split as a coarse parent (of level L − 1's lookups; level 0 is none).
+                const LevelAddress coarse = unit.level(s, u, v, L, std::max(L - 1, 0));
                 const int w = 64 >> L, h = 32 >> L;
                 const int i0 = x % w, oL = du >> L, pL = dv >> L;
                 REQUIRE(fine.i[0] == i0);
@@ -525,9 +526,10 @@ TEST_CASE("block grid offset du, dv: the texel the fetch reads, the address fiel
                 CHECK(int(fine.su.local) == ((i0 - oL) & 7));
                 CHECK(fine.su.block == (i0 - oL) >> 3);
                 CHECK(int(fine.su.local) + (oL & 3) == paper_fine_local(i0, oL));
-                CHECK(int(coarse.su.local) == ((i0 - oL) & 3));
-                if (L > 0)
+                if (L > 0) {
+                    CHECK(int(coarse.su.local) == ((i0 - oL) & 3));
                     CHECK(int(coarse.su.local) + (oL & 3) == paper_coarse_local(i0, du >> (L - 1)));
+                }
                 CHECK(int(fine.sv.local) == ((4 - pL) & 7));
                 for (int k = 0; k < 4; ++k) {
                     const int ti = fine.i[std::size_t(k & 1)], tj = fine.j[std::size_t(k >> 1)];
@@ -575,7 +577,7 @@ TEST_CASE("timing: compressed blocks through the cache - BC1 0.5 and BC3 1 byte 
                                   std::to_string(du) + ", 0]}"));
             const Scene scene = load_scene(scene_path);
             const Pipeline p(scene, PipelineOptions{false});
-            const timing::TextureMemory mem(p, timing::Layout::Tiled, 64);
+            const timing::TextureMemory mem(p, 64);
             const int bytes = block_bytes(f);
             // One texture, its blocks (BC1 2744 bytes, BC3 5488 over the 7 levels) rounded up to
             // 4 KiB.

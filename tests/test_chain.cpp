@@ -86,7 +86,8 @@ TEST_CASE(
     const texsim::Object& ellipsoid = chained.objects[1];
     REQUIRE(ellipsoid.texture_chain.size() == 1);
     const texsim::AddressSetup globe =
-        texsim::make_address_setup(p.textures()[ellipsoid.texture->texture], *ellipsoid.texture);
+        texsim::make_address_setup(p.textures()[ellipsoid.texture->texture], *ellipsoid.texture,
+                                   texsim::Layout(chained.hardware.address_layout));
     for (int y = 0; y < h; ++y) {
         auto rows = p.start_row(0, y);
         auto plain_rows = q.start_row(0, y);

@@ -122,7 +122,7 @@ texsim::FastSample unit_sample(const Units& units, const texsim::BoundTexture& t
     const texsim::LodOut lo = units.lod.compute(t.lod, {po.w_mant, po.w_exp, x, y});
     ao = units.address.compute(t.address, po.u, po.v, lo);
     const texsim::TrilinearOut tri =
-        t.filter(units.trilinear, *t.chain, t.binding.border, ao, lo.gamma);
+        t.filter(units.trilinear, *t.image, t.binding.border, ao, lo.gamma);
     texsim::FastSample s;
     s.color = tri.color;
     s.t_unrounded = std::uint16_t(tri.unrounded[3].raw());
@@ -134,6 +134,7 @@ texsim::FastSample unit_sample(const Units& units, const texsim::BoundTexture& t
         f.j = a.j;
         f.alpha = std::uint8_t(a.alpha.raw());
         f.beta = std::uint8_t(a.beta.raw());
+        f.addr = a.addr;
         return f;
     };
     s.fine = footprint(ao.fine);
@@ -143,7 +144,8 @@ texsim::FastSample unit_sample(const Units& units, const texsim::BoundTexture& t
 }
 
 bool same_footprint(const texsim::FastFootprint& a, const texsim::FastFootprint& b) {
-    return a.level == b.level && a.i == b.i && a.j == b.j && a.alpha == b.alpha && a.beta == b.beta;
+    return a.level == b.level && a.i == b.i && a.j == b.j && a.alpha == b.alpha &&
+           a.beta == b.beta && a.addr == b.addr;
 }
 
 bool same_sample(const texsim::FastSample& a, const texsim::FastSample& b) {

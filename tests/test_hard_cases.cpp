@@ -139,7 +139,7 @@ void check_level(Violations& v, const PixelResult& px, const BoundTexture& t,
     for (int k = 0; k < 4; ++k) {
         const bool border = a.i[std::size_t(k & 1)] < 0 || a.j[std::size_t(k >> 1)] < 0;
         v.add(bool(a.border_mask >> k & 1) != border, px, "border mask");
-        v.add(!border && a.addr[std::size_t(k)] >= t.address.tiled_bytes, px, "texel address");
+        v.add(!border && a.addr[std::size_t(k)] >= t.address.image_bytes, px, "texel address");
     }
 }
 
@@ -165,8 +165,8 @@ void check_sample(Violations& v, const PixelResult& px, const BoundTexture& t,
     // Addresses inside the levels, colour between the texels used, within 1 LSB locally.
     check_level(v, px, t, s.addr.fine);
     if (s.addr.two_levels) check_level(v, px, t, s.addr.coarse);
-    const Quad fine = fetch_quad(*t.chain, s.addr.fine, b.border);
-    Quad both[2] = {fine, s.addr.two_levels ? fetch_quad(*t.chain, s.addr.coarse, b.border) : fine};
+    const Quad fine = fetch_quad(*t.image, s.addr.fine, b.border);
+    Quad both[2] = {fine, s.addr.two_levels ? fetch_quad(*t.image, s.addr.coarse, b.border) : fine};
     const int nq = b.filter == Filter::Nearest ? 1 : 4;
     for (std::size_t k = 0; k < 4; ++k) {
         bool ok = false;
@@ -270,7 +270,7 @@ AddressSetup address_setup(int w, int h, Wrap ws, Wrap wt, Filter f = Filter::Bi
     l0.width = w;
     l0.height = h;
     l0.texels.assign(std::size_t(w) * std::size_t(h), Rgba8{0, 0, 0, 0});
-    return make_address_setup(build_mip_chain("t", l0), b);
+    return make_address_setup(build_mip_chain("t", l0), b, Layout::MipPair);
 }
 
 // Camera of the floor scenes: looking along +z.
@@ -620,7 +620,7 @@ TEST_CASE("hard: coordinates far outside the texture (+-2^15 texels) in every wr
             for (int level = 0; level < int(s.level_size.size()); ++level)
                 for (std::int64_t ru : raws)
                     for (std::int64_t rv : {lo, hi, ru}) {
-                        const LevelAddress a = unit.level(s, coord(ru), coord(rv), level, true);
+                        const LevelAddress a = unit.level(s, coord(ru), coord(rv), level, level);
                         const int lw = s.level_size[std::size_t(level)][0];
                         const int lh = s.level_size[std::size_t(level)][1];
                         const std::int64_t half = std::int64_t(1) << (7 + level);
@@ -684,6 +684,7 @@ TEST_CASE("hard: coordinates exactly on texel centres and texel boundaries") {
             l0.texels.push_back(Rgba8{std::uint8_t(31 * i), std::uint8_t(255 - 13 * i),
                                       std::uint8_t(i % 2 ? 255 : 0), std::uint8_t(64 * j)});
     const MipChain chain = build_mip_chain("t", l0);
+    const TextureImage image = make_texture_image(chain, Layout::MipPair);
     for (Wrap w : kWraps) {
         const AddressSetup s = address_setup(8, 4, w, Wrap::ClampToEdge);
         const AddressSetup sn = address_setup(8, 4, w, Wrap::ClampToEdge, Filter::Nearest);
@@ -693,22 +694,22 @@ TEST_CASE("hard: coordinates exactly on texel centres and texel boundaries") {
             const Rgba8 border{0, 0, 0, 0};
             const auto texel = [&](std::int64_t k) { return k < 0 ? border : l0.at(int(k), 1); };
             // Centre of texel (i, 1): u = i + ½, v = 1.5.
-            LevelAddress a = unit.level(s, coord(256 * i + 128), coord(384), 0, true);
+            LevelAddress a = unit.level(s, coord(256 * i + 128), coord(384), 0, 0);
             CHECK(a.alpha.raw() == 0);
             CHECK(a.beta.raw() == 0);
             CHECK(a.i[0] == ei);
-            TrilinearOut o = tri.bilinear(fetch_quad(chain, a, border), a.alpha, a.beta);
+            TrilinearOut o = tri.bilinear(fetch_quad(image, a, border), a.alpha, a.beta);
             CHECK(o.color == texel(ei));
             // Boundary between texels i − 1 and i: u = i.
-            a = unit.level(s, coord(256 * i), coord(384), 0, true);
+            a = unit.level(s, coord(256 * i), coord(384), 0, 0);
             CHECK(a.alpha.raw() == 128);
             CHECK(a.i[0] == ej);
             CHECK(a.i[1] == ei);
-            o = tri.bilinear(fetch_quad(chain, a, border), a.alpha, a.beta);
+            o = tri.bilinear(fetch_quad(image, a, border), a.alpha, a.beta);
             for (std::size_t k = 0; k < 4; ++k)
                 CHECK(int(o.color[k]) == (texel(ej)[k] + texel(ei)[k] + 1) / 2);
-            CHECK(unit.level(sn, coord(256 * i), coord(384), 0, true).i[0] == ei);
-            CHECK(unit.level(sn, coord(256 * i - 1), coord(384), 0, true).i[0] == ej);
+            CHECK(unit.level(sn, coord(256 * i), coord(384), 0, 0).i[0] == ei);
+            CHECK(unit.level(sn, coord(256 * i - 1), coord(384), 0, 0).i[0] == ej);
         }
     }
 }

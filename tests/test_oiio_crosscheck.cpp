@@ -160,7 +160,7 @@ AddressSetup setup_for(const MipChain& chain, Wrap w) {
     b.wrap_s = b.wrap_t = w;
     b.filter = Filter::Bilinear;
     b.border = Rgba8{0, 0, 0, 0};
-    return make_address_setup(chain, b);
+    return make_address_setup(chain, b, Layout::MipPair);
 }
 
 struct Footprint {

@@ -221,7 +221,7 @@ TEST_CASE("properties: address unit, 10^6 random coordinates against integer der
                 b.wrap_s = ws;
                 b.wrap_t = kWraps[(int(ws) + 3) % 4];
                 b.filter = f;
-                setups.push_back(make_address_setup(chain, b));
+                setups.push_back(make_address_setup(chain, b, Layout(setups.size() % 3)));
             }
     }
     std::mt19937_64 rng(0xa54ff53a5f1d36f1ULL);
@@ -233,7 +233,8 @@ TEST_CASE("properties: address unit, 10^6 random coordinates against integer der
         for (int i = 0; i < 500000; ++i, ++n) {
             const AddressSetup& s = setups[rng() % setups.size()];
             const int level = int(rng() % s.level_size.size());
-            const bool fine = rng() & 1;
+            // A fine level, or (level ≥ 1) a coarse parent in the region of the level above.
+            const bool fine = level == 0 || (rng() & 1);
             const bool nearest = s.filter == Filter::Nearest;
             // Half over all of s16.8, half within a few texels of the level.
             const std::int64_t span =
@@ -243,7 +244,8 @@ TEST_CASE("properties: address unit, 10^6 random coordinates against integer der
                 r = std::clamp<std::int64_t>(std::int64_t(rng() % std::uint64_t(span)) - span / 2,
                                              TexCoord::raw_min, TexCoord::raw_max);
             const LevelAddress a =
-                unit.level(s, TexCoord::from_raw(raw[0]), TexCoord::from_raw(raw[1]), level, fine);
+                unit.level(s, TexCoord::from_raw(raw[0]), TexCoord::from_raw(raw[1]), level,
+                           fine ? level : level - 1);
             const int size[2] = {s.level_size[std::size_t(level)][0],
                                  s.level_size[std::size_t(level)][1]};
             const Wrap wrap[2] = {s.wrap_s, s.wrap_t};
@@ -266,14 +268,14 @@ TEST_CASE("properties: address unit, 10^6 random coordinates against integer der
             for (int k = 0; k < 4; ++k) {
                 const bool border = a.i[std::size_t(k & 1)] < 0 || a.j[std::size_t(k >> 1)] < 0;
                 bad_addr += bool(a.border_mask >> k & 1) != border;
-                bad_addr += !border && a.addr[std::size_t(k)] >= s.tiled_bytes;
+                bad_addr += !border && a.addr[std::size_t(k)] >= s.image_bytes;
             }
             if (s.wrap_s == Wrap::ClampToEdge) {
                 const std::int64_t up = std::min<std::int64_t>(
                     TexCoord::raw_max, raw[0] + std::int64_t(rng() % (one * 4)));
-                bad_mono +=
-                    unit.level(s, TexCoord::from_raw(up), TexCoord::from_raw(raw[1]), level, fine)
-                        .i[0] < a.i[0];
+                bad_mono += unit.level(s, TexCoord::from_raw(up), TexCoord::from_raw(raw[1]), level,
+                                       fine ? level : level - 1)
+                                .i[0] < a.i[0];
             }
         }
     }

@@ -64,7 +64,7 @@ TEST_CASE("timing: pixels leaving the timing model are the functional model's, b
                 INFO(rel << " raster " << raster << " layout " << layout);
                 Scene scene = load_scene(source_path(rel));
                 scene.hardware.timing_raster = raster;
-                scene.hardware.timing_layout = layout;
+                scene.hardware.address_layout = layout;
                 scene.hardware.timing_tile_size = 8;
                 const Pipeline p(scene);
                 const int w = scene.camera.width, h = scene.camera.height;
@@ -136,7 +136,7 @@ TEST_CASE("timing: the model needs only x, y and the work - idle cycles skipped 
                 scene.hardware.memory_latency = 3000;
                 scene.hardware.timing_fifo_depth = 1;
                 scene.hardware.cache_ports = 1;
-                scene.hardware.timing_layout = 2;
+                scene.hardware.address_layout = 2;
             }
             const Pipeline p(scene);
             const int w = scene.camera.width;

@@ -15,13 +15,21 @@
 // cu = ((ciu − du/2) & 3) + ((du/2) & 3) the coarse local + (du_L & 3) (du/2 of the fine level
 // is the coarse level's du_L). i is the wrapped i0 (−1 for a border texel: block −1).
 //
-// A block-compressed texture's addresses are those of the compressed blocks (8 or 16 bytes)
-// holding the texels, levels one after another as the DDS stores them (compressed_block_offset).
-//
-// Addresses are byte offsets of 4-byte texels in the tiled layout: 4×4 blocks (texel index =
-// one nibble: v1 u1 v0 u0), blocks in Morton order inside 8×8-block superblocks (32×32
-// texels), superblocks row-major over the level width rounded up to whole superblocks, levels
-// one after another (each level a whole number of 4 KiB superblocks).
+// Texel addresses (docs/stage_address.md), byte offsets in the texture's memory image in the
+// layout `address.layout` (default mip_pair, the paper's Fig. 3 address, our reading): each
+// address is a column part of i plus a row part of j, in region R (a level; mip_pair: the pair
+// region of the lookup's fine level, holding its 8×8 fine blocks and their 4×4 coarse parents):
+//   row_major: region_base[R] + 4·i + j·row_pitch[R]                          (pitch 4·w)
+//   tiled:     4×4 blocks (nibble v1 u1 v0 u0) in Morton order in 8×8-block superblocks:
+//              region_base[R] + (i>>5)·4096 + spread(i & 31) + (j>>5)·pitch + spread(j & 31)·2
+//   mip_pair:  fine (level R):     (i>>3)·320 + spread(i & 7)       + (j>>3)·pitch + spread(j &
+//   7)·2
+//              coarse (level R+1): (i>>2)·320 + 256 + spread(i & 3) + (j>>2)·pitch + spread(j &
+//              3)·2 pitch = 320·⌈w_R/8⌉; spread(x) puts bit k of x at bit 2k + 2.
+// The fine block number is (j>>3, i>>3) and the fine local (fu, fv) = (i & 7, j & 7); a coarse
+// texel's block is (cj>>2, ci>>2), its local (cu, cv) = (ci & 3, cj & 3): the fetch's address
+// is formed from the four numbers of each coordinate. A compressed texture's addresses are
+// those of its 8- or 16-byte blocks as the DDS stores them (compressed_block_offset).
 #pragma once
 
 #include <array>
@@ -65,18 +73,27 @@ struct AddressOut {
 // A wrap function bound at setup: texel index (any int64 within ±2^40) → 0 … size−1, or −1.
 using WrapFn = std::int32_t (*)(std::int64_t i, int size);
 
+// The texture memory layout the addresses follow (address.layout).
+enum class Layout : std::uint8_t { RowMajor = 0, Tiled = 1, MipPair = 2 };
+// The layouts' geometry (the lane code's shifts are these: tiled i >> 5, mip_pair i >> 3, >> 2).
+constexpr int kTiledSuperblockTexels = 32;                // 8×8 blocks of 4×4 texels a side
+constexpr std::int64_t kTiledSuperblockBytes = 4096;      // 32·32 texels of 4 bytes
+constexpr int kPairFineTexels = 8, kPairCoarseTexels = 4; // a mip-pair block's sides
+constexpr std::int64_t kPairBlockBytes = (64 + 16) * 4;   // 64 fine texels, 16 coarse
+constexpr std::int64_t kPairCoarseByte = 64 * 4;          // where the 16 coarse texels start
+
 // Per texture and binding, made once when the pipeline is built (wrap functions bound then).
 struct AddressSetup {
     Wrap wrap_s = Wrap::Repeat, wrap_t = Wrap::Repeat;
     WrapFn wrap_fn_s = nullptr, wrap_fn_t = nullptr; // resolved from wrap_s, wrap_t
     Filter filter = Filter::Trilinear;
     std::vector<std::array<int, 2>> level_size; // (w, h) per level
-    std::vector<std::uint32_t> level_base;      // byte offset of each level in the tiled layout
-    std::uint32_t tiled_bytes = 0;              // total size of the tiled layout
-    // Mip-pair layout: pair L holds level L in 8×8 regions, each with its level-(L+1) parent
-    // 4×4 (80 texels, 320 bytes); byte offset of each pair's region (one per level).
-    std::vector<std::uint32_t> pair_base;
-    std::uint32_t pair_bytes = 0;
+    Layout layout = Layout::MipPair;
+    // Per region R (a level; mip_pair: pair region R, level R's fine blocks and level R+1's
+    // coarse parents): its first byte in the image and the bytes from one block row to the
+    // next (row_major: one texel row). int64 for the lane code's gathers.
+    std::vector<std::int64_t> region_base, row_pitch;
+    std::uint32_t image_bytes = 0; // the whole image, every region
     // A block-compressed chain: its format and grid offset, and each level's first block's
     // byte offset (levels one after another, blocks row-major: the DDS's order).
     std::optional<BlockGrid> grid;
@@ -94,8 +111,10 @@ struct FootprintConstants {
     bool nearest = false;
     int subtexel_bits = 0; // address.subtexel_bits
     int last_level = 0;
+    Layout layout = Layout::MipPair;
+    const std::int64_t *region_base = nullptr, *row_pitch = nullptr; // AddressSetup's
 };
-AddressSetup make_address_setup(const MipChain& chain, const TextureBinding& b);
+AddressSetup make_address_setup(const MipChain& chain, const TextureBinding& b, Layout layout);
 WrapFn wrap_function(Wrap w);
 
 class AddressUnit {
@@ -103,16 +122,19 @@ public:
     explicit AddressUnit(const HardwareConfig& cfg);
     // The lane code's constants for setup `s` (they point into it).
     FootprintConstants constants(const AddressSetup& s) const;
+    static FootprintConstants constants_of(const AddressSetup& s, int subtexel_bits);
     // NEAREST and BILINEAR: lod.fine only; TRILINEAR: lod.fine and lod.coarse (two_levels
     // when γ > 0 and the levels differ; `coarse` is computed in either case).
     AddressOut compute(const AddressSetup& s, TexCoord u, TexCoord v, const LodOut& lod) const;
-    // `fine` selects the 3-bit (fine) or 2-bit (coarse) split; the footprint is the same.
-    LevelAddress level(const AddressSetup& s, TexCoord u, TexCoord v, int level, bool fine) const;
-    // The rest of a level's address from its footprint (level, i, j, α, β, as the lane code
-    // gives them) and its fractions frac(s), frac(t): the four-number split and the tiled
-    // layout's texel addresses and border mask.
+    // One level's footprint and addresses; `region` is the lookup's fine level: `level` is
+    // split and addressed as a fine level if it is `region`, as a coarse one (2-bit split, the
+    // mip-pair region's coarse part) if it is region + 1.
+    LevelAddress level(const AddressSetup& s, TexCoord u, TexCoord v, int level, int region) const;
+    // The rest of a level's address from its footprint and texel addresses (as the lane code
+    // gives them) and its fractions frac(s), frac(t): the four-number split, the border mask
+    // and a compressed texture's block addresses.
     void complete(const AddressSetup& s, LevelAddress& a, const std::array<std::uint32_t, 2>& frac,
-                  bool fine) const;
+                  int region) const;
     int subtexel_bits() const { return subtexel_bits_; }
 
 private:
@@ -129,42 +151,13 @@ constexpr int paper_fine_local(std::int64_t fiu, int du = 0) {
 constexpr int paper_coarse_local(std::int64_t ciu, int du = 0) {
     return int((ciu - du / 2) & 3) + ((du / 2) & 3);
 }
-// The layouts' pieces (inline: the timing model's memory description computes them per texel).
-namespace layout {
-// Texel index inside a 4×4 block: the nibble v1 u1 v0 u0.
-constexpr std::uint32_t nibble(int i, int j) {
-    return std::uint32_t(((j >> 1 & 1) << 3) | ((i >> 1 & 1) << 2) | ((j & 1) << 1) | (i & 1));
-}
-// Morton (Z) order of a block inside its 8×8-block superblock: v2 u2 v1 u1 v0 u0.
-constexpr std::uint32_t morton3(int bx, int by) {
-    // Bits 0, 1, 2 of a coordinate to bits 0, 2, 4.
-    const auto spread = [](int c) {
-        const std::uint32_t b = std::uint32_t(c) & 7;
-        return (b & 1) | (b & 2) << 1 | (b & 4) << 2;
-    };
-    return spread(bx) | spread(by) << 1;
-}
-constexpr int kSuperblockTexels = 32;               // 8 blocks of 4 texels
-constexpr std::uint32_t kPairBlockTexels = 64 + 16; // a mip-pair block: 64 fine, 16 coarse
-} // namespace layout
-
-// Tiled-layout byte offset of texel (i, j) inside a level of width w (in texels):
-// ((superblock·64 + block)·16 + nibble)·4, superblock = (j >> 5)·⌈w/32⌉ + (i >> 5). Each term
-// is a column part plus a row part (the block's and nibble's bits of i and j never overlap), so
-// a footprint's four offsets take two of each.
-constexpr std::uint32_t tiled_column(int i) {
-    return (std::uint32_t(i >> 5) << 12) + (layout::morton3((i >> 2) & 7, 0) << 6) +
-           (layout::nibble(i, 0) << 2);
-}
-constexpr std::uint32_t tiled_row(int j, int width) {
-    const std::uint32_t supers_per_row =
-        std::uint32_t(width + layout::kSuperblockTexels - 1) / layout::kSuperblockTexels;
-    return ((std::uint32_t(j >> 5) * supers_per_row) << 12) +
-           (layout::morton3(0, (j >> 2) & 7) << 6) + (layout::nibble(0, j) << 2);
-}
-constexpr std::uint32_t tiled_offset(int i, int j, int width) {
-    return tiled_column(i) + tiled_row(j, width);
-}
+// Byte offset in the image of texel (i, j) (0 … size−1) of `level`, in region `region` (the
+// level itself, or for mip_pair the level below: a coarse parent): the lane code's address on
+// one lookup, for building the image and for tests.
+std::uint32_t texel_offset(const AddressSetup& s, int level, int region, int i, int j);
+// The same for texels (0, j) … (count − 1, j) into out[0 … count − 1].
+void texel_row_offsets(const AddressSetup& s, int level, int region, int j, int count,
+                       std::uint32_t* out);
 // A compressed chain's (s.grid set): byte offset of the block holding texel (i, j), 0 … size−1,
 // of level L: block_base[L] + the stored block's index (stored_texel) · block_bytes.
 inline std::uint32_t compressed_block_offset(const AddressSetup& s, int level, int i, int j) {
@@ -173,26 +166,6 @@ inline std::uint32_t compressed_block_offset(const AddressSetup& s, int level, i
     return s.block_base[std::size_t(level)] +
            std::uint32_t(t.block) * std::uint32_t(block_bytes(s.grid->format));
 }
-// Row-major byte offset of texel (i, j) inside a level of width w.
-constexpr std::uint32_t row_major_offset(int i, int j, int width) {
-    return (std::uint32_t(j) * std::uint32_t(width) + std::uint32_t(i)) * 4;
-}
-// Mip-pair byte offset inside pair region L (add pair_base[L]): `fine_width` is level L's
-// width; a fine texel (i, j) of level L, or (coarse) a texel (i, j) of level L+1. The region
-// is ⌈w_L/8⌉ × ⌈h_L/8⌉ blocks, row-major, of 80 texels: the 64 fine texels of the 8×8 region
-// at index (v2 u2 v1 u1 v0 u0) — four nibble-split 4×4 blocks — then its 16 coarse texels at
-// 64 + (v1 u1 v0 u0). So fu, fv, cu, cv (the locals) and one block number form each address.
-constexpr std::uint32_t mip_pair_offset(int i, int j, bool coarse, int fine_width) {
-    const std::uint32_t blocks_per_row = std::uint32_t(fine_width + 7) / 8;
-    const int shift = coarse ? 2 : 3; // a coarse texel covers 2×2 fine ones: same block
-    const std::uint32_t block =
-        std::uint32_t(j >> shift) * blocks_per_row + std::uint32_t(i >> shift);
-    const std::uint32_t in_block =
-        coarse ? 64 + layout::nibble(i, j)
-               : std::uint32_t(((j >> 2 & 1) << 5) | ((i >> 2 & 1) << 4)) | layout::nibble(i, j);
-    return (block * layout::kPairBlockTexels + in_block) * 4;
-}
-
 // Golden address (double): s = u·2^−L − 0.5 in double from the same u, floor and frac; wraps
 // by a separate floating-point formulation. α, β unquantised (0 for NEAREST).
 struct AddressGolden {

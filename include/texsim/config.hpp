@@ -46,6 +46,9 @@ namespace texsim {
       "eye distance in the diameter: z = the paper's D ~ Z, exact = D with a per-pixel term")      \
     X(address_subtexel_bits, "address", "subtexel_bits", 8, 1, 8, "bits", "",                      \
       "fraction bits of the bilinear weights alpha, beta (Vulkan subTexelPrecisionBits)")          \
+    X(address_layout, "address", "layout", 2, 0, 2, "", "row_major|tiled|mip_pair",                \
+      "texture memory layout the texel addresses follow, for the fetch and the cache model "      \
+      "(mip_pair: the paper's Fig. 3 address from fu, fv, cu, cv)")                                \
     X(trilinear_guard_bits, "trilinear", "guard_bits", 4, 0, 8, "bits", "",                        \
       "extra fraction bits kept between the lerps before the one final rounding")                  \
     X(contour_frac_bits, "contour", "frac_bits", 12, 8, 16, "bits", "",                            \
@@ -86,8 +89,6 @@ namespace texsim {
       "order in which pixels enter the unit")                                                      \
     X(timing_tile_size, "timing", "tile_size", 8, 2, 64, "pixels", "",                             \
       "side of a raster tile (timing.raster = tiled)")                                             \
-    X(timing_layout, "timing", "layout", 1, 0, 2, "", "row_major|tiled|mip_pair",                  \
-      "texture memory layout the texel addresses of the cache model follow")                       \
     X(cache_size_kib, "cache", "size_kib", 16, 1, 1024, "KiB", "", "texel cache capacity")         \
     X(cache_ways, "cache", "ways", 4, 1, 64, "ways", "", "texel cache associativity (LRU)")        \
     X(cache_line_bytes, "cache", "line_bytes", 64, 16, 1024, "bytes", "", "texel cache line size") \

@@ -313,7 +313,7 @@ texsim_status texsim_filter(const texsim_model* model, int32_t object, texsim_bi
         }
         if (l == &a.coarse && !a.two_levels) break;
     }
-    to_c(t->filter(model->trilinear, *t->chain, t->binding.border, a,
+    to_c(t->filter(model->trilinear, *t->image, t->binding.border, a,
                    texsim::LodWeight::from_raw(gamma_raw)),
          *out);
     return TEXSIM_OK;

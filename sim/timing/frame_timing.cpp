@@ -111,7 +111,7 @@ FrameTiming run_frame_timing(const Pipeline& p, CycleObserver* observer,
                              const std::function<void(const Transaction&)>& retired) {
     const HardwareConfig& cfg = p.scene().hardware;
     const int w = p.scene().camera.width, h = p.scene().camera.height;
-    const TextureMemory memory(p, Layout(cfg.timing_layout), int(cfg.cache_line_bytes));
+    const TextureMemory memory(p, int(cfg.cache_line_bytes));
     const FreeformLimits ff = freeform_limits(p);
     TimingModel model(cfg, p.has_contour(), ff.present, ff.max_phong);
     model.set_observer(observer);
@@ -182,7 +182,7 @@ FrameWork::FrameWork(const Pipeline& p)
     const FreeformLimits ff = freeform_limits(p);
     freeform_ = ff.present;
     max_phong_ = ff.max_phong;
-    const TextureMemory memory(p, Layout(cfg_.timing_layout), int(cfg_.cache_line_bytes));
+    const TextureMemory memory(p, int(cfg_.cache_line_bytes));
     RasterWalk walk(p, RasterOrder(cfg_.timing_raster), int(cfg_.timing_tile_size));
     PixelWork w;
     first_line_.push_back(0);

@@ -1,7 +1,7 @@
 // A frame through the timing model: the functional Pipeline evaluated in the raster order the
 // configuration selects (timing.raster: scanline, or tiles of timing.tile_size² pixels, each
 // tile row started with start_row(x0, y) and advanced with step_row, so forward differencing
-// stays exact), each PixelResult described for the hardware (TextureMemory, timing.layout)
+// stays exact), each PixelResult described for the hardware (TextureMemory, address.layout)
 // and moved through a TimingModel.
 #pragma once
 

@@ -15,85 +15,48 @@ std::uint64_t align_up(std::uint64_t v) {
 }
 } // namespace
 
-TextureMemory::TextureMemory(const Pipeline& p, Layout layout, int line_bytes)
-    : pipeline_(p), line_bytes_(line_bytes),
-      add_level_(layout == Layout::RowMajor ? &TextureMemory::add_level<Layout::RowMajor>
-                 : layout == Layout::Tiled  ? &TextureMemory::add_level<Layout::Tiled>
-                                            : &TextureMemory::add_level<Layout::MipPair>) {
+TextureMemory::TextureMemory(const Pipeline& p, int line_bytes)
+    : pipeline_(p), line_bytes_(line_bytes) {
     std::uint64_t next = 0;
-    for (const MipChain& chain : p.textures()) {
-        const AddressSetup setup = make_address_setup(chain, TextureBinding{});
+    for (const TextureImage& image : p.images()) {
         TextureRange r;
         r.base = next;
-        r.size = setup.level_size;
-        std::uint64_t bytes = 0;
-        if (setup.grid) {
+        std::uint64_t bytes = image.setup.image_bytes;
+        if (image.setup.grid) {
             // Compressed blocks in the DDS's order whatever the layout of the others.
-            r.level_base.assign(setup.block_base.begin(), setup.block_base.end());
-            bytes = setup.block_bytes_total;
-            r.compressed = setup;
-        } else
-            switch (layout) {
-            case Layout::RowMajor: {
-                for (const auto& s : setup.level_size) {
-                    r.level_base.push_back(bytes);
-                    bytes += std::uint64_t(s[0]) * std::uint64_t(s[1]) * 4;
-                }
-                break;
-            }
-            case Layout::Tiled:
-                r.level_base.assign(setup.level_base.begin(), setup.level_base.end());
-                bytes = setup.tiled_bytes;
-                break;
-            case Layout::MipPair:
-                r.level_base.assign(setup.pair_base.begin(), setup.pair_base.end());
-                bytes = setup.pair_bytes;
-                break;
-            }
+            bytes = image.setup.block_bytes_total;
+            r.compressed = image.setup;
+        }
         next = align_up(next + bytes);
         textures_.push_back(std::move(r));
     }
     total_bytes_ = next;
 }
 
-template <Layout L>
-std::uint64_t TextureMemory::address(const TextureRange& r, int level, int i, int j,
-                                     int pair_fine) {
-    const int w = r.size[std::size_t(level)][0];
-    if constexpr (L == Layout::RowMajor)
-        return r.base + r.level_base[std::size_t(level)] + row_major_offset(i, j, w);
-    if constexpr (L == Layout::Tiled)
-        return r.base + r.level_base[std::size_t(level)] + tiled_offset(i, j, w);
-    const bool coarse = pair_fine != level;
-    const int fine_w = r.size[std::size_t(pair_fine)][0];
-    return r.base + r.level_base[std::size_t(pair_fine)] + mip_pair_offset(i, j, coarse, fine_w);
-}
-
-template <Layout L>
-void TextureMemory::add_level(std::size_t texture, int level, const std::array<std::int32_t, 2>& i,
-                              const std::array<std::int32_t, 2>& j, int pair_fine,
-                              PixelWork& w) const {
+template <class Level>
+void TextureMemory::add_level(std::size_t texture, const Level& a, PixelWork& w) const {
     const TextureRange& r = textures_[texture];
-    for (int k = 0; k < 4; ++k) {
-        const std::int32_t ti = i[std::size_t(k & 1)], tj = j[std::size_t(k >> 1)];
+    for (std::size_t k = 0; k < 4; ++k) {
+        const std::int32_t ti = a.i[k & 1], tj = a.j[k >> 1];
         if (ti < 0 || tj < 0) continue; // the border colour: no texel fetched
+        // A compressed texel's block (the unit's addr; the fast path's is of the decoded image).
         const std::uint64_t addr =
-            r.compressed ? r.base + compressed_block_offset(*r.compressed, level, ti, tj)
-                         : address<L>(r, level, ti, tj, pair_fine);
+            r.base +
+            (r.compressed ? compressed_block_offset(*r.compressed, a.level, ti, tj) : a.addr[k]);
         w.lines.add_distinct(addr / std::uint64_t(line_bytes_));
     }
 }
 
 // One lookup: its fine level, and the coarse one when blended. `Level` is the units'
-// LevelAddress or the fast path's FastFootprint (both give level, i, j).
+// LevelAddress or the fast path's FastFootprint (both give level, i, j, addr).
 template <class Level>
 void TextureMemory::add_lookup(const MipChain* chain, const Level& fine, const Level& coarse,
                                bool two_levels, PixelWork& w) const {
     const std::size_t texture = std::size_t(chain - pipeline_.textures().data());
-    (this->*add_level_)(texture, fine.level, fine.i, fine.j, fine.level, w);
+    add_level(texture, fine, w);
     w.filter_passes += 1;
     if (two_levels) {
-        (this->*add_level_)(texture, coarse.level, coarse.i, coarse.j, fine.level, w);
+        add_level(texture, coarse, w);
         w.filter_passes += 1;
     }
 }

@@ -134,7 +134,7 @@ void run_timing_study(const StudyOptions& o, std::ostream& progress) {
                 for (int kib : o.cache_kib) {
                     HardwareConfig hw = def;
                     hw.memory_latency = o.memory_latency;
-                    hw.timing_layout = layout;
+                    hw.address_layout = layout;
                     hw.timing_raster = raster;
                     hw.cache_size_kib = kib;
                     progress << name << ": " << kLayouts[layout] << " " << kRasters[raster] << " "

@@ -8,6 +8,7 @@
 // clang-format on
 
 #include "address/footprint-inl.h"
+#include "address/layout-inl.h"
 #include "chain/offset-inl.h"
 #include "lod/lod-inl.h"
 #include "perspective/divide-inl.h"
@@ -22,36 +23,26 @@ constexpr int kBatch = FastSampler::kBatch;
 constexpr std::size_t kPadded = std::size_t(kBatch) + kMaxLanes;
 
 // One row of a level's footprint: texels (i0, j) and (i1, j) spread for the blend, the border
-// colour where a texel is outside. Where i1 = i0 + 1 (all but the wrapped edge) one 64-bit
-// gather reads both; the other lanes read i1 by a second gather.
+// colour where a texel is outside. Where (i1, j) follows (i0, j) in memory one 64-bit gather
+// reads both; the other lanes read it by a second gather.
 struct RowTexels {
     VU t0, t1;
 };
 
-HWY_INLINE RowTexels fetch_row(const FastSampler::Constants& c, VI base, VI width, VI i0, VI i1,
-                               VI j, VU border) {
-    const DI di;
+HWY_INLINE RowTexels fetch_row(const FastSampler::Constants& c, VI addr0, VI addr1, MI out0,
+                               MI out1, VU border) {
     const DU du;
-    const VI zero = hn::Zero(di);
-    const auto out0 = hn::Or(hn::Lt(i0, zero), hn::Lt(j, zero));
-    const auto out1 = hn::Or(hn::Lt(i1, zero), hn::Lt(j, zero));
-    const VI row =
-        hn::BitCast(di, mul32(hn::BitCast(du, hn::Max(j, zero)), hn::BitCast(du, width)));
-    const VI first = hn::Add(base, row);
-    const VI index0 = hn::Add(first, hn::Max(i0, zero));
-    // Byte offsets of 4-byte texels; the packed texels end with a spare one, so the 8 bytes at
-    // the last texel are in the buffer.
-    const auto* texels = reinterpret_cast<const std::int64_t*>(c.texels);
-    const VU pair = hn::BitCast(du, hn::GatherOffset(di, texels, hn::ShiftLeft<2>(index0)));
+    // Byte addresses of 4-byte texels; the image ends with a spare word, so the 8 bytes at the
+    // last texel are in the buffer. A border texel's address is 0.
+    const auto* words = reinterpret_cast<const std::int64_t*>(c.image);
+    const VU pair = hn::BitCast(du, hn::GatherOffset(DI(), words, addr0));
     const VU low32 = hn::Set(du, 0xFFFFFFFFull);
     RowTexels r;
     r.t0 = hn::IfThenElse(hn::RebindMask(du, out0), border, hn::And(pair, low32));
     VU second = hn::ShiftRight<32>(pair);
-    // (A border i0 was read at index 0 instead: its pair is not (i0, i0 + 1).)
-    const auto adjacent = hn::AndNot(out0, hn::Eq(i1, hn::Add(i0, hn::Set(di, 1))));
-    if (!hn::AllTrue(di, hn::Or(adjacent, out1))) {
-        const VI index1 = hn::Add(first, hn::Max(i1, zero));
-        const VU single = hn::BitCast(du, hn::GatherOffset(di, texels, hn::ShiftLeft<2>(index1)));
+    const auto adjacent = hn::AndNot(out0, hn::Eq(addr1, hn::Add(addr0, hn::Set(DI(), 4))));
+    if (!hn::AllTrue(DI(), hn::Or(adjacent, out1))) {
+        const VU single = hn::BitCast(du, hn::GatherOffset(DI(), words, addr1));
         second = hn::IfThenElse(hn::RebindMask(du, adjacent), second, hn::And(single, low32));
     }
     r.t1 = hn::IfThenElse(hn::RebindMask(du, out1), border, second);
@@ -60,45 +51,37 @@ HWY_INLINE RowTexels fetch_row(const FastSampler::Constants& c, VI base, VI widt
     return r;
 }
 
-// The first texel of each lane's level in the packed texels: one read when the lanes share a
-// level, as neighbouring pixels mostly do.
-HWY_INLINE VI level_base(const FastSampler::Constants& c, VI level) {
-    const DI di;
-    const VI first = hn::Set(di, hn::GetLane(level));
-    if (hn::AllTrue(di, hn::Eq(level, first))) return hn::Set(di, c.level_base[hn::GetLane(level)]);
-    return hn::GatherIndex(di, c.level_base, level);
+// Lanes whose texel k of a footprint is the border colour.
+HWY_INLINE MI border_texel(const FootprintLanes& f, int k) {
+    const VI zero = hn::Zero(DI());
+    return hn::Or(hn::Lt(k & 1 ? f.i1 : f.i0, zero), hn::Lt(k >> 1 ? f.j1 : f.j0, zero));
 }
 
 // The texel (i0, j0) of a footprint as it is (NEAREST), or the border colour.
-HWY_INLINE VU fetch_texel(const FastSampler::Constants& c, const FootprintLanes& f, VU border) {
-    const DI di;
+HWY_INLINE VU fetch_texel(const FastSampler::Constants& c, const FootprintLanes& f,
+                          const AddressLanes& a, VU border) {
     const DU du;
-    const VI zero = hn::Zero(di);
-    const auto outside = hn::Or(hn::Lt(f.i0, zero), hn::Lt(f.j0, zero));
-    const VI row =
-        hn::BitCast(di, mul32(hn::BitCast(du, hn::Max(f.j0, zero)), hn::BitCast(du, f.width)));
-    const VI index =
-        hn::Add(hn::Add(hn::GatherIndex(di, c.level_base, f.level), row), hn::Max(f.i0, zero));
-    const auto* texels = reinterpret_cast<const std::int64_t*>(c.texels);
-    const VU t = hn::And(hn::BitCast(du, hn::GatherOffset(di, texels, hn::ShiftLeft<2>(index))),
+    const auto* words = reinterpret_cast<const std::int64_t*>(c.image);
+    const VU t = hn::And(hn::BitCast(du, hn::GatherOffset(DI(), words, a.addr[0])),
                          hn::Set(du, 0xFFFFFFFFull));
-    return hn::IfThenElse(hn::RebindMask(du, outside), border, t);
+    return hn::IfThenElse(hn::RebindMask(du, border_texel(f, 0)), border, t);
 }
 
-// One level's fetch and bilinear blend.
+// One level's fetch at its addresses and bilinear blend.
 HWY_INLINE BlendLanes level_blend(const FastSampler::Constants& c, const FootprintLanes& f,
-                                  VU border) {
+                                  const AddressLanes& a, VU border) {
     const DU du;
-    const VI base = level_base(c, f.level);
-    const RowTexels bottom = fetch_row(c, base, f.width, f.i0, f.i1, f.j0, border);
-    const RowTexels top = fetch_row(c, base, f.width, f.i0, f.i1, f.j1, border);
+    const RowTexels bottom =
+        fetch_row(c, a.addr[0], a.addr[1], border_texel(f, 0), border_texel(f, 1), border);
+    const RowTexels top =
+        fetch_row(c, a.addr[2], a.addr[3], border_texel(f, 2), border_texel(f, 3), border);
     return bilinear_lanes(bottom.t0, bottom.t1, top.t0, top.t1, hn::BitCast(du, f.alpha),
                           hn::BitCast(du, f.beta), c.guard_bits);
 }
 
 // A footprint's lanes into FastFootprint records.
-void store_footprints(const FootprintLanes& f, std::size_t first, std::size_t used,
-                      FastFootprint FastSample::*which, FastSample* out) {
+void store_footprints(const FootprintLanes& f, const AddressLanes& addr, std::size_t first,
+                      std::size_t used, FastFootprint FastSample::*which, FastSample* out) {
     const DI di;
     HWY_ALIGN std::int64_t level[kMaxLanes], i0[kMaxLanes], i1[kMaxLanes], j0[kMaxLanes],
         j1[kMaxLanes], a[kMaxLanes], b[kMaxLanes];
@@ -117,6 +100,8 @@ void store_footprints(const FootprintLanes& f, std::size_t first, std::size_t us
         fp.alpha = std::uint8_t(a[k]);
         fp.beta = std::uint8_t(b[k]);
     }
+    store_addresses(addr, used,
+                    [&](std::size_t k) -> FastFootprint& { return out[first + k].*which; });
 }
 
 } // namespace
@@ -200,11 +185,14 @@ void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b)
         const bool coarse_needed = trilinear && (b.footprints || b.stages || blends_two);
         const FootprintLanes fc =
             coarse_needed ? footprint_lanes(c.footprint, uu, vv, hn::Load(di, coarse + at)) : f;
+        // The texel addresses in the layout, in the fine level's region (layout-inl.h).
+        const AddressLanes fa = address_lanes(c.footprint, f, f.level);
+        const AddressLanes ca = coarse_needed ? address_lanes(c.footprint, fc, f.level) : fa;
         if (b.footprints) {
-            store_footprints(f, at, used, &FastSample::fine, b.footprints);
+            store_footprints(f, fa, at, used, &FastSample::fine, b.footprints);
             HWY_ALIGN std::int64_t two[kMaxLanes] = {};
             if (trilinear) {
-                store_footprints(fc, at, used, &FastSample::coarse, b.footprints);
+                store_footprints(fc, ca, at, used, &FastSample::coarse, b.footprints);
                 hn::Store(hn::VecFromMask(di, two_levels), di, two);
             }
             for (std::size_t k = 0; k < used; ++k) {
@@ -214,15 +202,20 @@ void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b)
         }
         StageSample* const s = b.stages ? b.stages + at : nullptr;
         if (s) {
-            store_footprint(
-                f, used, [&](std::size_t k) -> LevelAddress& { return s[k].addr.fine; },
-                [&](std::size_t k) -> std::array<std::uint32_t, 2>& { return s[k].fine_frac; });
+            const auto fine_of = [&](std::size_t k) -> LevelAddress& { return s[k].addr.fine; };
+            store_footprint(f, used, fine_of, [&](std::size_t k) -> std::array<std::uint32_t, 2>& {
+                return s[k].fine_frac;
+            });
+            store_addresses(fa, used, fine_of);
             if (trilinear) {
-                store_footprint(
-                    fc, used, [&](std::size_t k) -> LevelAddress& { return s[k].addr.coarse; },
-                    [&](std::size_t k) -> std::array<std::uint32_t, 2>& {
-                        return s[k].coarse_frac;
-                    });
+                const auto coarse_of = [&](std::size_t k) -> LevelAddress& {
+                    return s[k].addr.coarse;
+                };
+                store_footprint(fc, used, coarse_of,
+                                [&](std::size_t k) -> std::array<std::uint32_t, 2>& {
+                                    return s[k].coarse_frac;
+                                });
+                store_addresses(ca, used, coarse_of);
                 store_lanes(hn::VecFromMask(di, two_levels), used,
                             [&](std::size_t k, std::int64_t m) { s[k].addr.two_levels = m != 0; });
             } else {
@@ -236,11 +229,11 @@ void sample_kernel(const FastSampler::Constants& c, const FastSampler::Batch& b)
         if (!blend_wanted) continue;
         BlendLanes blend;
         if (c.filter == Filter::Nearest) {
-            blend = texel_blend(fetch_texel(c, f, border));
+            blend = texel_blend(fetch_texel(c, f, fa, border));
         } else {
-            blend = level_blend(c, f, border);
+            blend = level_blend(c, f, fa, border);
             if (blends_two) {
-                const BlendLanes mixed = lerp_levels(blend, level_blend(c, fc, border),
+                const BlendLanes mixed = lerp_levels(blend, level_blend(c, fc, ca, border),
                                                      hn::BitCast(du, gam), c.guard_bits);
                 const auto two_u = hn::RebindMask(du, two_levels);
                 blend.even = hn::IfThenElse(two_u, mixed.even, blend.even);
@@ -285,18 +278,23 @@ FastSampler::FastSampler(const BoundTexture& t, const PerspectiveUnit& persp, co
     c.filter = t.binding.filter;
     c.guard_bits = int(cfg.trilinear_guard_bits);
     c.border = pack_rgba8(t.binding.border);
+    // The lane code's level sizes are max(1, size >> L).
     const std::vector<std::array<int, 2>> sizes =
         mip_sizes(t.chain->levels[0].width, t.chain->levels[0].height);
     for (std::size_t k = 0; k < t.chain->levels.size(); ++k) {
         const MipLevel& l = t.chain->levels[k];
         if (k >= sizes.size() || sizes[k][0] != l.width || sizes[k][1] != l.height)
             throw std::logic_error("FastSampler: a mip chain whose level sizes are not mip_sizes");
-        tables->level_base.push_back(std::int64_t(tables->texels.size()));
-        for (const Rgba8& x : l.texels) tables->texels.push_back(pack_rgba8(x));
     }
-    tables->texels.push_back(0); // the spare texel that the paired 8-byte fetch may read
-    c.texels = tables->texels.data();
-    c.level_base = tables->level_base.data();
+    // The binding's image (the pipeline's, address.layout) and its regions, kept here: the
+    // constants point into the tables, which copies of the sampler share.
+    if (t.image == nullptr || t.image->setup.layout != t.address.layout)
+        throw std::logic_error("FastSampler: a binding without its texture image");
+    tables->region_base = t.address.region_base;
+    tables->row_pitch = t.address.row_pitch;
+    c.footprint.region_base = tables->region_base.data();
+    c.footprint.row_pitch = tables->row_pitch.data();
+    c.image = t.image->words.data();
     tables_ = std::move(tables);
 }
 

@@ -3,7 +3,8 @@
 // divide-inl.h, src/lod/lod-inl.h, src/address/footprint-inl.h, src/trilinear/blend-inl.h),
 // composed over SIMD lanes for the target Highway chose at start (simd.hpp), with a 2D chain's
 // offsets (src/chain/offset-inl.h) when given, without the units' per-stage output records, the
-// four-number split, the texel addresses of the memory layouts or the goldens.
+// four-number split or the goldens. Texels are read at the addresses the address stage's lane
+// code forms (src/address/layout-inl.h) from the binding's image (texsim/fetch.hpp).
 //
 // Pipeline::shade() and the timing model's source run it; Pipeline::evaluate() runs the units.
 // Both are the same source, so they agree by construction; tests/test_fast_sampler.cpp checks
@@ -30,11 +31,12 @@ namespace texsim {
 struct BoundTexture;
 
 // One level's bilinear footprint as the filter reads it (the units' LevelAddress without the
-// four-number split and the texel addresses).
+// four-number split).
 struct FastFootprint {
     std::uint8_t level = 0;
     std::array<std::int32_t, 2> i{}, j{}; // wrapped texel indices; −1 = border
     std::uint8_t alpha = 0, beta = 0;     // raw u0.8 weights (0 for nearest)
+    std::array<std::uint32_t, 4> addr{};  // the texels' byte addresses in the image (0: border)
 };
 
 // What one lookup gives the rest of the pipeline: its colour, for a contour's shape its
@@ -103,16 +105,15 @@ public:
     void stage_batch(const Numerators& n, const int* x, int y, int count, StageSample* out) const;
 
     // Everything the lane code reads, resolved at construction: each stage's constants, the
-    // levels' texels (packed), the filter and the border colour.
+    // texture's image, the filter and the border colour.
     struct Constants {
         DivideConstants divide;
         LodConstants lod;
         FootprintConstants footprint;
         Filter filter = Filter::Trilinear;
         int guard_bits = 0;
-        const std::uint32_t* texels = nullptr;    // every level, row-major, one after another
-        const std::int64_t* level_base = nullptr; // first texel of each level in `texels`
-        std::uint32_t border = 0;                 // the border colour, channel 0 lowest
+        const std::uint32_t* image = nullptr; // TextureImage::words
+        std::uint32_t border = 0;             // the border colour, channel 0 lowest
     };
     // The kernel's arrays (count ≤ kBatch pixels; any output may be null).
     struct Batch {
@@ -128,11 +129,11 @@ public:
     };
 
 private:
-    // The packed texels and level bases the constants point into (the seed and log2 tables
-    // are the units'), shared by copies: a BoundTexture is copied once it is set up.
+    // The layout's region tables the constants point into (the seed and log2 tables are the
+    // units', the image the pipeline's), shared by copies: a BoundTexture is copied once it is
+    // set up.
     struct Tables {
-        std::vector<std::int64_t> level_base;
-        std::vector<std::uint32_t> texels;
+        std::vector<std::int64_t> region_base, row_pitch;
         Constants constants;
     };
     std::shared_ptr<const Tables> tables_;

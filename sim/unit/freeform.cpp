@@ -20,7 +20,8 @@ std::array<double, 4> golden_level(const FreeformBinding& t, double u, double v,
 } // namespace
 
 FreeformPath::FreeformPath(const Scene& scene, const View& view,
-                           const std::vector<MipChain>& chains)
+                           const std::vector<MipChain>& chains,
+                           const std::vector<TextureImage>& images)
     : scene_(scene), view_(view), geometry_(scene), mapping_(scene.hardware), lod_(scene.hardware),
       address_(scene.hardware), trilinear_(scene.hardware) {
     slot_.assign(scene.objects.size(), -1);
@@ -34,10 +35,12 @@ FreeformPath::FreeformPath(const Scene& scene, const View& view,
         const auto bind = [&](const TextureBinding& binding) {
             FreeformBinding b;
             b.chain = &chains[binding.texture];
+            b.image = &images[binding.texture];
             b.binding = binding;
             const int levels = scene.effects.mipmap ? b.chain->levels_count() : 1;
             const MipLevel& l0 = b.chain->levels[0];
-            b.address = make_address_setup(*b.chain, b.binding);
+            b.address =
+                make_address_setup(*b.chain, b.binding, Layout(scene.hardware.address_layout));
             b.lod = make_surface_lod_setup(view, o, l0.width, l0.height, levels, b.binding,
                                            scene.hardware);
             b.filter = filter_function(b.binding.filter);
@@ -166,7 +169,7 @@ void FreeformPath::look_up(const FreeformBinding& b, const FreeformResult& r, co
         v = px.moved_v = offset_coord(v, moved->dv);
     }
     s.addr = address_.compute(b.address, u, v, s.lod);
-    s.tri = b.filter(trilinear_, *b.chain, b.binding.border, s.addr, s.lod.gamma);
+    s.tri = b.filter(trilinear_, *b.image, b.binding.border, s.addr, s.lod.gamma);
 }
 
 void FreeformPath::add_goldens(const FreeformBinding& b, const FreeformSetup& f, const Object& ob,
@@ -183,7 +186,7 @@ void FreeformPath::add_goldens(const FreeformBinding& b, const FreeformSetup& f,
         surface_lod_formula(b.lod, q.x.to_double(), q.y.to_double(), q.z.to_double(),
                             r.hit.dist2.to_double(), r.hit.plane_dist.to_double(), false)
             .select.lambda;
-    s.color_local = b.local_filter(*b.chain, b.binding.border, s.addr, s.lod.gamma);
+    s.color_local = b.local_filter(*b.image, b.binding.border, s.addr, s.lod.gamma);
 
     // End to end: the exact hit → exact mapping → the LOD formula on exact values → double
     // address and blend.

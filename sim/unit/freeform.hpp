@@ -22,6 +22,7 @@ namespace texsim {
 // A free form's texture binding, resolved when the pipeline is built.
 struct FreeformBinding {
     const MipChain* chain = nullptr;
+    const TextureImage* image = nullptr; // the chain's, in address.layout
     TextureBinding binding;
     AddressSetup address;
     SurfaceLodSetup lod;
@@ -41,7 +42,9 @@ struct FreeformSetup {
 
 class FreeformPath {
 public:
-    FreeformPath(const Scene& scene, const View& view, const std::vector<MipChain>& chains);
+    // `images[k]` is `chains[k]`'s image; both must outlive the path.
+    FreeformPath(const Scene& scene, const View& view, const std::vector<MipChain>& chains,
+                 const std::vector<TextureImage>& images);
 
     // If a free form is nearer than the plane px.object (−1: none) at pixel (x, y), fills px
     // with it and returns true; else leaves px alone. Without `goldens` only the bit-exact

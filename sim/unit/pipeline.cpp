@@ -21,45 +21,45 @@ bool nearer(const PerspectiveOut& a, const PerspectiveOut& b) {
     return a.w_mant.raw() > b.w_mant.raw();
 }
 
-TrilinearOut filter_nearest(const TrilinearUnit& unit, const MipChain& chain, const Rgba8& border,
-                            const AddressOut& a, LodWeight) {
-    return unit.nearest(fetch_quad(chain, a.fine, border));
+TrilinearOut filter_nearest(const TrilinearUnit& unit, const TextureImage& image,
+                            const Rgba8& border, const AddressOut& a, LodWeight) {
+    return unit.nearest(fetch_quad(image, a.fine, border));
 }
 
-TrilinearOut filter_bilinear(const TrilinearUnit& unit, const MipChain& chain, const Rgba8& border,
-                             const AddressOut& a, LodWeight) {
+TrilinearOut filter_bilinear(const TrilinearUnit& unit, const TextureImage& image,
+                             const Rgba8& border, const AddressOut& a, LodWeight) {
     const LevelAddress& f = a.fine;
-    return unit.bilinear(fetch_quad(chain, f, border), f.alpha, f.beta);
+    return unit.bilinear(fetch_quad(image, f, border), f.alpha, f.beta);
 }
 
 // Trilinear: the second level only where the address says γ > 0 (a data decision, not a mode).
-TrilinearOut filter_trilinear(const TrilinearUnit& unit, const MipChain& chain, const Rgba8& border,
-                              const AddressOut& a, LodWeight gamma) {
-    if (!a.two_levels) return filter_bilinear(unit, chain, border, a, gamma);
+TrilinearOut filter_trilinear(const TrilinearUnit& unit, const TextureImage& image,
+                              const Rgba8& border, const AddressOut& a, LodWeight gamma) {
+    if (!a.two_levels) return filter_bilinear(unit, image, border, a, gamma);
     const LevelAddress& f = a.fine;
     const LevelAddress& c = a.coarse;
-    return unit.trilinear(TrilinearIn{fetch_quad(chain, f, border), fetch_quad(chain, c, border),
+    return unit.trilinear(TrilinearIn{fetch_quad(image, f, border), fetch_quad(image, c, border),
                                       f.alpha, f.beta, c.alpha, c.beta, gamma});
 }
 
 // The stage-local golden blends: the same texels and weights, in double.
-std::array<double, 4> local_nearest(const MipChain& chain, const Rgba8& border, const AddressOut& a,
-                                    LodWeight) {
-    return to_double(fetch_quad(chain, a.fine, border)[0]);
+std::array<double, 4> local_nearest(const TextureImage& image, const Rgba8& border,
+                                    const AddressOut& a, LodWeight) {
+    return to_double(fetch_quad(image, a.fine, border)[0]);
 }
 
-std::array<double, 4> local_bilinear(const MipChain& chain, const Rgba8& border,
+std::array<double, 4> local_bilinear(const TextureImage& image, const Rgba8& border,
                                      const AddressOut& a, LodWeight) {
     const LevelAddress& f = a.fine;
-    return bilinear_golden(fetch_quad(chain, f, border), f.alpha.to_double(), f.beta.to_double());
+    return bilinear_golden(fetch_quad(image, f, border), f.alpha.to_double(), f.beta.to_double());
 }
 
-std::array<double, 4> local_trilinear(const MipChain& chain, const Rgba8& border,
+std::array<double, 4> local_trilinear(const TextureImage& image, const Rgba8& border,
                                       const AddressOut& a, LodWeight gamma) {
-    if (!a.two_levels) return local_bilinear(chain, border, a, gamma);
+    if (!a.two_levels) return local_bilinear(image, border, a, gamma);
     const LevelAddress& f = a.fine;
     const LevelAddress& c = a.coarse;
-    return trilinear_golden(fetch_quad(chain, f, border), fetch_quad(chain, c, border),
+    return trilinear_golden(fetch_quad(image, f, border), fetch_quad(image, c, border),
                             f.alpha.to_double(), f.beta.to_double(), c.alpha.to_double(),
                             c.beta.to_double(), gamma.to_double());
 }
@@ -90,26 +90,17 @@ LocalFilterFn local_filter_function(Filter f) {
     return local_trilinear;
 }
 
-Quad fetch_quad(const MipChain& chain, const LevelAddress& a, const Rgba8& border) {
-    Quad q;
-    for (int k = 0; k < 4; ++k) {
-        // texel_at: a compressed level's texel through the block decoder.
-        q[k] =
-            (a.border_mask >> k & 1) ? border : texel_at(chain, a.level, a.i[k & 1], a.j[k >> 1]);
-    }
-    return q;
-}
-
 BoundTexture Pipeline::bind(const Object& plane, const TextureBinding& b) {
     BoundTexture t;
     t.plane = &plane;
     t.chain = &chains_[b.texture];
+    t.image = &images_[b.texture];
     t.binding = b;
     // The mipmap effect switched off: every binding samples level 0 only.
     const int levels = scene_.effects.mipmap ? t.chain->levels_count() : 1;
     const MipLevel& l0 = t.chain->levels[0];
     t.persp = make_perspective_setup(view_, plane, l0.width, l0.height, scene_.hardware);
-    t.address = make_address_setup(*t.chain, b);
+    t.address = make_address_setup(*t.chain, b, Layout(scene_.hardware.address_layout));
     t.lod = make_lod_setup(view_, plane, l0.width, l0.height, levels, b, scene_.hardware);
     t.study = make_lod_study_plane(view_, plane, l0.width, l0.height, scene_.hardware);
     t.filter = filter_function(b.filter);
@@ -124,6 +115,9 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
       footprint_levels_(contour_input_offset(scene.hardware)) {
     chains_.reserve(scene_.textures.size());
     for (const TextureDesc& d : scene_.textures) chains_.push_back(make_texture(d));
+    images_.reserve(chains_.size());
+    for (const MipChain& c : chains_)
+        images_.push_back(make_texture_image(c, Layout(scene_.hardware.address_layout)));
     planes_.reserve(scene_.objects.size());
     for (const Object& o : scene_.objects) {
         PlaneSetup p;
@@ -170,7 +164,7 @@ Pipeline::Pipeline(const Scene& scene, PipelineOptions options)
     }
     for (const Object& o : scene_.objects) {
         if (is_free_form(o.kind)) {
-            freeform_ = std::make_unique<FreeformPath>(scene_, view_, chains_);
+            freeform_ = std::make_unique<FreeformPath>(scene_, view_, chains_, images_);
             break;
         }
     }
@@ -242,7 +236,7 @@ Pipeline::Lookup Pipeline::sample(const BoundTexture& t, const PerspectiveNumera
     const TexCoord u = moved ? offset_coord(l.persp.u, moved->offset.du) : l.persp.u;
     const TexCoord v = moved ? offset_coord(l.persp.v, moved->offset.dv) : l.persp.v;
     r.addr = address_.compute(t.address, u, v, r.lod);
-    r.tri = t.filter(trilinear_, *t.chain, t.binding.border, r.addr, r.lod.gamma);
+    r.tri = t.filter(trilinear_, *t.image, t.binding.border, r.addr, r.lod.gamma);
     if (options_.goldens) add_goldens(t, n, x, y, l, r, moved);
     return l;
 }
@@ -276,9 +270,9 @@ Pipeline::Lookup Pipeline::batched(const BoundTexture& t, const PerspectiveNumer
     l.persp = s.persp;
     r.lod = s.lod;
     r.addr = s.addr;
-    address_.complete(t.address, r.addr.fine, s.fine_frac, true);
+    address_.complete(t.address, r.addr.fine, s.fine_frac, r.addr.fine.level);
     if (t.address.filter == Filter::Trilinear)
-        address_.complete(t.address, r.addr.coarse, s.coarse_frac, false);
+        address_.complete(t.address, r.addr.coarse, s.coarse_frac, r.addr.fine.level);
     r.tri = s.tri;
     if (options_.goldens) add_goldens(t, n, x, y, l, r, moved);
     return l;
@@ -288,7 +282,7 @@ void Pipeline::add_goldens(const BoundTexture& t, const PerspectiveNumerators& n
                            Lookup& l, SampleResult& r, const Moved* moved) const {
     l.persp_local = perspective_golden_local(t.persp, n);
     l.persp_e2e = perspective_golden_exact(t.persp, x, y);
-    r.color_local = t.local_filter(*t.chain, t.binding.border, r.addr, r.lod.gamma);
+    r.color_local = t.local_filter(*t.image, t.binding.border, r.addr, r.lod.gamma);
     r.lambda_local =
         lod_golden_local(t.lod, LodIn{l.persp.w_mant, l.persp.w_exp, x, y}, scene_.hardware).lambda;
 

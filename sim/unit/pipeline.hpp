@@ -24,6 +24,7 @@
 #include "texsim/chain.hpp"
 #include "texsim/config.hpp"
 #include "texsim/contour.hpp"
+#include "texsim/fetch.hpp"
 #include "texsim/lod.hpp"
 #include "texsim/perspective.hpp"
 #include "texsim/scene.hpp"
@@ -105,12 +106,12 @@ struct PixelLookups {
 };
 
 // The filter of one binding (nearest, bilinear or trilinear), bound when the pipeline is
-// built: fetches the texels `a` names from `chain` (`border` where the address says so) and
-// blends them (γ: the coarse level's weight).
-using FilterFn = TrilinearOut (*)(const TrilinearUnit& unit, const MipChain& chain,
+// built: fetches the texels at the addresses `a` emitted from the texture's image (`border`
+// where the address says so) and blends them (γ: the coarse level's weight).
+using FilterFn = TrilinearOut (*)(const TrilinearUnit& unit, const TextureImage& image,
                                   const Rgba8& border, const AddressOut& a, LodWeight gamma);
 // Its stage-local golden: the same texels and weights blended in double.
-using LocalFilterFn = std::array<double, 4> (*)(const MipChain& chain, const Rgba8& border,
+using LocalFilterFn = std::array<double, 4> (*)(const TextureImage& image, const Rgba8& border,
                                                 const AddressOut& a, LodWeight gamma);
 FilterFn filter_function(Filter f);
 LocalFilterFn local_filter_function(Filter f);
@@ -120,6 +121,7 @@ LocalFilterFn local_filter_function(Filter f);
 struct BoundTexture {
     const Object* plane = nullptr;
     const MipChain* chain = nullptr;
+    const TextureImage* image = nullptr; // the chain's, in address.layout
     TextureBinding binding;
     PerspectiveSetup persp;
     AddressSetup address;
@@ -165,6 +167,7 @@ public:
     const View& view() const { return view_; }
     const std::vector<PlaneSetup>& planes() const { return planes_; }
     const std::vector<MipChain>& textures() const { return chains_; }
+    const std::vector<TextureImage>& images() const { return images_; }
     bool has_contour() const { return has_contour_; }
     const PipelineOptions& options() const { return options_; }
     // The units built for this scene, in pipeline order: "perspective" when there is a plane,
@@ -263,6 +266,7 @@ private:
     Scene scene_;
     View view_;
     std::vector<MipChain> chains_;
+    std::vector<TextureImage> images_; // images_[k]: chains_[k] in address.layout
     std::vector<PlaneSetup> planes_;
     std::vector<const PerspectiveSetup*> row_sets_; // every plane's and every binding's rows
     PerspectiveUnit persp_;
@@ -281,8 +285,5 @@ private:
     // factor (saturated into Lambda), so that an edge stays 1.5 pixels wide rather than 3.
     Lambda log2_ps(Lambda lambda) const { return lambda - footprint_levels_; }
 };
-
-// Texels of one level's footprint, border colour where the address says so.
-Quad fetch_quad(const MipChain& chain, const LevelAddress& a, const Rgba8& border);
 
 } // namespace texsim

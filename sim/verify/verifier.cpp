@@ -266,7 +266,7 @@ void Verifier::check_lookup(const BoundTexture& t, const SampleResult& r, const 
     // Filter: the unit's own texels, its weights within their precision.
     const double ww = std::ldexp(1.0, -p.subtexel_bits);
     const auto level_blend = [&](const LevelAddress& a) {
-        const QuadD quad = to_double(fetch_quad(*t.chain, a, t.binding.border));
+        const QuadD quad = to_double(indexed_quad(*t.chain, a, t.binding.border));
         if (!linear) return ColourRange{quad[0], quad[0]};
         return bilinear_range(quad, widen(a.alpha.to_double(), ww), widen(a.beta.to_double(), ww));
     };

@@ -5,23 +5,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
 
 namespace texsim {
 namespace {
 
 static_assert(TexCoord::frac_bits == 8, "the address arithmetic assumes u, v in s16.8");
 
-using layout::kPairBlockTexels;
-using layout::kSuperblockTexels;
-constexpr std::uint32_t kSuperblockBytes = 32 * 32 * 4;
-
-std::uint32_t tiled_level_bytes(int w, int h) {
-    const std::uint32_t sx = std::uint32_t(w + kSuperblockTexels - 1) / kSuperblockTexels;
-    const std::uint32_t sy = std::uint32_t(h + kSuperblockTexels - 1) / kSuperblockTexels;
-    return sx * sy * kSuperblockBytes;
-}
-std::uint32_t pair_region_bytes(int w, int h) {
-    return std::uint32_t((w + 7) / 8) * std::uint32_t((h + 7) / 8) * kPairBlockTexels * 4;
+constexpr std::int64_t ceil_div(std::int64_t a, std::int64_t b) {
+    return (a + b - 1) / b;
 }
 
 // Golden wraps: the same modes written as periodic tiling in floating point (independent of
@@ -49,23 +42,40 @@ double golden_wrap(Wrap w, double i, int size) {
 
 } // namespace
 
-AddressSetup make_address_setup(const MipChain& chain, const TextureBinding& b) {
+AddressSetup make_address_setup(const MipChain& chain, const TextureBinding& b, Layout layout) {
     AddressSetup s;
     s.wrap_s = b.wrap_s;
     s.wrap_t = b.wrap_t;
     s.wrap_fn_s = wrap_function(b.wrap_s);
     s.wrap_fn_t = wrap_function(b.wrap_t);
     s.filter = b.filter;
-    std::uint32_t tiled = 0, pair = 0;
+    s.layout = layout;
+    std::int64_t bytes = 0;
     for (const MipLevel& l : chain.levels) {
         s.level_size.push_back({l.width, l.height});
-        s.level_base.push_back(tiled);
-        s.pair_base.push_back(pair);
-        tiled += tiled_level_bytes(l.width, l.height);
-        pair += pair_region_bytes(l.width, l.height);
+        // Each region a whole number of block rows of the layout (docs/stage_address.md).
+        std::int64_t pitch = 0, rows = 0;
+        switch (layout) {
+        case Layout::RowMajor:
+            pitch = std::int64_t(l.width) * 4;
+            rows = l.height;
+            break;
+        case Layout::Tiled:
+            pitch = ceil_div(l.width, kTiledSuperblockTexels) * kTiledSuperblockBytes;
+            rows = ceil_div(l.height, kTiledSuperblockTexels);
+            break;
+        case Layout::MipPair:
+            pitch = ceil_div(l.width, kPairFineTexels) * kPairBlockBytes;
+            rows = ceil_div(l.height, kPairFineTexels);
+            break;
+        }
+        s.region_base.push_back(bytes);
+        s.row_pitch.push_back(pitch);
+        bytes += pitch * rows;
     }
-    s.tiled_bytes = tiled;
-    s.pair_bytes = pair;
+    if (bytes > std::int64_t(UINT32_MAX))
+        throw std::logic_error("make_address_setup: a texture image beyond 4 GiB");
+    s.image_bytes = std::uint32_t(bytes);
     if (chain.compressed) {
         s.grid = chain.compressed;
         std::uint32_t blocks = 0;

@@ -1,7 +1,7 @@
-// Texture address unit (SPEC §4.3), per pixel: the footprint (indices, weights, wraps) is the
-// lane code of footprint-inl.h run on one lookup; the paper's four-number split and the tiled
-// layout's addresses are made here from its indices (fields only the trace and the timing
-// model's layouts read).
+// Texture address unit (SPEC §4.3), per pixel: the footprint (indices, weights, wraps) and the
+// texel addresses in the layout are the lane code of footprint-inl.h and layout-inl.h run on
+// one lookup; the paper's four-number split (the trace's fields) and the border mask are made
+// here from its indices.
 // clang-format off: foreach_target.h re-includes this file once per target, so it comes first.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "address/address_unit.cpp"
@@ -10,20 +10,42 @@
 // clang-format on
 
 #include "address/footprint-inl.h"
+#include "address/layout-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace texsim::HWY_NAMESPACE {
 
 // The footprint of one lookup: every lane holds it, lane 0 is read.
-void footprint_one(const FootprintConstants& c, TexCoord u, TexCoord v, int level,
+void footprint_one(const FootprintConstants& c, TexCoord u, TexCoord v, int level, int region,
                    LevelAddress& out, std::array<std::uint32_t, 2>& frac) {
     const DI di;
     const FootprintLanes f =
         footprint_lanes(c, hn::Set(di, std::int64_t(u.raw())), hn::Set(di, std::int64_t(v.raw())),
                         hn::Set(di, level));
-    store_footprint(
-        f, 1, [&](std::size_t) -> LevelAddress& { return out; },
-        [&](std::size_t) -> std::array<std::uint32_t, 2>& { return frac; });
+    const auto one = [&](std::size_t) -> LevelAddress& { return out; };
+    store_footprint(f, 1, one, [&](std::size_t) -> std::array<std::uint32_t, 2>& { return frac; });
+    store_addresses(address_lanes(c, f, hn::Set(di, region)), 1, one);
+}
+
+// Byte offsets of texels (i, j) for i = 0 … count−1 of a row j (the image builder's).
+void row_offsets_lanes(const FootprintConstants& c, int level, int region, int j, int count,
+                       std::uint32_t* out) {
+    const DI di;
+    const std::size_t lanes = hn::Lanes(di);
+    HWY_ALIGN std::int64_t iota[kMaxLanes];
+    for (std::size_t k = 0; k < lanes; ++k) iota[k] = std::int64_t(k);
+    FootprintLanes f;
+    f.level = hn::Set(di, level);
+    f.j0 = f.j1 = hn::Set(di, j);
+    const VI reg = hn::Set(di, region);
+    for (int i = 0; i < count; i += int(lanes)) {
+        f.i0 = f.i1 = hn::Add(hn::Load(di, iota), hn::Set(di, i));
+        const AddressLanes a = address_lanes(c, f, reg);
+        HWY_ALIGN std::int64_t addr[kMaxLanes];
+        hn::Store(a.addr[0], di, addr);
+        for (std::size_t k = 0; k < lanes && i + int(k) < count; ++k)
+            out[i + int(k)] = std::uint32_t(addr[k]);
+    }
 }
 
 // One index through a wrap mode.
@@ -37,9 +59,13 @@ std::int32_t wrap_one(Wrap w, std::int64_t i, int size) {
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
+#include <algorithm>
+#include <vector>
+
 namespace texsim {
 
 HWY_EXPORT(footprint_one);
+HWY_EXPORT(row_offsets_lanes);
 HWY_EXPORT(wrap_one);
 
 std::int32_t wrap_index(Wrap w, std::int64_t i, int size) {
@@ -73,6 +99,10 @@ AddressUnit::AddressUnit(const HardwareConfig& cfg)
     : subtexel_bits_(int(cfg.address_subtexel_bits)) {}
 
 FootprintConstants AddressUnit::constants(const AddressSetup& s) const {
+    return constants_of(s, subtexel_bits_);
+}
+
+FootprintConstants AddressUnit::constants_of(const AddressSetup& s, int subtexel_bits) {
     const auto power_of_two = [](int n) { return n > 0 && (n & (n - 1)) == 0; };
     FootprintConstants c;
     c.width = s.level_size[0][0];
@@ -82,24 +112,45 @@ FootprintConstants AddressUnit::constants(const AddressSetup& s) const {
     c.wrap_s = s.wrap_s;
     c.wrap_t = s.wrap_t;
     c.nearest = s.filter == Filter::Nearest;
-    c.subtexel_bits = subtexel_bits_;
+    c.subtexel_bits = subtexel_bits;
     c.last_level = int(s.level_size.size()) - 1;
+    c.layout = s.layout;
+    c.region_base = s.region_base.data();
+    c.row_pitch = s.row_pitch.data();
     return c;
 }
 
 LevelAddress AddressUnit::level(const AddressSetup& s, TexCoord u, TexCoord v, int level,
-                                bool fine) const {
+                                int region) const {
     LevelAddress out;
     std::array<std::uint32_t, 2> frac{};
-    HWY_DYNAMIC_DISPATCH(footprint_one)(constants(s), u, v, level, out, frac);
-    complete(s, out, frac, fine);
+    const FootprintConstants c = constants(s);
+    // The lane code clamps the level to the chain; the region with it.
+    level = std::clamp(level, 0, c.last_level);
+    region = std::clamp(region, 0, c.last_level);
+    HWY_DYNAMIC_DISPATCH(footprint_one)(c, u, v, level, region, out, frac);
+    complete(s, out, frac, region);
     return out;
 }
 
+void texel_row_offsets(const AddressSetup& s, int level, int region, int j, int count,
+                       std::uint32_t* out) {
+    HWY_DYNAMIC_DISPATCH(row_offsets_lanes)
+    (AddressUnit::constants_of(s, 0), level, region, j, count, out);
+}
+
+std::uint32_t texel_offset(const AddressSetup& s, int level, int region, int i, int j) {
+    std::vector<std::uint32_t> row(std::size_t(i) + 1);
+    texel_row_offsets(s, level, region, j, i + 1, row.data());
+    return row[std::size_t(i)];
+}
+
 void AddressUnit::complete(const AddressSetup& s, LevelAddress& out,
-                           const std::array<std::uint32_t, 2>& frac, bool fine) const {
+                           const std::array<std::uint32_t, 2>& frac, int region) const {
     const int level = out.level;
-    const int w = s.level_size[std::size_t(level)][0];
+    // A level is split (and addressed, layout-inl.h) as the lookup's fine level or as the
+    // coarse parent below it.
+    const bool fine = level == region;
     // The four numbers: block and local of the wrapped i0 (j0) in the level's block grid,
     // offset by du_L, dv_L (0 unless compressed); the weight is α (β), `drop` the fraction
     // bits below it.
@@ -118,28 +169,21 @@ void AddressUnit::complete(const AddressSetup& s, LevelAddress& out,
     out.sv.block = (out.j[0] - dv) >> shift;
     out.su.local = std::uint8_t((out.i[0] - du) & local_mask);
     out.sv.local = std::uint8_t((out.j[0] - dv) & local_mask);
-    const std::uint32_t base = s.level_base[std::size_t(level)];
-    const std::array<std::uint32_t, 2> column = {tiled_column(out.i[0]), tiled_column(out.i[1])};
-    const std::array<std::uint32_t, 2> row = {tiled_row(out.j[0], w), tiled_row(out.j[1], w)};
     out.border_mask = 0;
     for (std::size_t k = 0; k < 4; ++k) {
-        if (out.i[k & 1] < 0 || out.j[k >> 1] < 0) {
+        if (out.i[k & 1] < 0 || out.j[k >> 1] < 0)
             out.border_mask = std::uint8_t(out.border_mask | (1 << k));
-            out.addr[k] = 0;
-        } else if (s.grid) {
+        else if (s.grid)
             out.addr[k] = compressed_block_offset(s, level, out.i[k & 1], out.j[k >> 1]);
-        } else {
-            out.addr[k] = base + column[k & 1] + row[k >> 1];
-        }
     }
 }
 
 AddressOut AddressUnit::compute(const AddressSetup& s, TexCoord u, TexCoord v,
                                 const LodOut& lod) const {
     AddressOut out;
-    out.fine = level(s, u, v, lod.fine, true);
+    out.fine = level(s, u, v, lod.fine, lod.fine);
     if (s.filter == Filter::Trilinear) {
-        out.coarse = level(s, u, v, lod.coarse, false);
+        out.coarse = level(s, u, v, lod.coarse, out.fine.level);
         out.two_levels = lod.gamma.raw() > 0 && out.coarse.level != out.fine.level;
     }
     return out;
