@@ -11,6 +11,7 @@ endif()
 option(TEXSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TEXSIM_TESTS "Build the test suite" ON)
 option(TEXSIM_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+option(TEXSIM_RTL "Build the RTL co-simulation under Verilator (rtl/; needs TEXSIM_TESTS)" ON)
 
 # No FMA contraction: per-primitive setup in floating point must give the same bits with any
 # compiler (GCC contracts by default outside ISO mode, clang within expressions).
@@ -34,7 +35,9 @@ include(cmake/Install.cmake)
 if(TEXSIM_TESTS)
   enable_testing()
   add_subdirectory(tests)
-  add_subdirectory(rtl) # the SystemVerilog scoreboard under Verilator (its CTest tests: label rtl)
+  if(TEXSIM_RTL)
+    add_subdirectory(rtl) # the SystemVerilog scoreboard under Verilator (its CTest tests: label rtl)
+  endif()
 endif()
 if(TEXSIM_FUZZ)
   add_subdirectory(fuzz)
