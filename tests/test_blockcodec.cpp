@@ -23,6 +23,7 @@
 #include "texsim/scene.hpp"
 #include "timing/texture_memory.hpp"
 #include "timing/timing_model.hpp"
+#include "unit/golden_lookup.hpp"
 #include "unit/pipeline.hpp"
 
 using namespace texsim;
@@ -539,6 +540,50 @@ TEST_CASE("block grid offset du, dv: the texel the fetch reads, the address fiel
                               std::uint32_t(((sj / 4) * ((w + 3) / 4) + si / 4) * 8));
                 }
             }
+    }
+}
+
+TEST_CASE("the end-to-end golden reads a compressed texture through the golden decoder") {
+    TempDir dir;
+    for (BlockFormat f : {BlockFormat::Bc1, BlockFormat::Bc3}) {
+        const std::string path = dir.write("t.dds", texsim::testing::dds_test_file(f, 32, 16));
+        const DdsImage img = read_dds(path);
+        const MipChain chain = make_compressed_chain("t", path, 1, 2);
+        TextureBinding b;
+        b.filter = Filter::Bilinear;
+        const AddressSetup s = make_address_setup(chain, b, Layout::MipPair);
+        long unrounded = 0, checked = 0;
+        for (int L = 0; L < chain.levels_count(); ++L) {
+            const MipLevel& l = chain.levels[std::size_t(L)];
+            const DdsLevel& d = img.levels[std::size_t(L)];
+            const int oL = 1 >> L, pL = 2 >> L;
+            for (int j = 0; j < l.height; ++j)
+                for (int i = 0; i < l.width; ++i) {
+                    // The stored texel by hand, decoded by the golden rule.
+                    const int si = (i - oL + l.width) % l.width,
+                              sj = (j - pL + l.height) % l.height;
+                    const std::size_t at =
+                        std::size_t((sj / 4) * d.blocks_x + si / 4) * std::size_t(block_bytes(f));
+                    const auto expect =
+                        decode_texel_golden(f, load_block(f, &d.bytes[at]), si % 4, sj % 4);
+                    CHECK(texel_golden(chain, L, i, j) == expect);
+                    // At the texel's centre (α = β = 0) the golden lookup is that texel,
+                    // unrounded; the fixed decoder's is it rounded, within 0.5 but for the
+                    // endpoints' replication (stage_blockcodec.md: 1.214).
+                    const double u = std::ldexp(i + 0.5, L), v = std::ldexp(j + 0.5, L);
+                    const auto g = golden_level(s, chain, b, u, v, L);
+                    CHECK(g == expect);
+                    const Rgba8 fixed = texel_at(chain, L, i, j);
+                    for (std::size_t c = 0; c < 4; ++c) {
+                        CHECK(std::fabs(fixed[c] - expect[c]) <= 1.214);
+                        unrounded += expect[c] != std::floor(expect[c]);
+                    }
+                    ++checked;
+                }
+        }
+        CAPTURE(int(f));
+        CHECK(checked == 32 * 16 + 16 * 8 + 8 * 4 + 4 * 2 + 2 * 1 + 1 * 1);
+        CHECK(unrounded > 0); // the golden decoder's interpolants are not integers
     }
 }
 

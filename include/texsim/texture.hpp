@@ -66,6 +66,9 @@ constexpr StoredTexel stored_texel(const BlockGrid& g, int level, int i, int j, 
 // The texel the functional fetch reads: an uncompressed level's texel, or a compressed
 // level's decoded from its block by decode_texel.
 Rgba8 texel_at(const MipChain& chain, int level, int i, int j);
+// The same texel as the goldens read it, 0 … 255 in double: an uncompressed level's, or a
+// compressed level's by the format's decode rule in double (decode_texel_golden), unrounded.
+std::array<double, 4> texel_golden(const MipChain& chain, int level, int i, int j);
 
 // (sum of the four + 2) >> 2 per channel; the same in the golden (exact integers).
 MipLevel box_filter(const MipLevel& fine);

@@ -52,6 +52,9 @@ private:
 };
 
 // Golden (double), the same quantised weights: exact lerps, no rounding. Values 0 … 255.
+// QuadD: a footprint's texels in double (a compressed texture's by its golden decoder).
+using QuadD = std::array<std::array<double, 4>, 4>;
+std::array<double, 4> bilinear_golden(const QuadD& q, double a, double b);
 std::array<double, 4> bilinear_golden(const Quad& q, double a, double b);
 std::array<double, 4> trilinear_golden(const Quad& fine, const Quad& coarse, double fa, double fb,
                                        double ca, double cb, double gamma);

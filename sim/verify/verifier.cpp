@@ -14,8 +14,6 @@ namespace {
 // beyond it are outside what the rules require of such a unit and are not checked.
 constexpr double kCoordinateRange = 32768;
 
-using QuadD = std::array<std::array<double, 4>, 4>;
-
 QuadD to_double(const Quad& q) {
     QuadD d;
     for (int k = 0; k < 4; ++k) d[std::size_t(k)] = texsim::to_double(q[std::size_t(k)]);

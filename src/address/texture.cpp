@@ -173,6 +173,18 @@ Rgba8 texel_at(const MipChain& chain, int level, int i, int j) {
                         t.y);
 }
 
+std::array<double, 4> texel_golden(const MipChain& chain, int level, int i, int j) {
+    const MipLevel& l = chain.levels[std::size_t(level)];
+    if (!chain.compressed) {
+        const Rgba8& t = l.at(i, j);
+        return {double(t[0]), double(t[1]), double(t[2]), double(t[3])};
+    }
+    const BlockFormat f = chain.compressed->format;
+    const StoredTexel t = stored_texel(*chain.compressed, level, i, j, l.width, l.height);
+    return decode_texel_golden(f, load_block(f, &l.blocks[std::size_t(t.block) * block_bytes(f)]),
+                               t.x, t.y);
+}
+
 MipChain make_compressed_chain(std::string name, const std::string& file, int du, int dv,
                                const std::string& where) {
     DdsImage dds = read_dds(file, where);

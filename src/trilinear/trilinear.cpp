@@ -93,14 +93,21 @@ TrilinearOut TrilinearUnit::trilinear(const TrilinearIn& in) const {
     return out;
 }
 
-std::array<double, 4> bilinear_golden(const Quad& q, double a, double b) {
+std::array<double, 4> bilinear_golden(const QuadD& q, double a, double b) {
     std::array<double, 4> r{};
     for (std::size_t c = 0; c < 4; ++c) {
-        const double bottom = q[0][c] + a * (double(q[1][c]) - q[0][c]);
-        const double top = q[2][c] + a * (double(q[3][c]) - q[2][c]);
+        const double bottom = q[0][c] + a * (q[1][c] - q[0][c]);
+        const double top = q[2][c] + a * (q[3][c] - q[2][c]);
         r[c] = bottom + b * (top - bottom);
     }
     return r;
+}
+
+std::array<double, 4> bilinear_golden(const Quad& q, double a, double b) {
+    QuadD d;
+    for (std::size_t k = 0; k < 4; ++k)
+        for (std::size_t c = 0; c < 4; ++c) d[k][c] = q[k][c];
+    return bilinear_golden(d, a, b);
 }
 
 std::array<double, 4> trilinear_golden(const Quad& fine, const Quad& coarse, double fa, double fb,
