@@ -54,10 +54,11 @@ set(rtl_sources_perspective common/texsim_pipe_control.sv perspective/texsim_per
 set(rtl_sources_lod common/texsim_pipe_control.sv lod/texsim_lod.sv)
 set(rtl_sources_persp_lod common/texsim_pipe_control.sv common/texsim_fifo.sv
     perspective/texsim_perspective.sv lod/texsim_lod.sv chain/texsim_persp_lod.sv)
+set(rtl_sources_trilinear common/texsim_pipe_control.sv trilinear/texsim_trilinear.sv)
 
 # One build of an RTL stage and its co-simulation harness at one knob setting:
 #   rtl_stage(STAGE NAME CONFIG PLANT KNOB=VALUE...)
-# STAGE: perspective, lod or persp_lod (rtl_sources_STAGE, top texsim_STAGE;
+# STAGE: perspective, lod, persp_lod or trilinear (rtl_sources_STAGE, top texsim_STAGE;
 # tb/STAGE_cosim.cpp). KNOB=VALUE: the top's knob parameters (rtl/tools/rtl_parameters.hpp),
 # also handed to the harness as RTL_PARAMETERS and each as RTL_KNOB. CONFIG: a
 # configuration JSON whose knobs the parameters stand for ("-": the defaults); the harness
@@ -89,7 +90,7 @@ function(rtl_stage stage name config plant)
     set(config_dep ${config_arg})
   endif()
   set(roms ${dir}/perspective_seeds.hex ${dir}/lod_log2.hex ${dir}/perspective.ys ${dir}/lod.ys
-      ${dir}/persp_lod.ys)
+      ${dir}/persp_lod.ys ${dir}/trilinear.ys)
   add_custom_command(OUTPUT ${roms}
                      COMMAND rtl_roms ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json
                              ${config_arg} ${dir}
@@ -226,3 +227,44 @@ add_test(NAME rtl.cosim.persp_lod.traces_and_waves_equal
                  sh $<TARGET_FILE:persp_lod_cosim_default> $<TARGET_FILE:texsim>
          WORKING_DIRECTORY ${persp_lod_default_cosim_dir})
 set_tests_properties(rtl.cosim.persp_lod.traces_and_waves_equal PROPERTIES LABELS rtl)
+
+# --- The trilinear filter stage -----------------------------------------------------------------
+# The default knobs (4 guard bits, 8-bit weights, one bilinear unit: a two-level pixel makes two
+# passes, II 2, latency 5; one level, latency 4); another setting of every knob it has (no guard
+# bits, 4 subtexel bits, 5 γ bits, a 2-cycle pass on two units: every pixel II 1, latency 2, the
+# γ lerp in the last cycle); the defaults with a planted bit (bit 8 of channel R's bottom row
+# lerp). Two knob settings only, to keep CI's build small.
+set(RTL_TRILINEAR_DEFAULT_KNOBS GUARD_BITS=4 SUBTEXEL_BITS=8 GAMMA_BITS=8 FILTER_LATENCY=4
+                                BILINEAR_UNITS=1)
+rtl_stage(trilinear default - -1 ${RTL_TRILINEAR_DEFAULT_KNOBS})
+rtl_stage(trilinear alt rtl/configs/trilinear_alt.json -1 GUARD_BITS=0 SUBTEXEL_BITS=4
+          GAMMA_BITS=5 FILTER_LATENCY=2 BILINEAR_UNITS=2)
+rtl_stage(trilinear planted - 8 ${RTL_TRILINEAR_DEFAULT_KNOBS})
+
+foreach(name default alt)
+  add_test(NAME rtl.cosim.trilinear.${name} COMMAND ${trilinear_${name}_cosim_command}
+           WORKING_DIRECTORY ${trilinear_${name}_cosim_dir})
+  set_tests_properties(rtl.cosim.trilinear.${name} PROPERTIES LABELS rtl
+                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
+endforeach()
+# The planted faults are caught and named: bit 8 of R's bottom row lerp inverted, a pixel and
+# the field tri.r; the output register left out, a pixel handed on in another cycle than the
+# timing model's (under backpressure only).
+add_test(NAME rtl.cosim.trilinear.planted_fault_caught
+         COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field tri.r: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
+                 sh ${trilinear_planted_cosim_command}
+         WORKING_DIRECTORY ${trilinear_planted_cosim_dir})
+set_tests_properties(rtl.cosim.trilinear.planted_fault_caught PROPERTIES LABELS rtl)
+# Through the traces and waveforms: texsim diff names the pixel, stage and field; the RTL's
+# handshake waveform differs from the timing model's.
+add_test(NAME rtl.cosim.trilinear.planted_fault_traced
+         COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage tri.o0.texture field r: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
+                 sh $<TARGET_FILE:trilinear_cosim_planted> $<TARGET_FILE:texsim>
+         WORKING_DIRECTORY ${trilinear_planted_cosim_dir})
+set_tests_properties(rtl.cosim.trilinear.planted_fault_traced PROPERTIES LABELS rtl)
+# Without the faults the two traces are equal, and so are the two waveforms, byte for byte.
+add_test(NAME rtl.cosim.trilinear.traces_and_waves_equal
+         COMMAND sh -c "\"$1\" --trace default --vcd default ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
+                 sh $<TARGET_FILE:trilinear_cosim_default> $<TARGET_FILE:texsim>
+         WORKING_DIRECTORY ${trilinear_default_cosim_dir})
+set_tests_properties(rtl.cosim.trilinear.traces_and_waves_equal PROPERTIES LABELS rtl)

@@ -113,6 +113,25 @@ static void stages(const char* dir) {
     EXPECT(a.fine.i[0] == 10 && a.fine.i[1] == 11 && a.fine.j[0] == 20 && a.fine.j[1] == 21);
     EXPECT(a.fine.alpha_raw == 0 && a.fine.beta_raw == 0 && a.fine.border_mask == 0);
 
+    /* Fetch, what an RTL filter is loaded with: the scene binds its checker trilinearly. The
+     * checker's level 0 (256 texels, 8 squares of 32, scenes/regress/plane_checker.json) is
+     * white where ⌊i/32⌋ + ⌊j/32⌋ is even, black elsewhere (docs/scenes.md): the footprint of
+     * texel (31, 20)'s centre is i 31, 32 and j 20, 21, so white, black, white, black. */
+    texsim_filter_constants fc;
+    EXPECT(texsim_filter_setup(m, 0, TEXSIM_TEXTURE, &fc) == TEXSIM_OK);
+    EXPECT(fc.filter == TEXSIM_TRILINEAR);
+    EXPECT(texsim_filter_setup(m, 0, TEXSIM_SHAPE, &fc) == TEXSIM_BAD_ARGUMENT);
+    texsim_address_out edge;
+    EXPECT(texsim_address(m, 0, TEXSIM_TEXTURE, 31 * 256 + 128, 20 * 256 + 128, &l0, &edge) ==
+           TEXSIM_OK);
+    uint8_t quad[4][4];
+    EXPECT(texsim_fetch(m, 0, TEXSIM_TEXTURE, &edge.fine, quad) == TEXSIM_OK);
+    for (int k = 0; k < 4; ++k)
+        for (int c = 0; c < 3; ++c) EXPECT(quad[k][c] == (k % 2 == 0 ? 255 : 0));
+    edge.fine.i[1] = 256; /* outside the level */
+    EXPECT(texsim_fetch(m, 0, TEXSIM_TEXTURE, &edge.fine, quad) == TEXSIM_BAD_ARGUMENT);
+    EXPECT(strstr(texsim_last_error(), "texsim_fetch") != NULL);
+
     /* Trilinear: four equal texels blend to that texel under any weights; all weights 0 give
      * texel 0 of the fine level. */
     texsim_trilinear_in t;

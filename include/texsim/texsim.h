@@ -23,7 +23,7 @@
 extern "C" {
 #endif
 
-#define TEXSIM_API_VERSION 3
+#define TEXSIM_API_VERSION 4
 
 typedef enum texsim_status {
     TEXSIM_OK = 0,
@@ -171,6 +171,27 @@ typedef struct texsim_trilinear_in {
 } texsim_trilinear_in;
 texsim_status texsim_trilinear(const texsim_model* model, const texsim_trilinear_in* in,
                                texsim_filter_out* out);
+
+/* What an RTL trilinear stage is loaded with (rtl/, docs/rtl.md): the binding's filter, as the
+ * model bound it (the mode decides the blend; a pixel's two_levels, from the address, whether
+ * its coarse level is fetched and blended), and its border colour. */
+typedef enum texsim_filter_mode {
+    TEXSIM_NEAREST = 0,  /* texel (i0, j0) of the fine level */
+    TEXSIM_BILINEAR = 1, /* the fine level's four texels */
+    TEXSIM_TRILINEAR = 2 /* both levels, blended by γ where the address says two_levels */
+} texsim_filter_mode;
+typedef struct texsim_filter_constants {
+    uint8_t filter;    /* a texsim_filter_mode */
+    uint8_t border[4]; /* RGBT where a level's border_mask bit is set */
+} texsim_filter_constants;
+texsim_status texsim_filter_setup(const texsim_model* model, int32_t object, texsim_binding binding,
+                                  texsim_filter_constants* out);
+/* Fetch: the four texels of one level that an address names (texsim_address's fine or coarse),
+ * in the order of addr[], the border colour where border_mask says: the trilinear stage's input
+ * quad, as the model's filter reads it (a compressed level's texels through the block decoder).
+ * out[k][c] is texel k's channel c (RGBT). */
+texsim_status texsim_fetch(const texsim_model* model, int32_t object, texsim_binding binding,
+                           const texsim_level_address* level, uint8_t out[4][4]);
 
 /* The whole pixel (x, y): the visible object (−1: background) and its final colour. */
 typedef struct texsim_pixel_out {

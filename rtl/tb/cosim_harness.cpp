@@ -262,16 +262,18 @@ private:
         std::vector<std::unique_ptr<PipeStage>> stages;
         for (std::size_t k = 0; k <= kinds.size(); ++k)
             fifos.push_back(std::make_unique<TimedFifo>(fifo_depth_));
-        std::uint64_t latency = 0;
+        bool per_pixel = false; // some stage's cycles depend on the pixel's work
         for (std::size_t k = 0; k < kinds.size(); ++k) {
             stages.push_back(std::make_unique<PipeStage>("stage" + std::to_string(k), kinds[k],
                                                          timing_, fifos[k].get(),
                                                          fifos[k + 1].get()));
-            latency += std::uint64_t(stages.back()->latency(PixelWork{}));
+            per_pixel = per_pixel || stages.back()->work() == PipeStage::Work::Passes;
         }
         TimedFifo& model_src = *fifos.front();
         TimedFifo& model_dst = *fifos.back();
-        TransactionPool pool(1);
+        // The pixels the timing model's stages read their work from: all of the lookup's (none
+        // retires from it), or none when every stage's cycles are fixed.
+        TransactionPool pool(per_pixel ? n + 1 : 1);
         std::mt19937 rng(opt_.seed ^ std::uint32_t(object * 131 + int(binding)));
         std::bernoulli_distribution offer(run.offer), take(run.take);
         std::uint64_t rtl_next = 0, model_next = 0, rtl_done = 0, model_done = 0;
@@ -289,8 +291,10 @@ private:
                 waves->model.stage(t, 1, model_dst.can_pop(t), k, model_dst, width_);
             }
             if (o && rtl_next < n && rtl_src.can_push(t)) rtl_src.push({rtl_next++, t + 1}, t);
-            if (o && model_next < n && model_src.can_push(t))
+            if (o && model_next < n && model_src.can_push(t)) {
+                if (per_pixel) issue(pool, model_next, stages);
                 model_src.push({model_next++, t + 1}, t);
+            }
             if (k && rtl_dst.can_pop(t)) rtl_dst.pop(t);
             if (k && model_dst.can_pop(t)) model_dst.pop(t);
 
@@ -314,8 +318,11 @@ private:
             for (std::size_t k = 0; k < stages.size(); ++k) {
                 StageSignals sig;
                 CycleSignals cycle;
-                const int did = stages[k]->step<true, PipeStage::Work::Fixed, false>(
-                    t, pool, no_retire, &sig, &cycle);
+                const int did = stages[k]->work() == PipeStage::Work::Passes
+                                    ? stages[k]->step<true, PipeStage::Work::Passes, false>(
+                                          t, pool, no_retire, &sig, &cycle)
+                                    : stages[k]->step<true, PipeStage::Work::Fixed, false>(
+                                          t, pool, no_retire, &sig, &cycle);
                 if (k == 0 && vcd)
                     waves->model.stage(t, 0, sig.valid, sig.ready, had, head.seq, width_);
                 if (k == 0 && (did & PipeStage::kPopped)) model_in[model_accepted++] = t;
@@ -332,7 +339,22 @@ private:
         // Free-running, FIFOs of two or more entries sustain one pixel a cycle (one entry: one
         // every two cycles, docs/timing.md), so the stages' own latency and II show.
         if (run.offer == 1.0 && run.take == 1.0 && fifo_depth_ >= 2)
-            check_free_running(object, binding, rtl_in, rtl_out, n, latency);
+            check_free_running(object, binding, rtl_in, rtl_out, n, stages);
+    }
+
+    // Pixel `seq` into the pool as the timing model issues it (TimingModel's raster): its work
+    // and the filter's II from it.
+    void issue(timing::TransactionPool& pool, std::uint64_t seq,
+               const std::vector<std::unique_ptr<timing::PipeStage>>& stages) const {
+        timing::TimedPixel& x = pool.fresh_next();
+        x.x = int(seq % std::uint64_t(width_));
+        x.y = int(seq / std::uint64_t(width_));
+        st_.work(seq, x.work);
+        x.filter_ii = 1;
+        x.filter_extra_latency = 0;
+        for (const auto& s : stages)
+            if (s->work() == timing::PipeStage::Work::Passes) x.filter_ii = s->interval(x.work);
+        pool.commit_next();
     }
 
     // The cycles in which the RTL and the timing model did `what` with each pixel.
@@ -362,16 +384,23 @@ private:
             }
     }
 
-    // Without backpressure every pixel takes exactly the stages' latencies (each FIFO between
-    // two stages adds none: a stage pushes in its latency's last cycle, the next accepts in
-    // the cycle after), one per cycle.
+    // Without backpressure every pixel takes exactly the stages' latencies for its work (each
+    // FIFO between two stages adds none: a stage pushes in its latency's last cycle, the next
+    // accepts in the cycle after), and follows the one before it by that one's initiation
+    // interval (1, or the filter's for its passes: the input FIFO then holds the next pixel).
     void check_free_running(int object, texsim_binding binding,
                             const std::vector<std::uint64_t>& in,
                             const std::vector<std::uint64_t>& out, std::uint64_t n,
-                            std::uint64_t latency) {
+                            const std::vector<std::unique_ptr<timing::PipeStage>>& stages) {
+        timing::PixelWork w;
+        int interval = 1; // the previous pixel's
         for (std::uint64_t i = 0; i < n; ++i) {
+            w.clear();
+            st_.work(i, w);
+            std::uint64_t latency = 0;
+            for (const auto& s : stages) latency += std::uint64_t(s->latency(w));
             const bool late = out[i] + 1 - in[i] != latency;
-            const bool gap = i > 0 && in[i] != in[i - 1] + 1;
+            const bool gap = i > 0 && in[i] != in[i - 1] + std::uint64_t(interval);
             if (late || gap) {
                 ++counts_.cycle_differences;
                 report("CYCLES", [&] {
@@ -379,9 +408,11 @@ private:
                            ": latency " + std::to_string(out[i] + 1 - in[i]) + " (timing model " +
                            std::to_string(latency) + "), accepted " +
                            std::to_string(i > 0 ? in[i] - in[i - 1] : 1) +
-                           " cycles after the previous (II 1)";
+                           " cycles after the previous (II " + std::to_string(interval) + ")";
                 });
             }
+            interval = 1;
+            for (const auto& s : stages) interval = std::max(interval, s->interval(w));
         }
     }
 

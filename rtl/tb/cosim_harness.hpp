@@ -4,10 +4,11 @@
 // by and feeding the same input and output FIFOs, and checks
 //   - each output field the RTL hands on, bit for bit, against the model (through the C API);
 //   - the cycle in which the RTL accepts and hands on each pixel, against the timing model's,
-//     in three regimes: free-running (also latency = the timing model's and initiation
-//     interval 1 on every pixel), seeded random backpressure (the producer offers and the
-//     consumer takes with probability 1/2 each cycle, the same draws for both) and heavy
-//     backpressure (a pixel offered every cycle, taken with probability 1/4);
+//     in three regimes: free-running (also latency and initiation interval = the timing
+//     model's on every pixel: fixed, or the pixel's own for the filter's passes), seeded random
+//     backpressure (the producer offers and the consumer takes with probability 1/2 each cycle, the
+//     same draws for both) and heavy backpressure (a pixel offered every cycle, taken with
+//     probability 1/4);
 // and names a mismatch: scene, object, binding, pixel, field, the RTL's and the model's value.
 // It writes the traces (--trace) and handshake waveforms (--vcd) of docs/rtl.md. A design
 // provides what differs: its Verilated ports (StageRtl) and its model calls (StageCosim).
@@ -68,6 +69,13 @@ public:
     // the tallies it counts under (bit i: tallies()[i]).
     virtual unsigned expected(texsim_model* model, int object, texsim_binding binding, int x, int y,
                               std::int64_t* fields) = 0;
+    // What pixel `seq` of the lookup last opened asks of the timing model's stages whose cycles
+    // depend on the pixel (the filter's passes, as TextureMemory::describe counts them); left
+    // as given (no work) by the stages whose cycles do not.
+    virtual void work(std::uint64_t seq, timing::PixelWork& w) const {
+        (void)seq;
+        (void)w;
+    }
 };
 
 // The command line of docs/rtl.md:

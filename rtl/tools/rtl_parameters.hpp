@@ -27,6 +27,13 @@ inline constexpr KnobParameter kLodParameters[] = {
     {"LOG2_TABLE_BITS", "lod.log2_table_bits"}, {"LOG2_INTERPOLATE", "lod.log2_interpolate"},
     {"LOG2_FRAC_BITS", "lod.log2_frac_bits"},   {"LAMBDA_FRAC_BITS", "lod.lambda_frac_bits"},
     {"EXACT_DISTANCE", "lod.distance"},         {"MUL_LATENCY", "timing.mul_latency"}};
+// rtl/trilinear/texsim_trilinear.sv
+inline constexpr KnobParameter kTrilinearParameters[] = {
+    {"GUARD_BITS", "trilinear.guard_bits"},
+    {"SUBTEXEL_BITS", "address.subtexel_bits"},
+    {"GAMMA_BITS", "lod.lambda_frac_bits"},
+    {"FILTER_LATENCY", "timing.filter_latency"},
+    {"BILINEAR_UNITS", "timing.bilinear_units"}};
 // rtl/common/texsim_fifo.sv, as the chains instantiate it
 inline constexpr KnobParameter kFifoParameters[] = {{"FIFO_DEPTH", "timing.fifo_depth"}};
 
@@ -35,6 +42,7 @@ inline const char* knob_of(std::string_view name) {
     for (std::span<const KnobParameter> table :
          {std::span<const KnobParameter>(kPerspectiveParameters),
           std::span<const KnobParameter>(kLodParameters),
+          std::span<const KnobParameter>(kTrilinearParameters),
           std::span<const KnobParameter>(kFifoParameters)})
         for (const KnobParameter& p : table)
             if (name == p.name) return p.knob;

@@ -113,6 +113,27 @@ texsim::Quad quad(const std::uint8_t (&q)[4][4]) {
     return out;
 }
 
+// Whether the texels level address `l` names are inside its level of `t`'s texture (−1 for
+// the border, with its bit in border_mask); else false with the message set.
+bool level_in_texture(const texsim::BoundTexture& t, const texsim::LevelAddress& l,
+                      const char* call) {
+    if (l.level >= t.chain->levels_count()) {
+        last_error = std::string(call) + ": level beyond the texture";
+        return false;
+    }
+    const texsim::MipLevel& m = t.chain->levels[l.level];
+    for (int k = 0; k < 4; ++k) {
+        const int i = l.i[std::size_t(k & 1)], j = l.j[std::size_t(k >> 1)];
+        const bool border = (l.border_mask >> k & 1) != 0;
+        if (i < -1 || i >= m.width || j < -1 || j >= m.height || border != (i < 0 || j < 0)) {
+            last_error = std::string(call) + ": texel (" + std::to_string(i) + ", " +
+                         std::to_string(j) + ") outside its level or its border bit wrong";
+            return false;
+        }
+    }
+    return true;
+}
+
 } // namespace
 
 extern "C" {
@@ -300,17 +321,7 @@ texsim_status texsim_filter(const texsim_model* model, int32_t object, texsim_bi
     a.two_levels = address->two_levels != 0;
     // The texels the address names must be inside their levels (−1 for the border).
     for (const texsim::LevelAddress* l : {&a.fine, &a.coarse}) {
-        if (l->level >= t->chain->levels_count())
-            return fail(TEXSIM_BAD_ARGUMENT, "texsim_filter: level beyond the texture");
-        const texsim::MipLevel& m = t->chain->levels[l->level];
-        for (int k = 0; k < 4; ++k) {
-            const int i = l->i[std::size_t(k & 1)], j = l->j[std::size_t(k >> 1)];
-            const bool border = (l->border_mask >> k & 1) != 0;
-            if (i < -1 || i >= m.width || j < -1 || j >= m.height || border != (i < 0 || j < 0))
-                return fail(TEXSIM_BAD_ARGUMENT, "texsim_filter: texel (" + std::to_string(i) +
-                                                     ", " + std::to_string(j) +
-                                                     ") outside its level or its border bit wrong");
-        }
+        if (!level_in_texture(*t, *l, "texsim_filter")) return TEXSIM_BAD_ARGUMENT;
         if (l == &a.coarse && !a.two_levels) break;
     }
     to_c(t->filter(model->trilinear, *t->chain, t->binding.border, a,
@@ -332,6 +343,40 @@ texsim_status texsim_trilinear(const texsim_model* model, const texsim_trilinear
                                      W::from_raw(in->f_beta_raw), W::from_raw(in->c_alpha_raw),
                                      W::from_raw(in->c_beta_raw), W::from_raw(in->gamma_raw)}),
          *out);
+    return TEXSIM_OK;
+}
+
+texsim_status texsim_filter_setup(const texsim_model* model, int32_t object, texsim_binding binding,
+                                  texsim_filter_constants* out) {
+    const texsim::BoundTexture* t = binding_of(model, object, binding);
+    if (!t) return TEXSIM_BAD_ARGUMENT;
+    if (!out) return fail(TEXSIM_BAD_ARGUMENT, "texsim_filter_setup: null out");
+    switch (t->binding.filter) {
+    case texsim::Filter::Nearest:
+        out->filter = TEXSIM_NEAREST;
+        break;
+    case texsim::Filter::Bilinear:
+        out->filter = TEXSIM_BILINEAR;
+        break;
+    case texsim::Filter::Trilinear:
+        out->filter = TEXSIM_TRILINEAR;
+        break;
+    }
+    for (int c = 0; c < 4; ++c) out->border[c] = t->binding.border[std::size_t(c)];
+    return TEXSIM_OK;
+}
+
+texsim_status texsim_fetch(const texsim_model* model, int32_t object, texsim_binding binding,
+                           const texsim_level_address* level, uint8_t out[4][4]) {
+    const texsim::BoundTexture* t = binding_of(model, object, binding);
+    if (!t) return TEXSIM_BAD_ARGUMENT;
+    if (!level || !out) return fail(TEXSIM_BAD_ARGUMENT, "texsim_fetch: null argument");
+    texsim::LevelAddress l;
+    from_c(*level, l);
+    if (!level_in_texture(*t, l, "texsim_fetch")) return TEXSIM_BAD_ARGUMENT;
+    const texsim::Quad q = texsim::fetch_quad(*t->chain, l, t->binding.border);
+    for (int k = 0; k < 4; ++k)
+        for (int c = 0; c < 4; ++c) out[k][c] = q[std::size_t(k)][std::size_t(c)];
     return TEXSIM_OK;
 }
 
