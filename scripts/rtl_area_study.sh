@@ -3,7 +3,7 @@
 # at each value below of one knob at a time, real Yosys synthesis each time. Prints a markdown
 # table.
 #   scripts/rtl_area_study.sh [BUILD_DIR] [STAGE]
-# STAGE: perspective (the default) or lod.
+# STAGE: perspective (the default), lod or trilinear.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -32,7 +32,16 @@ case "$stage" in
       "lod.distance=\"exact\""
       "timing.mul_latency=1"
     ) ;;
-  *) echo "rtl_area_study.sh: no stage '$stage' (perspective, lod)" >&2; exit 2 ;;
+  trilinear)
+    # timing.filter_latency 1 is not built (docs/rtl.md).
+    points=(
+      "trilinear.guard_bits=0,2,8"
+      "address.subtexel_bits=4,6"
+      "lod.lambda_frac_bits=4"
+      "timing.filter_latency=2,6"
+      "timing.bilinear_units=2"
+    ) ;;
+  *) echo "rtl_area_study.sh: no stage '$stage' (perspective, lod, trilinear)" >&2; exit 2 ;;
 esac
 echo "| knob | value | cells | flip-flops |"
 echo "|---|---|---|---|"
