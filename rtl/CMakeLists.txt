@@ -56,6 +56,10 @@ set(rtl_sources_persp_lod common/texsim_pipe_control.sv common/texsim_fifo.sv
     perspective/texsim_perspective.sv lod/texsim_lod.sv chain/texsim_persp_lod.sv)
 set(rtl_sources_trilinear common/texsim_pipe_control.sv trilinear/texsim_trilinear.sv)
 
+# The builds verilated with --trace: their co-simulation's --vcd also writes the design's own
+# signals (PREFIX.internal.vcd). One, to keep the build small.
+set(RTL_TRACED_BUILDS trilinear_default)
+
 # One build of an RTL stage and its co-simulation harness at one knob setting:
 #   rtl_stage(STAGE NAME CONFIG PLANT KNOB=VALUE...)
 # STAGE: perspective, lod, persp_lod or trilinear (rtl_sources_STAGE, top texsim_STAGE;
@@ -99,7 +103,11 @@ function(rtl_stage stage name config plant)
   add_custom_target(rtl_roms_${stage}_${name} DEPENDS ${roms})
   set(target ${stage}_cosim_${name})
   add_executable(${target} tb/${stage}_cosim.cpp)
-  verilate(${target} SOURCES ${rtl_sources_${stage}}
+  set(trace "")
+  if("${stage}_${name}" IN_LIST RTL_TRACED_BUILDS)
+    set(trace TRACE)
+  endif()
+  verilate(${target} ${trace} SOURCES ${rtl_sources_${stage}}
            TOP_MODULE texsim_${stage} PREFIX Vtexsim_${stage}
            DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/verilated_${stage}_${name}
            VERILATOR_ARGS -Wall ${gargs})
@@ -268,3 +276,12 @@ add_test(NAME rtl.cosim.trilinear.traces_and_waves_equal
                  sh $<TARGET_FILE:trilinear_cosim_default> $<TARGET_FILE:texsim>
          WORKING_DIRECTORY ${trilinear_default_cosim_dir})
 set_tests_properties(rtl.cosim.trilinear.traces_and_waves_equal PROPERTIES LABELS rtl)
+# A window of pixels (1000 … 1010 of plane_checker: from pixel (40, 15)'s acceptance): the two
+# handshake waveforms equal byte for byte and beginning with that pixel at the filter's input
+# (x 40, y 15 in the first $dumpvars), the design's own signals (this build traces them) from the
+# same cycle's falling edge on, and GTKWave's vcd2fst reads all three.
+add_test(NAME rtl.cosim.trilinear.pixel_window_waves
+         COMMAND sh -c "\"$1\" --vcd window --vcd-pixels 1000:1010 ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null && cmp window.rtl.vcd window.model.vcd && sed -n '/^.dumpvars/,/^.end/p' window.rtl.vcd > first.txt && grep -qxF 'b101000 $' first.txt && grep -qxF 'b1111 %' first.txt && grep -q 'filter_level' window.rtl.vcd && grep -q 'scope module texsim_trilinear' window.internal.vcd && grep -q 'timescale 1ns' window.internal.vcd && [ $(grep -m1 '^#' window.internal.vcd | tr -d '#') -eq $(( $(grep -m1 '^#' window.rtl.vcd | tr -d '#') + 1 )) ] && for f in rtl model internal; do vcd2fst window.$f.vcd window.$f.fst > /dev/null || exit 1; done"
+                 sh $<TARGET_FILE:trilinear_cosim_default>
+         WORKING_DIRECTORY ${trilinear_default_cosim_dir})
+set_tests_properties(rtl.cosim.trilinear.pixel_window_waves PROPERTIES LABELS rtl)

@@ -9,6 +9,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "testbench/pending_file.hpp"
 #include "texsim/config.hpp"
 #include "texsim/error.hpp"
 #include "texsim/scene.hpp"
@@ -36,6 +37,10 @@ struct Options {
     int max_report = 10;
     std::string trace; // PREFIX of the two traces, or empty
     std::string vcd;   // PREFIX of the two waveforms, or empty
+    // --vcd-pixels FIRST:LAST: the waveforms' cycles, from the one pixel FIRST is accepted in
+    // to the one pixel LAST is handed on in (scanline order: pixel (x, y) is y·width + x).
+    bool vcd_pixels = false;
+    std::uint64_t vcd_first = 0, vcd_last = 0;
     std::vector<std::string> scenes;
 };
 
@@ -57,21 +62,25 @@ struct TraceRecord {
 
 const char* const kBindingNames[] = {"texture", "shape", "inside", "outside"};
 
+// The waveforms' cycles without --vcd-pixels: the first ones of the pass.
 constexpr std::uint64_t kVcdCycles = 1024;
 
-// One side's handshakes under the timing model's VCD names (sim/timing/vcd_writer.cpp): the
-// stage's input (scope `stage`) and its output FIFO's consumer, the next stage's input (scope
-// `next`); x, y of the pixel at each FIFO's head (0xffff: none). Two VCD times a cycle.
-class HandshakeVcd {
+// One side's handshakes in one cycle: the stage's input (0) and its output FIFO's consumer, the
+// next stage's input (1), each with the pixel at its FIFO's head (x, y −1: none), and the fine
+// level of the pixel a filter stage accepted (−1: none).
+struct WaveCycle {
+    bool valid[2] = {false, false}, ready[2] = {false, false};
+    std::int64_t x[2] = {-1, -1}, y[2] = {-1, -1};
+    int filter_level = -1;
+};
+
+// One side's waveform, recorded every cycle of the pass and written for a window of cycles
+// under the timing model's VCD names (sim/timing/vcd_writer.cpp): scope `stage` (the stage's
+// input) and scope `next` (its output FIFO's consumer), and `filter_level` for a filter stage
+// (as the timing model's). Two VCD times a cycle.
+class HandshakeWave {
 public:
-    HandshakeVcd(const std::string& path, const char* stage, const char* next) : vcd_(path) {
-        clk_ = timing::begin_texsim_scope(vcd_);
-        for (const char* name : {stage, next})
-            wires_.push_back(timing::add_handshake_wires(vcd_, name));
-        vcd_.end_scope();
-        vcd_.end_definitions();
-    }
-    void rise(std::uint64_t t) { vcd_.set(2 * t, clk_, 1); }
+    explicit HandshakeWave(bool filter) : filter_(filter) {}
     // Scope k (0 the stage, 1 the next) at cycle t: the handshake and the head of `fifo`.
     void stage(std::uint64_t t, int k, bool valid, bool ready, const timing::TimedFifo& fifo,
                int width) {
@@ -80,25 +89,56 @@ public:
     // The same with the head given: pixel `seq`, when `head`.
     void stage(std::uint64_t t, int k, bool valid, bool ready, bool head, std::uint64_t seq,
                int width) {
-        const std::int64_t x = head ? std::int64_t(seq % std::uint64_t(width)) : -1;
-        const std::int64_t y = head ? std::int64_t(seq / std::uint64_t(width)) : -1;
-        timing::set_handshake(vcd_, 2 * t, wires_[std::size_t(k)], valid, ready, x, y);
+        WaveCycle& c = at(t);
+        c.valid[k] = valid;
+        c.ready[k] = ready;
+        c.x[k] = head ? std::int64_t(seq % std::uint64_t(width)) : -1;
+        c.y[k] = head ? std::int64_t(seq / std::uint64_t(width)) : -1;
     }
-    void fall(std::uint64_t t) { vcd_.set(2 * t + 1, clk_, 0); }
-    void seal() { vcd_.seal(); }
-    void publish() { vcd_.publish(); }
+    void filter_level(std::uint64_t t, int level) { at(t).filter_level = level; }
+    // Cycles first … last (those recorded) into `vcd`, sealed (the caller publishes it).
+    void write(timing::VcdWriter& vcd, const char* stage, const char* next, std::uint64_t first,
+               std::uint64_t last) const {
+        const int clk = timing::begin_texsim_scope(vcd);
+        const timing::HandshakeWires wires[2] = {timing::add_handshake_wires(vcd, stage),
+                                                 timing::add_handshake_wires(vcd, next)};
+        const int level = filter_ ? vcd.add_wire("filter_level", 4) : -1;
+        vcd.end_scope();
+        vcd.end_definitions();
+        for (std::uint64_t t = first; t <= last && t < cycles_.size(); ++t) {
+            const WaveCycle& c = cycles_[t];
+            vcd.set(2 * t, clk, 1);
+            for (int k = 0; k < 2; ++k)
+                timing::set_handshake(vcd, 2 * t, wires[k], c.valid[k], c.ready[k], c.x[k], c.y[k]);
+            if (filter_)
+                vcd.set(2 * t, level, std::uint64_t(c.filter_level < 0 ? 0xf : c.filter_level));
+            vcd.set(2 * t + 1, clk, 0);
+        }
+        vcd.seal();
+    }
 
 private:
-    timing::VcdWriter vcd_;
-    int clk_ = 0;
-    std::vector<timing::HandshakeWires> wires_;
+    WaveCycle& at(std::uint64_t t) {
+        if (cycles_.size() <= t) cycles_.resize(std::size_t(t) + 1);
+        return cycles_[std::size_t(t)];
+    }
+    bool filter_;
+    std::vector<WaveCycle> cycles_;
 };
 
-// The two waveforms of --vcd.
+// The two waveforms of --vcd, the cycles each pixel was accepted and handed on by either, the
+// cycles run.
 struct Waves {
-    Waves(const std::string& prefix, const char* stage, const char* next)
-        : rtl(prefix + ".rtl.vcd", stage, next), model(prefix + ".model.vcd", stage, next) {}
-    HandshakeVcd rtl, model;
+    explicit Waves(bool filter) : rtl(filter), model(filter) {}
+    HandshakeWave rtl, model;
+    std::vector<std::uint64_t> accepted, handed_on; // the earlier of the two, the later
+    std::uint64_t cycles = 0;
+};
+
+// The design's own signals of a pass (StageRtl::traces): where, and cycles first … last.
+struct InternalTrace {
+    std::string path;
+    std::uint64_t first, last;
 };
 
 struct Counts {
@@ -135,6 +175,13 @@ public:
         scene_ = scene_path;
         width_ = info.width;
         height_ = info.height;
+        if (opt_.vcd_pixels && opt_.vcd_last >= std::uint64_t(width_) * std::uint64_t(height_)) {
+            std::fprintf(stderr, "%s: %s: --vcd-pixels %llu:%llu: the frame has %llu pixels\n",
+                         st_.tool(), scene_path.c_str(), (unsigned long long)opt_.vcd_first,
+                         (unsigned long long)opt_.vcd_last,
+                         (unsigned long long)(std::uint64_t(width_) * std::uint64_t(height_)));
+            return 2;
+        }
         const Counts before = counts_;
         int lookups = 0;
         header_ = trace::Header{};
@@ -164,15 +211,9 @@ public:
                 for (const Run& r : runs) {
                     tracing_ = !opt_.trace.empty() && &r == &runs[0];
                     const bool waves = !opt_.vcd.empty() && lookups == 1 && &r == &runs[1];
-                    if (waves)
-                        waves_ = std::make_unique<Waves>(opt_.vcd, st_.stage(), st_.next_stage());
+                    if (waves) waves_ = std::make_unique<Waves>(filter_stage());
                     run_lookup(model, object, binding, r, waves ? waves_.get() : nullptr);
-                    if (waves) {
-                        waves_->rtl.seal();
-                        waves_->model.seal();
-                        waves_->rtl.publish();
-                        waves_->model.publish();
-                    }
+                    if (waves) write_waves(model, object, binding, r);
                 }
             }
         }
@@ -193,6 +234,36 @@ public:
     const Counts& counts() const { return counts_; }
 
 private:
+    bool filter_stage() const {
+        for (timing::StageKind k : st_.kinds())
+            if (k == timing::StageKind::Filter) return true;
+        return false;
+    }
+
+    // The two waveforms of the pass just run, for the window of --vcd-pixels (or its first
+    // kVcdCycles cycles), and, where the build traces the design's own signals, those in the
+    // same window from the pass run again (the same draws give the same cycles): all sealed,
+    // then all published.
+    void write_waves(texsim_model* model, int object, texsim_binding binding, const Run& run) {
+        std::uint64_t first = 0, last = kVcdCycles - 1;
+        if (opt_.vcd_pixels) {
+            first = waves_->accepted[std::size_t(opt_.vcd_first)];
+            last = waves_->handed_on[std::size_t(opt_.vcd_last)];
+        }
+        timing::VcdWriter rtl(opt_.vcd + ".rtl.vcd"), model_vcd(opt_.vcd + ".model.vcd");
+        waves_->rtl.write(rtl, st_.stage(), st_.next_stage(), first, last);
+        waves_->model.write(model_vcd, st_.stage(), st_.next_stage(), first, last);
+        std::unique_ptr<PendingFile> internal;
+        if (design_traces_) {
+            internal = std::make_unique<PendingFile>(opt_.vcd + ".internal.vcd");
+            const InternalTrace window{internal->tmp(), first, std::min(last, waves_->cycles)};
+            run_lookup(model, object, binding, run, nullptr, &window);
+        }
+        rtl.publish();
+        model_vcd.publish();
+        if (internal) internal->publish();
+    }
+
     // Each parameter of the build against the knob it stands for: 0, or 2 after the message.
     int check_parameters(texsim_model* model, const std::string& scene_path) const {
         const std::string built = st_.parameters();
@@ -247,8 +318,10 @@ private:
         return "object " + std::to_string(object) + " binding " + std::to_string(int(binding));
     }
 
+    // One pass of a lookup's pixels; `internal`: a second pass of the same draws that only
+    // writes the design's own signals for a window of cycles (nothing checked or counted).
     void run_lookup(texsim_model* model, int object, texsim_binding binding, const Run& run,
-                    Waves* waves) {
+                    Waves* waves, const InternalTrace* internal = nullptr) {
         using namespace timing;
         const std::unique_ptr<StageRtl> rtl = st_.open(model, object, binding, width_, height_);
         const std::uint64_t n = std::uint64_t(width_) * std::uint64_t(height_);
@@ -262,7 +335,8 @@ private:
         std::vector<std::unique_ptr<PipeStage>> stages;
         for (std::size_t k = 0; k <= kinds.size(); ++k)
             fifos.push_back(std::make_unique<TimedFifo>(fifo_depth_));
-        bool per_pixel = false; // some stage's cycles depend on the pixel's work
+        const bool filter = filter_stage(); // the waveforms' filter_level
+        bool per_pixel = false;             // some stage's cycles depend on the pixel's work
         for (std::size_t k = 0; k < kinds.size(); ++k) {
             stages.push_back(std::make_unique<PipeStage>("stage" + std::to_string(k), kinds[k],
                                                          timing_, fifos[k].get(),
@@ -280,13 +354,15 @@ private:
         std::uint64_t model_accepted = 0;
         const auto no_retire = [](std::uint64_t, std::uint64_t) {};
         const std::uint64_t limit = 64 * (n + 64) + 1000;
+        design_traces_ = rtl->traces();
+        if (internal) rtl->trace_open(internal->path);
+        std::uint64_t t_end = 0; // the cycles run
         for (std::uint64_t t = 0; (rtl_done < n || model_done < n) && t < limit; ++t) {
+            t_end = t + 1;
             // The producer and the consumer: one draw each per cycle, for both.
             const bool o = offer(rng), k = take(rng);
-            const bool vcd = waves && t < kVcdCycles;
+            const bool vcd = waves != nullptr;
             if (vcd) {
-                waves->rtl.rise(t);
-                waves->model.rise(t);
                 waves->rtl.stage(t, 1, rtl_dst.can_pop(t), k, rtl_dst, width_);
                 waves->model.stage(t, 1, model_dst.can_pop(t), k, model_dst, width_);
             }
@@ -302,14 +378,27 @@ private:
             const bool in_valid = rtl_src.can_pop(t);
             const bool out_ready = rtl_dst.can_push(t);
             rtl->drive(in_valid, in_valid ? rtl_src.front().seq : 0, out_ready);
+            // The design's signals: its inputs applied with the clock low (VCD time 2t + 1), then
+            // after the clock's rise into cycle t + 1 (2t + 2), as the handshake waveforms' clock.
+            const bool dump = internal && t >= internal->first && t <= internal->last;
+            if (dump) rtl->trace_dump(2 * t + 1);
             if (vcd) waves->rtl.stage(t, 0, in_valid, rtl->in_ready(), rtl_src, width_);
             if (rtl->out_valid() && out_ready) {
-                check_output(model, object, binding, *rtl, rtl_done);
+                if (!internal) check_output(model, object, binding, *rtl, rtl_done);
                 rtl_out[rtl_done] = t;
                 rtl_dst.push({rtl_done++, t + 1}, t);
             }
-            if (in_valid && rtl->in_ready()) rtl_in[rtl_src.pop(t).seq] = t;
+            if (in_valid && rtl->in_ready()) {
+                const std::uint64_t seq = rtl_src.pop(t).seq;
+                rtl_in[seq] = t;
+                if (vcd && filter) {
+                    PixelWork w;
+                    st_.work(seq, w);
+                    waves->rtl.filter_level(t, w.level);
+                }
+            }
             rtl->rise();
+            if (dump) rtl->trace_dump(2 * t + 2);
 
             // The timing model's cycle t (the head's x, y taken before the step pops it). Its
             // FIFOs' registered flags make the stages' order within a cycle irrelevant.
@@ -325,13 +414,24 @@ private:
                                           t, pool, no_retire, &sig, &cycle);
                 if (k == 0 && vcd)
                     waves->model.stage(t, 0, sig.valid, sig.ready, had, head.seq, width_);
+                if (vcd && kinds[k] == StageKind::Filter)
+                    waves->model.filter_level(t, cycle.filter_level);
                 if (k == 0 && (did & PipeStage::kPopped)) model_in[model_accepted++] = t;
                 if (k + 1 == stages.size() && (did & PipeStage::kPushed))
                     model_out[model_done++] = t;
             }
-            if (vcd) {
-                waves->rtl.fall(t);
-                waves->model.fall(t);
+        }
+        if (internal) {
+            rtl->trace_close();
+            return;
+        }
+        if (waves) {
+            waves->cycles = t_end;
+            waves->accepted.resize(n);
+            waves->handed_on.resize(n);
+            for (std::uint64_t i = 0; i < n; ++i) {
+                waves->accepted[i] = std::min(rtl_in[i], model_in[i]);
+                waves->handed_on[i] = std::max(rtl_out[i], model_out[i]);
             }
         }
         compare_cycles(object, binding, run, "accepted", rtl_in, model_in, n, model_accepted);
@@ -469,6 +569,7 @@ private:
     std::size_t stage_ = 0; // the lookup's stage in header_
     bool tracing_ = false;
     std::unique_ptr<Waves> waves_;
+    bool design_traces_ = false;          // the last pass's design has its own signals traced
     std::vector<TraceRecord> records_[2]; // RTL, model
     std::vector<std::int64_t> got_, want_;
 };
@@ -502,15 +603,35 @@ int cosim_main(StageCosim& stage, int argc, char** argv) {
             opt.trace = argv[++i];
         else if (a == "--vcd" && has_value)
             opt.vcd = argv[++i];
-        else if (!a.empty() && a[0] != '-')
+        else if (a == "--vcd-pixels" && has_value) {
+            const std::string w = argv[++i];
+            const std::size_t colon = w.find(':');
+            opt.vcd_pixels = true;
+            const std::string first = colon == std::string::npos ? "" : w.substr(0, colon);
+            const std::string last = colon == std::string::npos ? "" : w.substr(colon + 1);
+            opt.vcd_first = std::uint64_t(number(tool, "--vcd-pixels", first.c_str()));
+            opt.vcd_last = std::uint64_t(number(tool, "--vcd-pixels", last.c_str()));
+            if (opt.vcd_first > opt.vcd_last) {
+                std::fprintf(stderr,
+                             "%s: --vcd-pixels: bad value '%s' (FIRST:LAST, FIRST <= LAST)\n", tool,
+                             w.c_str());
+                return 2;
+            }
+        } else if (!a.empty() && a[0] != '-')
             opt.scenes.push_back(a);
         else {
-            std::fprintf(stderr,
-                         "%s: unknown argument %s\nusage: %s [--config FILE] [--seed N] "
-                         "[--max-report N] [--trace PREFIX] [--vcd PREFIX] SCENE...\n",
-                         tool, a.c_str(), tool);
+            std::fprintf(
+                stderr,
+                "%s: unknown argument %s\nusage: %s [--config FILE] [--seed N] "
+                "[--max-report N] [--trace PREFIX] [--vcd PREFIX [--vcd-pixels FIRST:LAST]] "
+                "SCENE...\n",
+                tool, a.c_str(), tool);
             return 2;
         }
+    }
+    if (opt.vcd_pixels && opt.vcd.empty()) {
+        std::fprintf(stderr, "%s: --vcd-pixels needs --vcd\n", tool);
+        return 2;
     }
     if (opt.scenes.empty() ||
         ((!opt.trace.empty() || !opt.vcd.empty()) && opt.scenes.size() != 1)) {

@@ -10,7 +10,8 @@
 //     same draws for both) and heavy backpressure (a pixel offered every cycle, taken with
 //     probability 1/4);
 // and names a mismatch: scene, object, binding, pixel, field, the RTL's and the model's value.
-// It writes the traces (--trace) and handshake waveforms (--vcd) of docs/rtl.md. A design
+// It writes the traces (--trace) and handshake waveforms (--vcd, for a window of pixels with
+// --vcd-pixels; and the design's own signals where its build traces them) of docs/rtl.md. A design
 // provides what differs: its Verilated ports (StageRtl) and its model calls (StageCosim).
 #pragma once
 
@@ -39,6 +40,13 @@ public:
     // fields sign-extended).
     virtual void outputs(std::int64_t* fields) const = 0;
     virtual void rise() = 0;
+    // The design's own signals (Verilator --trace, in the builds rtl/CMakeLists.txt traces):
+    // whether this build has them; trace_open() starts a VCD of them at `path`, trace_dump()
+    // writes their values at VCD time `time`, trace_close() completes the file.
+    virtual bool traces() const { return false; }
+    virtual void trace_open(const std::string& path) { (void)path; }
+    virtual void trace_dump(std::uint64_t time) { (void)time; }
+    virtual void trace_close() {}
 };
 
 // What one stage's co-simulation provides (a stage alone, or stages chained with FIFOs).
@@ -79,7 +87,8 @@ public:
 };
 
 // The command line of docs/rtl.md:
-//   TOOL [--config FILE] [--seed N] [--max-report N] [--trace PREFIX] [--vcd PREFIX] SCENE...
+//   TOOL [--config FILE] [--seed N] [--max-report N] [--trace PREFIX]
+//        [--vcd PREFIX [--vcd-pixels FIRST:LAST]] SCENE...
 // Exit 0 when every field and cycle agrees, 1 on any difference, 2 on bad input.
 int cosim_main(StageCosim& stage, int argc, char** argv);
 

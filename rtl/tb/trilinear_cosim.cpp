@@ -17,6 +17,9 @@
 #include <vector>
 
 #include <verilated.h>
+#if VM_TRACE
+#include <verilated_vcd_c.h>
+#endif
 
 #include "Vtexsim_trilinear.h"
 #include "cosim_harness.hpp"
@@ -46,11 +49,15 @@ class TrilinearRtl final : public texsim::rtl::StageRtl {
 public:
     TrilinearRtl(const texsim_filter_constants& c,
                  std::shared_ptr<const std::vector<TriPixel>> pixels)
-        : top_(std::make_unique<Vtexsim_trilinear>(context_.get())), pixels_(std::move(pixels)) {
+        : top_(std::make_unique<Vtexsim_trilinear>(context_.get(), "texsim")),
+          pixels_(std::move(pixels)) {
         top_->setup_filter = c.filter;
         texsim::rtl::reset(*top_);
     }
-    ~TrilinearRtl() override { top_->final(); }
+    ~TrilinearRtl() override {
+        trace_close();
+        top_->final();
+    }
     void drive(bool in_valid, std::uint64_t seq, bool out_ready) override {
         const TriPixel& p = (*pixels_)[in_valid ? seq : 0];
         top_->clk = 0;
@@ -80,8 +87,35 @@ public:
         top_->clk = 1;
         top_->eval();
     }
+#if VM_TRACE
+    // Every signal of the design, under scope texsim (its ports) and texsim.texsim_trilinear.
+    bool traces() const override {
+        return true;
+    }
+    void trace_open(const std::string& path) override {
+        context_->traceEverOn(true);
+        vcd_ = std::make_unique<VerilatedVcdC>();
+        top_->trace(vcd_.get(), 99);
+        // The handshake waveforms' time unit (vcd_writer.cpp: 1 ns, two a cycle).
+        vcd_->set_time_unit("1ns");
+        vcd_->set_time_resolution("1ns");
+        vcd_->open(path.c_str());
+    }
+    void trace_dump(std::uint64_t time) override {
+        if (vcd_) vcd_->dump(time);
+    }
+    void trace_close() override {
+        if (vcd_) vcd_->close();
+        vcd_.reset();
+    }
+#else
+    void trace_close() override {}
+#endif
 
 private:
+#if VM_TRACE
+    std::unique_ptr<VerilatedVcdC> vcd_;
+#endif
     std::unique_ptr<VerilatedContext> context_ = std::make_unique<VerilatedContext>();
     std::unique_ptr<Vtexsim_trilinear> top_;
     std::shared_ptr<const std::vector<TriPixel>> pixels_; // per pixel, scanline order
