@@ -57,8 +57,13 @@ set(rtl_sources_persp_lod common/texsim_pipe_control.sv common/texsim_fifo.sv
 set(rtl_sources_trilinear common/texsim_pipe_control.sv trilinear/texsim_trilinear.sv)
 
 # The builds verilated with --trace: their co-simulation's --vcd also writes the design's own
-# signals (PREFIX.internal.vcd). One, to keep the build small.
+# signals (PREFIX.internal.vcd). One, to keep the build small; none in the sanitizer build:
+# Verilator 5.006's trace runtime stores 64-bit values at 4-byte-aligned addresses
+# (verilated_trace_imp.h, fullQData), undefined behaviour that UBSan stops on.
 set(RTL_TRACED_BUILDS trilinear_default)
+if(TEXSIM_SANITIZE)
+  set(RTL_TRACED_BUILDS "")
+endif()
 
 # One build of an RTL stage and its co-simulation harness at one knob setting:
 #   rtl_stage(STAGE NAME CONFIG PLANT KNOB=VALUE...)
@@ -278,10 +283,14 @@ add_test(NAME rtl.cosim.trilinear.traces_and_waves_equal
 set_tests_properties(rtl.cosim.trilinear.traces_and_waves_equal PROPERTIES LABELS rtl)
 # A window of pixels (1000 … 1010 of plane_checker: from pixel (40, 15)'s acceptance): the two
 # handshake waveforms equal byte for byte and beginning with that pixel at the filter's input
-# (x 40, y 15 in the first $dumpvars), the design's own signals (this build traces them) from the
-# same cycle's falling edge on, and GTKWave's vcd2fst reads all three.
+# (x 40, y 15 in the first $dumpvars), and GTKWave's vcd2fst reads them; where the build traces
+# the design's own signals, those too from the same cycle's falling edge on (else no such file).
+set(internal_checks "[ ! -e window.internal.vcd ]")
+if("trilinear_default" IN_LIST RTL_TRACED_BUILDS)
+  set(internal_checks "grep -q 'scope module texsim_trilinear' window.internal.vcd && grep -q 'timescale 1ns' window.internal.vcd && [ $(grep -m1 '^#' window.internal.vcd | tr -d '#') -eq $(( $(grep -m1 '^#' window.rtl.vcd | tr -d '#') + 1 )) ] && vcd2fst window.internal.vcd window.internal.fst > /dev/null")
+endif()
 add_test(NAME rtl.cosim.trilinear.pixel_window_waves
-         COMMAND sh -c "\"$1\" --vcd window --vcd-pixels 1000:1010 ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null && cmp window.rtl.vcd window.model.vcd && sed -n '/^.dumpvars/,/^.end/p' window.rtl.vcd > first.txt && grep -qxF 'b101000 $' first.txt && grep -qxF 'b1111 %' first.txt && grep -q 'filter_level' window.rtl.vcd && grep -q 'scope module texsim_trilinear' window.internal.vcd && grep -q 'timescale 1ns' window.internal.vcd && [ $(grep -m1 '^#' window.internal.vcd | tr -d '#') -eq $(( $(grep -m1 '^#' window.rtl.vcd | tr -d '#') + 1 )) ] && for f in rtl model internal; do vcd2fst window.$f.vcd window.$f.fst > /dev/null || exit 1; done"
+         COMMAND sh -c "rm -f window.*; \"$1\" --vcd window --vcd-pixels 1000:1010 ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null && cmp window.rtl.vcd window.model.vcd && sed -n '/^.dumpvars/,/^.end/p' window.rtl.vcd > first.txt && grep -qxF 'b101000 $' first.txt && grep -qxF 'b1111 %' first.txt && grep -q 'filter_level' window.rtl.vcd && vcd2fst window.rtl.vcd window.rtl.fst > /dev/null && vcd2fst window.model.vcd window.model.fst > /dev/null && ${internal_checks}"
                  sh $<TARGET_FILE:trilinear_cosim_default>
          WORKING_DIRECTORY ${trilinear_default_cosim_dir})
 set_tests_properties(rtl.cosim.trilinear.pixel_window_waves PROPERTIES LABELS rtl)

@@ -1,4 +1,4 @@
-/* verilator lint_off UNUSEDSIGNAL */ // weight bits below SUBTEXEL_BITS, GAMMA_BITS; rank 0's slots
+/* verilator lint_off UNUSEDSIGNAL */ // unread weight bits, the lerps' top bits, rank flags
 // The trilinear filter stage of the planar texture unit (docs/stage_trilinear.md, SPEC §4.4) in
 // synthesizable SystemVerilog: per channel R, G, B, T the paper's lerps on the fetched texels,
 //   F_bottom = t00 + fα·(t10 − t00), F_top = t01 + fα·(t11 − t01)   exact, u8.8
@@ -63,7 +63,8 @@ module texsim_trilinear #(
         PLANT_BIT >= 0 ? 16'(1) << (PLANT_BIT >= 0 ? PLANT_BIT : 0) : '0;
 
     if (FILTER_LATENCY < 2) begin : latency_check
-        $error("texsim_trilinear: FILTER_LATENCY %0d: one-cycle filters are not built", FILTER_LATENCY);
+        $error("texsim_trilinear: FILTER_LATENCY %0d: one-cycle filters are not built",
+               FILTER_LATENCY);
     end
     if (BILINEAR_UNITS < 1 || BILINEAR_UNITS > 2) begin : units_check
         $error("texsim_trilinear: BILINEAR_UNITS %0d is not 1 or 2", BILINEAR_UNITS);
