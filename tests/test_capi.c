@@ -128,6 +128,12 @@ static void stages(const char* dir) {
     EXPECT(texsim_fetch(m, 0, TEXSIM_TEXTURE, &edge.fine, quad) == TEXSIM_OK);
     for (int k = 0; k < 4; ++k)
         for (int c = 0; c < 3; ++c) EXPECT(quad[k][c] == (k % 2 == 0 ? 255 : 0));
+    /* The fetch reads at the addresses: one beyond the texture's image is refused. */
+    const uint32_t kept = edge.fine.addr[2];
+    edge.fine.addr[2] = 0xFFFFFFF0u;
+    EXPECT(texsim_fetch(m, 0, TEXSIM_TEXTURE, &edge.fine, quad) == TEXSIM_BAD_ARGUMENT);
+    EXPECT(strstr(texsim_last_error(), "texel address") != NULL);
+    edge.fine.addr[2] = kept;
     edge.fine.i[1] = 256; /* outside the level */
     EXPECT(texsim_fetch(m, 0, TEXSIM_TEXTURE, &edge.fine, quad) == TEXSIM_BAD_ARGUMENT);
     EXPECT(strstr(texsim_last_error(), "texsim_fetch") != NULL);

@@ -130,6 +130,25 @@ bool level_in_texture(const texsim::BoundTexture& t, const texsim::LevelAddress&
                          std::to_string(j) + ") outside its level or its border bit wrong";
             return false;
         }
+        // The fetch reads at the address: a texel's word inside the image, or a compressed
+        // texel's block inside its level's blocks.
+        if (border) continue;
+        const std::uint32_t a = l.addr[std::size_t(k)];
+        const texsim::AddressSetup& s = t.image->setup;
+        const bool inside = s.grid
+                                ? a >= s.block_base[l.level] &&
+                                      a - s.block_base[l.level] +
+                                              std::uint32_t(texsim::block_bytes(s.grid->format)) <=
+                                          m.blocks.size() &&
+                                      (a - s.block_base[l.level]) %
+                                              std::uint32_t(texsim::block_bytes(s.grid->format)) ==
+                                          0
+                                : a % 4 == 0 && a < s.image_bytes;
+        if (!inside) {
+            last_error = std::string(call) + ": texel address " + std::to_string(a) +
+                         " outside the texture's image";
+            return false;
+        }
     }
     return true;
 }
@@ -374,7 +393,7 @@ texsim_status texsim_fetch(const texsim_model* model, int32_t object, texsim_bin
     texsim::LevelAddress l;
     from_c(*level, l);
     if (!level_in_texture(*t, l, "texsim_fetch")) return TEXSIM_BAD_ARGUMENT;
-    const texsim::Quad q = texsim::fetch_quad(*t->chain, l, t->binding.border);
+    const texsim::Quad q = texsim::fetch_quad(*t->image, l, t->binding.border);
     for (int k = 0; k < 4; ++k)
         for (int c = 0; c < 4; ++c) out[k][c] = q[std::size_t(k)][std::size_t(c)];
     return TEXSIM_OK;
