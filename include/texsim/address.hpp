@@ -143,13 +143,26 @@ private:
 
 // Wrap of an integer texel index (Vulkan's formulas); clamp to border gives −1 outside.
 std::int32_t wrap_index(Wrap w, std::int64_t i, int size);
+// A coordinate's block and local in a level's block grid offset by du_L (CoordSplit; the
+// mip-pair block's sides): fine 8 texels (3-bit local), coarse 4 (2-bit).
+struct GridSplit {
+    std::int32_t block;
+    std::uint8_t local;
+};
+constexpr GridSplit grid_split(std::int64_t i, int du_level, bool fine) {
+    const int bits = fine ? 3 : 2;
+    return {std::int32_t((i - du_level) >> bits),
+            std::uint8_t((i - du_level) & ((std::int64_t(1) << bits) - 1))};
+}
+static_assert(kPairFineTexels == 1 << 3 && kPairCoarseTexels == 1 << 2,
+              "grid_split's 3-bit and 2-bit locals are the mip-pair block's sides");
 // The paper's local coordinates (Fig. 3) with grid offset du: fine 3 bits, coarse 2 bits.
 //   fu = ((fiu − du) & 7) + (du & 3),  cu = ((ciu − du/2) & 3) + ((du/2) & 3).
 constexpr int paper_fine_local(std::int64_t fiu, int du = 0) {
-    return int((fiu - du) & 7) + (du & 3);
+    return grid_split(fiu, du, true).local + (du & 3);
 }
 constexpr int paper_coarse_local(std::int64_t ciu, int du = 0) {
-    return int((ciu - du / 2) & 3) + ((du / 2) & 3);
+    return grid_split(ciu, du / 2, false).local + ((du / 2) & 3);
 }
 // Byte offset in the image of texel (i, j) (0 … size−1) of `level`, in region `region` (the
 // level itself, or for mip_pair the level below: a coarse parent): the lane code's address on

@@ -163,12 +163,11 @@ void AddressUnit::complete(const AddressSetup& s, LevelAddress& out,
     out.sv.weight = out.beta;
     out.su.drop = frac[0] & drop_mask;
     out.sv.drop = frac[1] & drop_mask;
-    const int shift = fine ? 3 : 2;
-    const int local_mask = fine ? 7 : 3;
-    out.su.block = (out.i[0] - du) >> shift;
-    out.sv.block = (out.j[0] - dv) >> shift;
-    out.su.local = std::uint8_t((out.i[0] - du) & local_mask);
-    out.sv.local = std::uint8_t((out.j[0] - dv) & local_mask);
+    const GridSplit su = grid_split(out.i[0], du, fine), sv = grid_split(out.j[0], dv, fine);
+    out.su.block = su.block;
+    out.sv.block = sv.block;
+    out.su.local = su.local;
+    out.sv.local = sv.local;
     out.border_mask = 0;
     for (std::size_t k = 0; k < 4; ++k) {
         if (out.i[k & 1] < 0 || out.j[k >> 1] < 0)
