@@ -226,3 +226,56 @@ add_test(NAME rtl.cosim.persp_lod.traces_and_waves_equal
                  sh $<TARGET_FILE:persp_lod_cosim_default> $<TARGET_FILE:texsim>
          WORKING_DIRECTORY ${persp_lod_default_cosim_dir})
 set_tests_properties(rtl.cosim.persp_lod.traces_and_waves_equal PROPERTIES LABELS rtl)
+
+# --- The address stage ----------------------------------------------------------------------------
+# The default knobs (subtexel_bits 8, the mip_pair layout, latency 2); another setting of every
+# address knob (5 subtexel bits, the tiled layout, latency 4, FIFOs of two); the defaults with a
+# planted bit (bit 3 of the fine level's wrapped i0). Besides the scenes of the other stages,
+# rtl/scenes/address_wraps.json: non-power-of-two textures, every wrap mode, the nearest and
+# bilinear filters.
+set(rtl_sources_address common/texsim_pipe_control.sv address/texsim_address.sv)
+set(RTL_ADDRESS_DEFAULT_KNOBS SUBTEXEL_BITS=8 LAYOUT=2 ADDRESS_LATENCY=2)
+rtl_stage(address default - -1 ${RTL_ADDRESS_DEFAULT_KNOBS})
+rtl_stage(address alt rtl/configs/address_alt.json -1 SUBTEXEL_BITS=5 LAYOUT=1 ADDRESS_LATENCY=4)
+rtl_stage(address planted - 3 ${RTL_ADDRESS_DEFAULT_KNOBS})
+set(rtl_address_wraps ${PROJECT_SOURCE_DIR}/rtl/scenes/address_wraps.json)
+
+foreach(name default alt)
+  add_test(NAME rtl.cosim.address.${name}
+           COMMAND ${address_${name}_cosim_command} ${rtl_address_wraps}
+           WORKING_DIRECTORY ${address_${name}_cosim_dir})
+  set_tests_properties(rtl.cosim.address.${name} PROPERTIES LABELS rtl
+                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
+endforeach()
+# The row_major layout at a third setting (subtexel_bits 7, latency 3): a third verilated
+# configuration, which CI leaves out (its time budget); -DTEXSIM_RTL_EXTRA_CONFIGS=ON adds it.
+option(TEXSIM_RTL_EXTRA_CONFIGS "RTL co-simulations at further knob settings (not in CI)" OFF)
+if(TEXSIM_RTL_EXTRA_CONFIGS)
+  rtl_stage(address row_major rtl/configs/address_row_major.json -1 SUBTEXEL_BITS=7 LAYOUT=0
+            ADDRESS_LATENCY=3)
+  add_test(NAME rtl.cosim.address.row_major
+           COMMAND ${address_row_major_cosim_command} ${rtl_address_wraps}
+           WORKING_DIRECTORY ${address_row_major_cosim_dir})
+  set_tests_properties(rtl.cosim.address.row_major PROPERTIES LABELS rtl
+                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
+endif()
+# The planted faults are caught and named: bit 3 of the fine level's wrapped i0 inverted, a
+# pixel and the field address.fi0; the output register left out, a pixel handed on in
+# another cycle than the timing model's (under backpressure only).
+add_test(NAME rtl.cosim.address.planted_fault_caught
+         COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field address.fi0: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
+                 sh ${address_planted_cosim_command}
+         WORKING_DIRECTORY ${address_planted_cosim_dir})
+set_tests_properties(rtl.cosim.address.planted_fault_caught PROPERTIES LABELS rtl)
+# Through the traces and waveforms: texsim diff names the pixel, stage and field; the RTL's
+# handshake waveform differs from the timing model's. Without the faults both are equal.
+add_test(NAME rtl.cosim.address.planted_fault_traced
+         COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage addr.o0.texture field fi0: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
+                 sh $<TARGET_FILE:address_cosim_planted> $<TARGET_FILE:texsim>
+         WORKING_DIRECTORY ${address_planted_cosim_dir})
+set_tests_properties(rtl.cosim.address.planted_fault_traced PROPERTIES LABELS rtl)
+add_test(NAME rtl.cosim.address.traces_and_waves_equal
+         COMMAND sh -c "\"$1\" --trace default --vcd default \"$3\" > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
+                 sh $<TARGET_FILE:address_cosim_default> $<TARGET_FILE:texsim> ${rtl_address_wraps}
+         WORKING_DIRECTORY ${address_default_cosim_dir})
+set_tests_properties(rtl.cosim.address.traces_and_waves_equal PROPERTIES LABELS rtl)

@@ -4,7 +4,8 @@
 # Prints one line per stage: name, cells, flip-flops.
 #   scripts/rtl_area.sh [BUILD_DIR] [CONFIG.json] [STAGE...]
 # CONFIG: a hardware configuration (docs/configuration.md); none or '-': the default knobs.
-# STAGE: perspective, lod (default: both), or persp_lod (the two chained through a FIFO).
+# STAGE: perspective, lod (default: both), persp_lod (the two chained through a FIFO), or
+# address.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -23,10 +24,10 @@ cfg=$config
 for stage in "${stages[@]}"; do
   # Each design's files, as rtl/CMakeLists.txt's rtl_sources_STAGE.
   case "$stage" in
-    perspective|lod) files="$src/common/texsim_pipe_control.sv $src/$stage/texsim_$stage.sv" ;;
+    perspective|lod|address) files="$src/common/texsim_pipe_control.sv $src/$stage/texsim_$stage.sv" ;;
     persp_lod) files="$src/common/texsim_pipe_control.sv $src/common/texsim_fifo.sv
       $src/perspective/texsim_perspective.sv $src/lod/texsim_lod.sv $src/chain/texsim_persp_lod.sv" ;;
-    *) echo "rtl_area.sh: no design '$stage' (perspective, lod, persp_lod)" >&2; exit 2 ;;
+    *) echo "rtl_area.sh: no design '$stage' (perspective, lod, persp_lod, address)" >&2; exit 2 ;;
   esac
   files=$(echo $files)
   # The design reads its ROM file relative to the working directory, as under Verilator.

@@ -3,7 +3,7 @@
 # at each value below of one knob at a time, real Yosys synthesis each time. Prints a markdown
 # table.
 #   scripts/rtl_area_study.sh [BUILD_DIR] [STAGE]
-# STAGE: perspective (the default) or lod.
+# STAGE: perspective (the default), lod or address.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -32,7 +32,13 @@ case "$stage" in
       "lod.distance=\"exact\""
       "timing.mul_latency=1"
     ) ;;
-  *) echo "rtl_area_study.sh: no stage '$stage' (perspective, lod)" >&2; exit 2 ;;
+  address)
+    points=(
+      "address.subtexel_bits=4,6"
+      "address.layout=\"row_major\",\"tiled\""
+      "timing.address_latency=3,4"
+    ) ;;
+  *) echo "rtl_area_study.sh: no stage '$stage' (perspective, lod, address)" >&2; exit 2 ;;
 esac
 echo "| knob | value | cells | flip-flops |"
 echo "|---|---|---|---|"

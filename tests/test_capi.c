@@ -113,6 +113,25 @@ static void stages(const char* dir) {
     EXPECT(a.fine.i[0] == 10 && a.fine.i[1] == 11 && a.fine.j[0] == 20 && a.fine.j[1] == 21);
     EXPECT(a.fine.alpha_raw == 0 && a.fine.beta_raw == 0 && a.fine.border_mask == 0);
 
+    /* What an RTL address stage is loaded with: the 256 × 256 checker, repeat (by a mask: a
+     * power of two), trilinear, 9 levels, the mip_pair layout, whose region L is ⌈w_L/8⌉ block
+     * rows of ⌈w_L/8⌉ blocks of 320 bytes (docs/stage_address.md): pitches 320·32, 320·16, …,
+     * 320 and bases the sums of the regions before, 0 past the last level. */
+    texsim_address_constants ac;
+    EXPECT(texsim_address_setup(m, 0, TEXSIM_TEXTURE, &ac) == TEXSIM_OK);
+    EXPECT(ac.width == 256 && ac.height == 256 && ac.wrap_s == 0 && ac.wrap_t == 0);
+    EXPECT(ac.masked_s == 1 && ac.masked_t == 1 && ac.filter == 2 && ac.levels == 9);
+    EXPECT(ac.layout == 2 && ac.compressed == 0);
+    const uint32_t blocks[9] = {32, 16, 8, 4, 2, 1, 1, 1, 1};
+    uint32_t base = 0;
+    for (int r = 0; r < 9; ++r) {
+        EXPECT(ac.region_base[r] == base && ac.row_pitch[r] == 320 * blocks[r]);
+        base += 320 * blocks[r] * blocks[r];
+    }
+    for (int r = 9; r < TEXSIM_MAX_LEVELS; ++r)
+        EXPECT(ac.region_base[r] == 0 && ac.row_pitch[r] == 0);
+    EXPECT(texsim_address_setup(m, 0, TEXSIM_SHAPE, &ac) == TEXSIM_BAD_ARGUMENT);
+
     /* Trilinear: four equal texels blend to that texel under any weights; all weights 0 give
      * texel 0 of the fine level. */
     texsim_trilinear_in t;

@@ -23,7 +23,7 @@
 extern "C" {
 #endif
 
-#define TEXSIM_API_VERSION 3
+#define TEXSIM_API_VERSION 4
 
 typedef enum texsim_status {
     TEXSIM_OK = 0,
@@ -130,7 +130,8 @@ texsim_status texsim_lod_setup(const texsim_model* model, int32_t object, texsim
 texsim_status texsim_lod_log2_table(const texsim_model* model, uint64_t* out, int32_t capacity,
                                     int32_t* count);
 
-/* Address: per level, the footprint, the paper's four-number split and the tiled addresses. */
+/* Address: per level, the footprint, the paper's four-number split and the texel addresses in
+ * address.layout. */
 typedef struct texsim_coord_split {
     int32_t block;
     uint8_t local;
@@ -152,6 +153,24 @@ typedef struct texsim_address_out {
 texsim_status texsim_address(const texsim_model* model, int32_t object, texsim_binding binding,
                              int32_t u_raw, int32_t v_raw, const texsim_lod_out* lod,
                              texsim_address_out* out);
+
+/* What an RTL address stage is loaded with (rtl/, docs/rtl.md): the lookup's address
+ * constants, as the model's setup made them (AddressUnit::constants, docs/stage_address.md). */
+#define TEXSIM_MAX_LEVELS 15
+typedef struct texsim_address_constants {
+    int32_t width, height;  /* level 0's size; level L's is max(1, size >> L) */
+    uint8_t wrap_s, wrap_t; /* 0 repeat, 1 mirrored repeat, 2 clamp to edge, 3 clamp to border */
+    uint8_t masked_s, masked_t; /* 1: the axis repeats a power-of-two size (wrapped by a mask) */
+    uint8_t filter;             /* 0 nearest, 1 bilinear, 2 trilinear */
+    uint8_t levels;             /* the texture's mip levels, 1 … 15 */
+    uint8_t layout;             /* address.layout: 0 row_major, 1 tiled, 2 mip_pair */
+    uint8_t compressed;         /* 1: a block-compressed chain, addressed by its blocks */
+    /* Per region R (a level; mip_pair: level R's fine blocks and level R+1's coarse parents):
+     * its first byte in the texture's image and its row pitch in bytes; 0 past the last level. */
+    uint32_t region_base[TEXSIM_MAX_LEVELS], row_pitch[TEXSIM_MAX_LEVELS];
+} texsim_address_constants;
+texsim_status texsim_address_setup(const texsim_model* model, int32_t object,
+                                   texsim_binding binding, texsim_address_constants* out);
 
 /* Fetch and filter: the binding's texels where the address names them, blended by its filter
  * (nearest, bilinear or trilinear, as the scene binds it). */

@@ -27,6 +27,11 @@ inline constexpr KnobParameter kLodParameters[] = {
     {"LOG2_TABLE_BITS", "lod.log2_table_bits"}, {"LOG2_INTERPOLATE", "lod.log2_interpolate"},
     {"LOG2_FRAC_BITS", "lod.log2_frac_bits"},   {"LAMBDA_FRAC_BITS", "lod.lambda_frac_bits"},
     {"EXACT_DISTANCE", "lod.distance"},         {"MUL_LATENCY", "timing.mul_latency"}};
+// rtl/address/texsim_address.sv
+inline constexpr KnobParameter kAddressParameters[] = {
+    {"SUBTEXEL_BITS", "address.subtexel_bits"},
+    {"LAYOUT", "address.layout"},
+    {"ADDRESS_LATENCY", "timing.address_latency"}};
 // rtl/common/texsim_fifo.sv, as the chains instantiate it
 inline constexpr KnobParameter kFifoParameters[] = {{"FIFO_DEPTH", "timing.fifo_depth"}};
 
@@ -35,7 +40,8 @@ inline const char* knob_of(std::string_view name) {
     for (std::span<const KnobParameter> table :
          {std::span<const KnobParameter>(kPerspectiveParameters),
           std::span<const KnobParameter>(kLodParameters),
-          std::span<const KnobParameter>(kFifoParameters)})
+          std::span<const KnobParameter>(kFifoParameters),
+          std::span<const KnobParameter>(kAddressParameters)})
         for (const KnobParameter& p : table)
             if (name == p.name) return p.knob;
     return nullptr;

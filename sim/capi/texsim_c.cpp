@@ -288,6 +288,32 @@ texsim_status texsim_address(const texsim_model* model, int32_t object, texsim_b
     return TEXSIM_OK;
 }
 
+texsim_status texsim_address_setup(const texsim_model* model, int32_t object,
+                                   texsim_binding binding, texsim_address_constants* out) {
+    const texsim::BoundTexture* t = binding_of(model, object, binding);
+    if (!t) return TEXSIM_BAD_ARGUMENT;
+    if (!out) return fail(TEXSIM_BAD_ARGUMENT, "texsim_address_setup: null out");
+    const texsim::AddressSetup& s = t->address;
+    const texsim::FootprintConstants c = model->address.constants(s);
+    *out = texsim_address_constants{};
+    out->width = c.width;
+    out->height = c.height;
+    out->wrap_s = uint8_t(c.wrap_s);
+    out->wrap_t = uint8_t(c.wrap_t);
+    out->masked_s = c.masked_s;
+    out->masked_t = c.masked_t;
+    out->filter = uint8_t(s.filter);
+    out->levels = uint8_t(c.last_level + 1);
+    out->layout = uint8_t(c.layout);
+    out->compressed = s.grid.has_value();
+    static_assert(TEXSIM_MAX_LEVELS == 15, "a chain has at most 15 levels (texsim/texture.hpp)");
+    for (std::size_t r = 0; r < s.region_base.size() && r < TEXSIM_MAX_LEVELS; ++r) {
+        out->region_base[r] = uint32_t(s.region_base[r]);
+        out->row_pitch[r] = uint32_t(s.row_pitch[r]);
+    }
+    return TEXSIM_OK;
+}
+
 texsim_status texsim_filter(const texsim_model* model, int32_t object, texsim_binding binding,
                             const texsim_address_out* address, uint16_t gamma_raw,
                             texsim_filter_out* out) {
