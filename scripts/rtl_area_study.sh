@@ -3,7 +3,7 @@
 # at each value below of one knob at a time, real Yosys synthesis each time. Prints a markdown
 # table.
 #   scripts/rtl_area_study.sh [BUILD_DIR] [STAGE]
-# STAGE: perspective (the default), lod or trilinear.
+# STAGE: perspective (the default), lod, trilinear or address.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -41,7 +41,13 @@ case "$stage" in
       "timing.filter_latency=2,6"
       "timing.bilinear_units=2"
     ) ;;
-  *) echo "rtl_area_study.sh: no stage '$stage' (perspective, lod, trilinear)" >&2; exit 2 ;;
+  address)
+    points=(
+      "address.subtexel_bits=4,6"
+      "address.layout=\"row_major\",\"tiled\""
+      "timing.address_latency=3,4"
+    ) ;;
+  *) echo "rtl_area_study.sh: no stage '$stage' (perspective, lod, trilinear, address)" >&2; exit 2 ;;
 esac
 echo "| knob | value | cells | flip-flops |"
 echo "|---|---|---|---|"

@@ -34,6 +34,11 @@ inline constexpr KnobParameter kTrilinearParameters[] = {
     {"GAMMA_BITS", "lod.lambda_frac_bits"},
     {"FILTER_LATENCY", "timing.filter_latency"},
     {"BILINEAR_UNITS", "timing.bilinear_units"}};
+// rtl/address/texsim_address.sv
+inline constexpr KnobParameter kAddressParameters[] = {
+    {"SUBTEXEL_BITS", "address.subtexel_bits"},
+    {"LAYOUT", "address.layout"},
+    {"ADDRESS_LATENCY", "timing.address_latency"}};
 // rtl/common/texsim_fifo.sv, as the chains instantiate it
 inline constexpr KnobParameter kFifoParameters[] = {{"FIFO_DEPTH", "timing.fifo_depth"}};
 
@@ -43,6 +48,7 @@ inline const char* knob_of(std::string_view name) {
          {std::span<const KnobParameter>(kPerspectiveParameters),
           std::span<const KnobParameter>(kLodParameters),
           std::span<const KnobParameter>(kTrilinearParameters),
+          std::span<const KnobParameter>(kAddressParameters),
           std::span<const KnobParameter>(kFifoParameters)})
         for (const KnobParameter& p : table)
             if (name == p.name) return p.knob;
