@@ -130,6 +130,52 @@ function(rtl_stage stage name config plant)
   set(${stage}_${name}_cosim_dir ${dir} PARENT_SCOPE)
 endfunction()
 
+# The tests of a stage's co-simulation, on the builds rtl_stage() made (docs/rtl.md):
+#   rtl_cosim_tests(STAGE CONFIGS NAME... FIELD F [TRACED TRACE_STAGE TRACE_FIELD]
+#                   [SCENES EXTRA_SCENE...] [EQUAL_SCENE SCENE])
+# - rtl.cosim.STAGE.NAME for each build NAME: every pixel of the stage's scenes (and the EXTRA
+#   ones) through the RTL, 0 mismatching fields and 0 cycle differences;
+# - planted_fault_caught: the `planted` build's bit is caught and named as the field F, its
+#   missing output register as a pixel handed on in another cycle than the timing model's
+#   (under backpressure only, never free-running);
+# - planted_fault_traced (with TRACED): through the traces and waveforms, texsim diff names the
+#   pixel, TRACE_STAGE and TRACE_FIELD, and the RTL's handshake waveform differs from the
+#   timing model's;
+# - traces_and_waves_equal: without the faults the two traces of SCENE (plane_contour unless
+#   given) are equal, and so are the two waveforms, byte for byte.
+function(rtl_cosim_tests stage)
+  cmake_parse_arguments(T "" "FIELD;EQUAL_SCENE" "CONFIGS;TRACED;SCENES" ${ARGN})
+  if(NOT T_EQUAL_SCENE)
+    set(T_EQUAL_SCENE ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json)
+  endif()
+  set(t rtl.cosim.${stage})
+  foreach(name ${T_CONFIGS})
+    add_test(NAME ${t}.${name} COMMAND ${${stage}_${name}_cosim_command} ${T_SCENES}
+             WORKING_DIRECTORY ${${stage}_${name}_cosim_dir})
+    set_tests_properties(${t}.${name} PROPERTIES LABELS rtl
+                         PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
+  endforeach()
+  add_test(NAME ${t}.planted_fault_caught
+           COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field ${T_FIELD}: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
+                   sh ${${stage}_planted_cosim_command}
+           WORKING_DIRECTORY ${${stage}_planted_cosim_dir})
+  set_tests_properties(${t}.planted_fault_caught PROPERTIES LABELS rtl)
+  if(T_TRACED)
+    list(GET T_TRACED 0 trace_stage)
+    list(GET T_TRACED 1 trace_field)
+    add_test(NAME ${t}.planted_fault_traced
+             COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage ${trace_stage} field ${trace_field}: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
+                     sh $<TARGET_FILE:${stage}_cosim_planted> $<TARGET_FILE:texsim>
+             WORKING_DIRECTORY ${${stage}_planted_cosim_dir})
+    set_tests_properties(${t}.planted_fault_traced PROPERTIES LABELS rtl)
+  endif()
+  add_test(NAME ${t}.traces_and_waves_equal
+           COMMAND sh -c "\"$1\" --trace default --vcd default \"$3\" > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
+                   sh $<TARGET_FILE:${stage}_cosim_default> $<TARGET_FILE:texsim> ${T_EQUAL_SCENE}
+           WORKING_DIRECTORY ${${stage}_default_cosim_dir})
+  set_tests_properties(${t}.traces_and_waves_equal PROPERTIES LABELS rtl)
+endfunction()
+
 # The default knobs (include/texsim/config.hpp), another setting of every perspective knob, and
 # the defaults with one planted bit.
 set(RTL_DEFAULT_KNOBS COEF_BITS=32 SEED_INDEX_BITS=7 SEED_BITS=10 NEWTON_STEPS=2
@@ -139,33 +185,9 @@ rtl_stage(perspective alt rtl/configs/alt.json -1 COEF_BITS=40 SEED_INDEX_BITS=5
           NEWTON_STEPS=3 RECIP_FRAC_BITS=36 UV_FRAC_BITS=6 MUL_LATENCY=2)
 rtl_stage(perspective planted - 9 ${RTL_DEFAULT_KNOBS})
 
-foreach(name default alt)
-  add_test(NAME rtl.cosim.perspective.${name} COMMAND ${perspective_${name}_cosim_command}
-           WORKING_DIRECTORY ${perspective_${name}_cosim_dir})
-  set_tests_properties(rtl.cosim.perspective.${name} PROPERTIES LABELS rtl
-                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
-endforeach()
-# The planted faults are caught and named: bit 9 of N_u inverted, a pixel and the field
-# perspective.u; the output register left out, a pixel handed on in another cycle than the
-# timing model's (under backpressure only).
-add_test(NAME rtl.cosim.perspective.planted_fault_caught
-         COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field perspective.u: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
-                 sh ${perspective_planted_cosim_command}
-         WORKING_DIRECTORY ${perspective_planted_cosim_dir})
-set_tests_properties(rtl.cosim.perspective.planted_fault_caught PROPERTIES LABELS rtl)
-# The same faults through the traces and waveforms: texsim diff names the pixel, stage and
-# field; the RTL's handshake waveform differs from the timing model's.
-add_test(NAME rtl.cosim.perspective.planted_fault_traced
-         COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage persp.o0.texture field u: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
-                 sh $<TARGET_FILE:perspective_cosim_planted> $<TARGET_FILE:texsim>
-         WORKING_DIRECTORY ${perspective_planted_cosim_dir})
-set_tests_properties(rtl.cosim.perspective.planted_fault_traced PROPERTIES LABELS rtl)
-# Without the faults the two traces are equal, and so are the two waveforms, byte for byte.
-add_test(NAME rtl.cosim.perspective.traces_and_waves_equal
-         COMMAND sh -c "\"$1\" --trace default --vcd default ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
-                 sh $<TARGET_FILE:perspective_cosim_default> $<TARGET_FILE:texsim>
-         WORKING_DIRECTORY ${perspective_default_cosim_dir})
-set_tests_properties(rtl.cosim.perspective.traces_and_waves_equal PROPERTIES LABELS rtl)
+# The planted faults: bit 9 of N_u inverted, named as the field perspective.u.
+rtl_cosim_tests(perspective CONFIGS default alt FIELD perspective.u
+                TRACED persp.o0.texture u)
 
 # --- The LOD stage ------------------------------------------------------------------------------
 # The default knobs; another setting of every LOD knob (a 9-entry table, 16 log2 fraction bits,
@@ -181,33 +203,8 @@ rtl_stage(lod step rtl/configs/lod_step.json -1 LOG2_TABLE_BITS=10 LOG2_INTERPOL
           LOG2_FRAC_BITS=7 LAMBDA_FRAC_BITS=8 EXACT_DISTANCE=1 MUL_LATENCY=4)
 rtl_stage(lod planted - 6 ${RTL_LOD_DEFAULT_KNOBS})
 
-foreach(name default alt step)
-  add_test(NAME rtl.cosim.lod.${name} COMMAND ${lod_${name}_cosim_command}
-           WORKING_DIRECTORY ${lod_${name}_cosim_dir})
-  set_tests_properties(rtl.cosim.lod.${name} PROPERTIES LABELS rtl
-                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
-endforeach()
-# The planted faults are caught and named: bit 6 of W's log2 table entry inverted, a pixel and
-# the field lod.lambda; the output register left out, a pixel handed on in another cycle than
-# the timing model's (under backpressure only).
-add_test(NAME rtl.cosim.lod.planted_fault_caught
-         COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field lod.lambda: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
-                 sh ${lod_planted_cosim_command}
-         WORKING_DIRECTORY ${lod_planted_cosim_dir})
-set_tests_properties(rtl.cosim.lod.planted_fault_caught PROPERTIES LABELS rtl)
-# Through the traces and waveforms: texsim diff names the pixel, stage and field; the RTL's
-# handshake waveform differs from the timing model's.
-add_test(NAME rtl.cosim.lod.planted_fault_traced
-         COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage lod.o0.texture field lambda: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
-                 sh $<TARGET_FILE:lod_cosim_planted> $<TARGET_FILE:texsim>
-         WORKING_DIRECTORY ${lod_planted_cosim_dir})
-set_tests_properties(rtl.cosim.lod.planted_fault_traced PROPERTIES LABELS rtl)
-# Without the faults the two traces are equal, and so are the two waveforms, byte for byte.
-add_test(NAME rtl.cosim.lod.traces_and_waves_equal
-         COMMAND sh -c "\"$1\" --trace default --vcd default ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
-                 sh $<TARGET_FILE:lod_cosim_default> $<TARGET_FILE:texsim>
-         WORKING_DIRECTORY ${lod_default_cosim_dir})
-set_tests_properties(rtl.cosim.lod.traces_and_waves_equal PROPERTIES LABELS rtl)
+# The planted faults: bit 6 of W's log2 table entry inverted, named as the field lod.lambda.
+rtl_cosim_tests(lod CONFIGS default alt step FIELD lod.lambda TRACED lod.o0.texture lambda)
 
 # --- The perspective and LOD stages chained through a FIFO ------------------------------------
 # The default knobs (FIFO_DEPTH = timing.fifo_depth 4); every knob of both stages changed with
@@ -222,24 +219,9 @@ rtl_stage(persp_lod alt rtl/configs/chain_alt.json -1 COEF_BITS=40 SEED_INDEX_BI
           EXACT_DISTANCE=1 FIFO_DEPTH=1)
 rtl_stage(persp_lod planted - 6 ${RTL_DEFAULT_KNOBS} ${RTL_LOD_STAGE_KNOBS} FIFO_DEPTH=4)
 
-foreach(name default alt)
-  add_test(NAME rtl.cosim.persp_lod.${name} COMMAND ${persp_lod_${name}_cosim_command}
-           WORKING_DIRECTORY ${persp_lod_${name}_cosim_dir})
-  set_tests_properties(rtl.cosim.persp_lod.${name} PROPERTIES LABELS rtl
-                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
-endforeach()
 # A fault inside the pair is caught at its output and named: the LOD's planted bit as field
 # lod.lambda, its missing output register as the pixel that leaves the pair in another cycle.
-add_test(NAME rtl.cosim.persp_lod.planted_fault_caught
-         COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field lod.lambda: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
-                 sh ${persp_lod_planted_cosim_command}
-         WORKING_DIRECTORY ${persp_lod_planted_cosim_dir})
-set_tests_properties(rtl.cosim.persp_lod.planted_fault_caught PROPERTIES LABELS rtl)
-add_test(NAME rtl.cosim.persp_lod.traces_and_waves_equal
-         COMMAND sh -c "\"$1\" --trace default --vcd default ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
-                 sh $<TARGET_FILE:persp_lod_cosim_default> $<TARGET_FILE:texsim>
-         WORKING_DIRECTORY ${persp_lod_default_cosim_dir})
-set_tests_properties(rtl.cosim.persp_lod.traces_and_waves_equal PROPERTIES LABELS rtl)
+rtl_cosim_tests(persp_lod CONFIGS default alt FIELD lod.lambda)
 
 # --- The trilinear filter stage -----------------------------------------------------------------
 # The default knobs (4 guard bits, 8-bit weights, one bilinear unit: a two-level pixel makes two
@@ -254,33 +236,8 @@ rtl_stage(trilinear alt rtl/configs/trilinear_alt.json -1 GUARD_BITS=0 SUBTEXEL_
           GAMMA_BITS=5 FILTER_LATENCY=2 BILINEAR_UNITS=2)
 rtl_stage(trilinear planted - 8 ${RTL_TRILINEAR_DEFAULT_KNOBS})
 
-foreach(name default alt)
-  add_test(NAME rtl.cosim.trilinear.${name} COMMAND ${trilinear_${name}_cosim_command}
-           WORKING_DIRECTORY ${trilinear_${name}_cosim_dir})
-  set_tests_properties(rtl.cosim.trilinear.${name} PROPERTIES LABELS rtl
-                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
-endforeach()
-# The planted faults are caught and named: bit 8 of R's bottom row lerp inverted, a pixel and
-# the field tri.r; the output register left out, a pixel handed on in another cycle than the
-# timing model's (under backpressure only).
-add_test(NAME rtl.cosim.trilinear.planted_fault_caught
-         COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field tri.r: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
-                 sh ${trilinear_planted_cosim_command}
-         WORKING_DIRECTORY ${trilinear_planted_cosim_dir})
-set_tests_properties(rtl.cosim.trilinear.planted_fault_caught PROPERTIES LABELS rtl)
-# Through the traces and waveforms: texsim diff names the pixel, stage and field; the RTL's
-# handshake waveform differs from the timing model's.
-add_test(NAME rtl.cosim.trilinear.planted_fault_traced
-         COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage tri.o0.texture field r: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
-                 sh $<TARGET_FILE:trilinear_cosim_planted> $<TARGET_FILE:texsim>
-         WORKING_DIRECTORY ${trilinear_planted_cosim_dir})
-set_tests_properties(rtl.cosim.trilinear.planted_fault_traced PROPERTIES LABELS rtl)
-# Without the faults the two traces are equal, and so are the two waveforms, byte for byte.
-add_test(NAME rtl.cosim.trilinear.traces_and_waves_equal
-         COMMAND sh -c "\"$1\" --trace default --vcd default ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
-                 sh $<TARGET_FILE:trilinear_cosim_default> $<TARGET_FILE:texsim>
-         WORKING_DIRECTORY ${trilinear_default_cosim_dir})
-set_tests_properties(rtl.cosim.trilinear.traces_and_waves_equal PROPERTIES LABELS rtl)
+# The planted faults: bit 8 of R's bottom row lerp inverted, named as the field tri.r.
+rtl_cosim_tests(trilinear CONFIGS default alt FIELD tri.r TRACED tri.o0.texture r)
 # A window of pixels (1000 … 1010 of plane_checker: from pixel (40, 15)'s acceptance): the two
 # handshake waveforms equal byte for byte and beginning with that pixel at the filter's input
 # (x 40, y 15 in the first $dumpvars), and GTKWave's vcd2fst reads them; where the build traces
@@ -308,42 +265,16 @@ rtl_stage(address alt rtl/configs/address_alt.json -1 SUBTEXEL_BITS=5 LAYOUT=1 A
 rtl_stage(address planted - 3 ${RTL_ADDRESS_DEFAULT_KNOBS})
 set(rtl_address_wraps ${PROJECT_SOURCE_DIR}/rtl/scenes/address_wraps.json)
 
-foreach(name default alt)
-  add_test(NAME rtl.cosim.address.${name}
-           COMMAND ${address_${name}_cosim_command} ${rtl_address_wraps}
-           WORKING_DIRECTORY ${address_${name}_cosim_dir})
-  set_tests_properties(rtl.cosim.address.${name} PROPERTIES LABELS rtl
-                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
-endforeach()
 # The row_major layout at a third setting (subtexel_bits 7, latency 3): a third verilated
 # configuration, which CI leaves out (its time budget); -DTEXSIM_RTL_EXTRA_CONFIGS=ON adds it.
 option(TEXSIM_RTL_EXTRA_CONFIGS "RTL co-simulations at further knob settings (not in CI)" OFF)
+set(address_configs default alt)
 if(TEXSIM_RTL_EXTRA_CONFIGS)
   rtl_stage(address row_major rtl/configs/address_row_major.json -1 SUBTEXEL_BITS=7 LAYOUT=0
             ADDRESS_LATENCY=3)
-  add_test(NAME rtl.cosim.address.row_major
-           COMMAND ${address_row_major_cosim_command} ${rtl_address_wraps}
-           WORKING_DIRECTORY ${address_row_major_cosim_dir})
-  set_tests_properties(rtl.cosim.address.row_major PROPERTIES LABELS rtl
-                       PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
+  list(APPEND address_configs row_major)
 endif()
-# The planted faults are caught and named: bit 3 of the fine level's wrapped i0 inverted, a
-# pixel and the field address.fi0; the output register left out, a pixel handed on in
-# another cycle than the timing model's (under backpressure only).
-add_test(NAME rtl.cosim.address.planted_fault_caught
-         COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field address.fi0: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
-                 sh ${address_planted_cosim_command}
-         WORKING_DIRECTORY ${address_planted_cosim_dir})
-set_tests_properties(rtl.cosim.address.planted_fault_caught PROPERTIES LABELS rtl)
-# Through the traces and waveforms: texsim diff names the pixel, stage and field; the RTL's
-# handshake waveform differs from the timing model's. Without the faults both are equal.
-add_test(NAME rtl.cosim.address.planted_fault_traced
-         COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage addr.o0.texture field fi0: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
-                 sh $<TARGET_FILE:address_cosim_planted> $<TARGET_FILE:texsim>
-         WORKING_DIRECTORY ${address_planted_cosim_dir})
-set_tests_properties(rtl.cosim.address.planted_fault_traced PROPERTIES LABELS rtl)
-add_test(NAME rtl.cosim.address.traces_and_waves_equal
-         COMMAND sh -c "\"$1\" --trace default --vcd default \"$3\" > /dev/null && \"$2\" diff default.rtl.trace default.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 0 ] && grep -q '^traces equal' diff.txt && cmp default.rtl.vcd default.model.vcd"
-                 sh $<TARGET_FILE:address_cosim_default> $<TARGET_FILE:texsim> ${rtl_address_wraps}
-         WORKING_DIRECTORY ${address_default_cosim_dir})
-set_tests_properties(rtl.cosim.address.traces_and_waves_equal PROPERTIES LABELS rtl)
+# The planted faults: bit 3 of the fine level's wrapped i0 inverted, named as the field
+# address.fi0.
+rtl_cosim_tests(address CONFIGS ${address_configs} FIELD address.fi0 TRACED addr.o0.texture fi0
+                SCENES ${rtl_address_wraps} EQUAL_SCENE ${rtl_address_wraps})
