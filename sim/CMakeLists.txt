@@ -79,6 +79,7 @@ add_library(texsim_tools STATIC
   sweep/sweep_math.cpp
   sweep/sweep.cpp
   sweep/sweep_output.cpp
+  sweep/pareto_csv.cpp
   regress/jobs.cpp
   regress/regress.cpp
   bench/oiio_lookups.cpp
@@ -88,6 +89,7 @@ add_library(texsim_tools STATIC
   cli/cmd_config.cpp
   cli/cmd_diff.cpp
   cli/cmd_info.cpp
+  cli/cmd_pareto.cpp
   cli/cmd_regress.cpp
   cli/cmd_render.cpp
   cli/cmd_sweep.cpp

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include <doctest/doctest.h>
 
@@ -78,6 +79,62 @@ TEST_CASE("Pareto front of hand-made points") {
     // A NaN error (a stage no pixel reached) is never on the front and dominates nothing.
     const double nan = std::numeric_limits<double>::quiet_NaN();
     CHECK(pareto_front({{nan, 0}, {3, 2}}) == std::vector<std::size_t>{1});
+}
+
+TEST_CASE("Pareto front on three axes, by hand") {
+    // (error, latency, area). By hand: G is the most accurate, A and B (equal) the next, C the
+    // fastest at error 2, E the smallest, I the fastest of all; D is C with more area, F is E
+    // slower, H is A less accurate: each dominated by the point named. A NaN is never on the
+    // front. Sorted by error, then latency, then area, then index: G, A, B, C, E, I.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<std::vector<double>> pts = {
+        {1, 10, 100},   // A
+        {1, 10, 100},   // B = A: neither dominates the other
+        {2, 5, 100},    // C
+        {2, 5, 120},    // D: dominated by C (same error and latency, more area)
+        {3, 5, 50},     // E
+        {3, 6, 50},     // F: dominated by E (slower)
+        {0.5, 20, 200}, // G
+        {2, 10, 100},   // H: dominated by A (less accurate)
+        {4, 4, 300},    // I
+        {nan, 1, 1}};   // J
+    CHECK(pareto_front_axes(pts) == std::vector<std::size_t>{6, 0, 1, 2, 4, 8});
+    // Without the area axis: E is dominated by C (2 < 3 at latency 5), D ties C and stays.
+    std::vector<std::vector<double>> two;
+    for (const auto& p : pts) two.push_back({p[0], p[1]});
+    CHECK(pareto_front_axes(two) == std::vector<std::size_t>{6, 0, 1, 2, 3, 8});
+    // One axis: the minima, all of them.
+    CHECK(pareto_front_axes({{3}, {1}, {1}, {2}}) == std::vector<std::size_t>{1, 2});
+    CHECK(pareto_front_axes({}).empty());
+    CHECK_THROWS_AS(pareto_front_axes({{1, 2}, {1, 2, 3}}), std::invalid_argument);
+}
+
+TEST_CASE("texsim pareto: a CSV's front on three columns, and bad input") {
+    TempDir tmp;
+    const std::string csv = tmp.file("points.csv");
+    // The rows of the test above, A … E, with a label column and an empty (unreached) cell.
+    std::ofstream(csv) << "name,error,latency,area\nA,1,10,100\nB,1,10,100\nC,2,5,100\n"
+                          "D,2,5,120\nE,3,5,50\nK,,1,1\nL,inf,1,1\n";
+    auto r = run_cli({"pareto", csv, "--axis", "error", "--axis", "latency", "--axis", "area",
+                      "--column", "front3"});
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    // L (infinite error) is the fastest and smallest: on the front; K (empty error) never.
+    CHECK(r.out == "name,error,latency,area,front3\nA,1,10,100,1\nB,1,10,100,1\n"
+                   "C,2,5,100,1\nD,2,5,120,0\nE,3,5,50,1\nK,,1,1,0\nL,inf,1,1,1\n");
+
+    r = run_cli({"pareto", csv, "--axis", "cells"});
+    CHECK(r.code == 2);
+    CHECK(r.out.empty());
+    CHECK(r.err.find(csv + ": no column 'cells'") != std::string::npos);
+    std::ofstream(csv) << "error,area\n1,2\n1,x\n";
+    r = run_cli({"pareto", csv, "--axis", "error", "--axis", "area"});
+    CHECK(r.code == 2);
+    CHECK(r.err.find(csv + ":3: column area: 'x' is not a number") != std::string::npos);
+    std::ofstream(csv) << "error,area\n1,2,3\n";
+    r = run_cli({"pareto", csv, "--axis", "error"});
+    CHECK(r.code == 2);
+    CHECK(r.err.find(csv + ":2: 3 cells, the header has 2") != std::string::npos);
 }
 
 TEST_CASE("cartesian product: first axis slowest") {

@@ -28,6 +28,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     add_config_command(app, commands);
     add_diff_command(app, commands);
     add_sweep_command(app, commands);
+    add_pareto_command(app, commands);
     add_bench_command(app, commands);
     add_verify_command(app, commands);
     add_regress_command(app, commands);

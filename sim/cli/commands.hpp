@@ -27,6 +27,7 @@ void add_config_command(CLI::App& app, std::vector<Command>& commands);
 void add_diff_command(CLI::App& app, std::vector<Command>& commands);
 void add_render_commands(CLI::App& app, std::vector<Command>& commands);
 void add_sweep_command(CLI::App& app, std::vector<Command>& commands);
+void add_pareto_command(CLI::App& app, std::vector<Command>& commands);
 void add_bench_command(CLI::App& app, std::vector<Command>& commands);
 void add_verify_command(CLI::App& app, std::vector<Command>& commands);
 void add_regress_command(CLI::App& app, std::vector<Command>& commands);

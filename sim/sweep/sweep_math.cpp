@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace texsim::sweep {
 
@@ -42,26 +43,43 @@ double psnr_db(double mse) {
     return 20.0 * std::log10(255.0) - 10.0 * std::log10(mse);
 }
 
-std::vector<std::size_t> pareto_front(const std::vector<ParetoPoint>& points) {
-    const auto dominates = [](const ParetoPoint& a, const ParetoPoint& b) {
-        return a.error <= b.error && a.cost <= b.cost && (a.error < b.error || a.cost < b.cost);
+std::vector<std::size_t> pareto_front_axes(const std::vector<std::vector<double>>& points) {
+    const std::size_t axes = points.empty() ? 0 : points[0].size();
+    for (const std::vector<double>& p : points)
+        if (p.size() != axes)
+            throw std::invalid_argument("pareto_front_axes: points with different numbers of axes");
+    const auto has_nan = [](const std::vector<double>& p) {
+        return std::any_of(p.begin(), p.end(), [](double v) { return std::isnan(v); });
+    };
+    const auto dominates = [axes](const std::vector<double>& a, const std::vector<double>& b) {
+        bool better = false;
+        for (std::size_t k = 0; k < axes; ++k) {
+            if (a[k] > b[k]) return false;
+            better = better || a[k] < b[k];
+        }
+        return better;
     };
     std::vector<std::size_t> front;
     for (std::size_t i = 0; i < points.size(); ++i) {
-        const ParetoPoint& p = points[i];
-        if (std::isnan(p.error) || std::isnan(p.cost)) continue;
+        if (has_nan(points[i])) continue;
         bool dominated = false;
         for (std::size_t j = 0; j < points.size() && !dominated; ++j)
-            dominated = j != i && !std::isnan(points[j].error) && !std::isnan(points[j].cost) &&
-                        dominates(points[j], p);
+            dominated = j != i && !has_nan(points[j]) && dominates(points[j], points[i]);
         if (!dominated) front.push_back(i);
     }
     std::sort(front.begin(), front.end(), [&](std::size_t a, std::size_t b) {
-        if (points[a].cost != points[b].cost) return points[a].cost < points[b].cost;
-        if (points[a].error != points[b].error) return points[a].error < points[b].error;
+        for (std::size_t k = 0; k < axes; ++k)
+            if (points[a][k] != points[b][k]) return points[a][k] < points[b][k];
         return a < b;
     });
     return front;
+}
+
+std::vector<std::size_t> pareto_front(const std::vector<ParetoPoint>& points) {
+    std::vector<std::vector<double>> axes;
+    axes.reserve(points.size());
+    for (const ParetoPoint& p : points) axes.push_back({p.cost, p.error});
+    return pareto_front_axes(axes);
 }
 
 } // namespace texsim::sweep

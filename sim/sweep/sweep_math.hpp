@@ -1,6 +1,7 @@
 // The arithmetic of `texsim sweep` (docs/accuracy.md), apart from the simulation so tests can
 // check it on hand-made inputs: the points of a cartesian product, the PSNR of an image
-// against its golden, and the Pareto front of (error, cost) points.
+// against its golden, and the Pareto front of points on any number of axes (error and cost for
+// the sweep; error, latency and area for the area study, `texsim pareto`).
 #pragma once
 
 #include <array>
@@ -39,9 +40,15 @@ struct ParetoPoint {
     double cost = 0;  // lower is better
 };
 
-// The indices of the points no other point dominates (another point dominates p when it is no
-// worse in error and in cost and better in at least one), by ascending cost, then error, then
-// index. Equal points are all on the front. NaN errors or costs never are.
+// The indices of the points no other point dominates, each point a value per axis (every point
+// as many; lower is better on each): another point dominates p when it is no worse on every axis
+// and better on at least one. Sorted by the first axis, then the next, …, then index. Equal
+// points are all on the front. A point with a NaN on any axis never is, and dominates nothing.
+// std::invalid_argument when the points do not all have the same number of axes.
+std::vector<std::size_t> pareto_front_axes(const std::vector<std::vector<double>>& points);
+
+// The two-axis front of (error, cost) points: pareto_front_axes on (cost, error), so by ascending
+// cost, then error, then index.
 std::vector<std::size_t> pareto_front(const std::vector<ParetoPoint>& points);
 
 } // namespace texsim::sweep
