@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The accuracy study (docs/accuracy.md): `texsim sweep` of every accuracy knob alone around the
 # default (one at a time), and two small 2-knob products with their Pareto fronts, on each scene
-# of ACCURACY_SCENES. Writes docs/accuracy.md and docs/img/accuracy_*.svg.
+# of ACCURACY_SCENES; the area by knob value and a three-axis front (scripts/area_study.sh, on
+# plane_checker) and the conformance study. Writes docs/accuracy.md and docs/img/accuracy_*.svg.
 #   scripts/accuracy_study.sh [BUILD_DIR]
 # Environment: ACCURACY_SCENES (scene files, space-separated), ACCURACY_DIVIDE (resolution
 # divided by this; 1 = full), ACCURACY_JOBS (points simulated at once).
@@ -17,27 +18,9 @@ jobs=${ACCURACY_JOBS:-1}
 doc=docs/accuracy.md
 img=docs/img
 
-# One knob at a time; every list holds the knob's default (config.hpp).
-knobs=(
-  "persp.coef_bits=20,24,28,32,40,48"
-  "persp.seed_index_bits=2,3,4,5,7,10"
-  "persp.seed_bits=4,6,8,10,14"
-  "persp.newton_steps=0,1,2,3"
-  "persp.recip_frac_bits=12,16,20,24,32"
-  "persp.uv_frac_bits=4,6,8"
-  "lod.log2_table_bits=1,2,3,4,6,8"
-  "lod.log2_interpolate=0,1"
-  "lod.log2_frac_bits=4,6,8,10,12,16"
-  "lod.lambda_frac_bits=2,4,6,8"
-  "lod.distance=z,exact"
-  "lod.footprint=vulkan,paper"
-  "address.subtexel_bits=2,4,6,8"
-  "trilinear.guard_bits=0,1,2,4,8"
-  "contour.frac_bits=8,10,12,16"
-  "volume.cordic_iterations=4,8,12,16,24"
-  "volume.angle_frac_bits=8,12,16,20,24"
-  "volume.coord_frac_bits=8,12,16,20,24"
-)
+# One knob at a time (scripts/accuracy_knobs.sh, shared with scripts/area_study.sh).
+# shellcheck source=scripts/accuracy_knobs.sh
+source scripts/accuracy_knobs.sh
 # The products: NAME|--cost|--error|the --vary options.
 products=(
   "recip|latency|final_colour_e2e_mean|--vary persp.newton_steps=0,1,2,3 --vary persp.seed_index_bits=3,5,7,10"
@@ -189,6 +172,10 @@ the cartesian product of the varied knobs (every other knob at the scene's value
   fraction of the checked pixels inside the precision rules of Vulkan and D3D11 on every stage
   (\`texsim verify\`, docs/verifier.md); 1 = the point conforms. The smallest conforming value
   of each knob is in the last section, "Conformance to the Vulkan and D3D11 precision rules".
+- **Area** (the section "Area", plane_checker; \`scripts/area_study.sh\`): Yosys generic cells of
+  the RTL stages (rtl/, docs/rtl.md) that have a parameter for the knob, each synthesized at the
+  point's configuration; knobs no RTL stage has get no area (never a formula). The same section
+  has a Pareto front on three axes (error, latency, area), by \`texsim pareto\`.
 - **Simulation time** (\`sim_seconds\`, only with \`--wall-clock\`: without it the same command
   writes the same bytes): wall clock of the point (machine-dependent; with \`--jobs\` above 1
   the points share the cores).
@@ -199,7 +186,8 @@ The error axis of the plots and of the summaries is \`final_colour_e2e_mean\` (o
 one texture per pixel, such as plane_checker, it equals \`trilinear_e2e_mean\`; with contours it
 includes the contour blend): the maxima, the SPEC §7 targets (\`trilinear_e2e_max\` ≤ 2 LSB), are
 set by a few pixels and barely move with most knobs; the mean (and PSNR) shows the trend. \`--error\` and \`--cost\` select other axes. The Pareto front is the
-set of points no other point beats in both error and cost (ties stay on it).
+set of points no other point beats in both error and cost (ties stay on it); on three axes
+(section "Area") the points no other point is at least as good as on all three and better on one.
 
 Two knobs change the definition the golden follows, not only the datapath: \`lod.distance\`
 (D ≈ Z or exact D) and \`lod.footprint\` (filter diameter 1× or 2×). Their e2e error compares
@@ -277,6 +265,17 @@ change that moves them.
   cycles and a mean lower by 2e-4 LSB with a quarter of the log2 table, though a larger λ e2e
   maximum (0.857 against 0.542 LSB of λ); the rest of the front buys cycles with coarser γ at a
   visibly higher error.
+- **Area** (section "Area": Yosys cells of the RTL stages, plane_checker). Newton–Raphson steps
+  are the largest area lever as well: 26 558 / 41 790 / 57 642 / 72 157 perspective cells for
+  0 … 3 steps (about 15 000 a step); then \`persp.recip_frac_bits\` (31 819 cells at 12 bits,
+  57 642 at 32) and \`persp.coef_bits\` (42 963 at 20, 75 574 at 48), where everything above
+  20 reciprocal or 28 coefficient bits buys no measurable error. The seed table's size barely
+  moves the cells (56 767 … 57 766 for 2 … 10 index bits). \`lod.distance = exact\` costs 6×
+  the LOD's cells (34 711 against 5 631), \`lod.log2_interpolate = 0\` saves 59 % of them at
+  2.3× the final mean; \`address.subtexel_bits\` 6 saves 18 % of the trilinear stage at 3.6×
+  the mean. On three axes (error, latency, area) the default (2 steps, 7 index bits) is on the
+  front, and so is one step with a 10-bit index: 15 326 fewer cells and 6 cycles less latency for
+  a final mean 2.3e-5 LSB higher, the trade a two-axis front with latency alone cannot show.
 - **Conformance to the APIs' rules** (the last section, \`texsim verify\`): at the defaults no
   scene is wholly inside. plane_checker's horizon rows (0.4 % of its pixels under vulkan,
   2.8 % under d3d11) break the coordinate rule at 32 coefficient bits: 36 bits suffice for
@@ -357,6 +356,9 @@ EOF
       echo
     done
   done
+  echo "area" >&2
+  AREA_DIVIDE=$divide AREA_JOBS=$jobs scripts/area_study.sh "$build"
+  echo
   echo "conformance" >&2
   CONFORMANCE_DIVIDE=$divide CONFORMANCE_JOBS=$jobs scripts/conformance_study.sh "$build"
 } >"$work/accuracy.md"
