@@ -37,10 +37,11 @@ mkdir -p "$cache"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# The stages (perspective, lod, trilinear) with a parameter for KNOB, from the RTL's own table.
+# The stages (perspective, lod, trilinear, address) with a parameter for KNOB, from the RTL's own
+# table.
 stages_of() { # KNOB
   awk -v knob="$1" '
-    /k(Perspective|Lod|Trilinear)Parameters\[\] = \{/ {
+    /k(Perspective|Lod|Trilinear|Address)Parameters\[\] = \{/ {
       stage = $0; sub(/.*k/, "", stage); sub(/Parameters.*/, "", stage); stage = tolower(stage)
       inside = 1
     }
@@ -225,8 +226,7 @@ block() {
   local listed
   listed=$(printf '%s, ' "${none[@]}")
   echo "${listed%, }) have no area column: there is no RTL to synthesize, and"
-  echo "the area is never estimated by a formula. The address stage has no RTL yet, so"
-  echo "\`address.subtexel_bits\` counts only the trilinear stage's cells."
+  echo "the area is never estimated by a formula."
   echo
   echo "### One knob at a time, with area"
   echo
