@@ -135,15 +135,12 @@ bool level_in_texture(const texsim::BoundTexture& t, const texsim::LevelAddress&
         if (border) continue;
         const std::uint32_t a = l.addr[std::size_t(k)];
         const texsim::AddressSetup& s = t.image->setup;
-        const bool inside = s.grid
-                                ? a >= s.block_base[l.level] &&
-                                      a - s.block_base[l.level] +
-                                              std::uint32_t(texsim::block_bytes(s.grid->format)) <=
-                                          m.blocks.size() &&
-                                      (a - s.block_base[l.level]) %
-                                              std::uint32_t(texsim::block_bytes(s.grid->format)) ==
-                                          0
-                                : a % 4 == 0 && a < s.image_bytes;
+        bool inside = a % 4 == 0 && a < s.image_bytes;
+        if (s.grid) {
+            const std::uint32_t bytes = std::uint32_t(texsim::block_bytes(s.grid->format));
+            const std::uint32_t at = a - s.block_base[l.level];
+            inside = a >= s.block_base[l.level] && at % bytes == 0 && at + bytes <= m.blocks.size();
+        }
         if (!inside) {
             last_error = std::string(call) + ": texel address " + std::to_string(a) +
                          " outside the texture's image";
