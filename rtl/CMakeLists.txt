@@ -35,7 +35,7 @@ target_include_directories(rtl_roms PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The planar regression scenes: every plane lookup of each goes through the RTL. None of them
 # saturates u or v, so rtl/scenes/plane_horizon.json (plane_checker with a texture 80 times
 # denser) adds the pixels below the horizon where u, v leave s16.8.
-set(RTL_COSIM_SCENES plane_checker plane_mips plane_contour two_ellipsoids)
+set(RTL_COSIM_SCENES plane_checker plane_mips plane_contour plane_bc1 plane_chain two_ellipsoids)
 set(rtl_scene_paths "")
 foreach(s ${RTL_COSIM_SCENES})
   list(APPEND rtl_scene_paths ${PROJECT_SOURCE_DIR}/scenes/regress/${s}.json)
@@ -257,13 +257,16 @@ set_tests_properties(rtl.cosim.trilinear.pixel_window_waves PROPERTIES LABELS rt
 # address knob (5 subtexel bits, the tiled layout, latency 4, FIFOs of two); the defaults with a
 # planted bit (bit 3 of the fine level's wrapped i0). Besides the scenes of the other stages,
 # rtl/scenes/address_wraps.json: non-power-of-two textures, every wrap mode, the nearest and
-# bilinear filters.
+# bilinear filters; rtl/scenes/address_blocks.json: block-compressed textures (BC1 and BC3, from
+# tests/make_dds) of odd sizes down to 2 × 1 texels, every block-grid offset's wrap of the first
+# texels (i − du_L below 0 on levels narrower than du_L + 1 texels).
 set(rtl_sources_address common/texsim_pipe_control.sv address/texsim_address.sv)
 set(RTL_ADDRESS_DEFAULT_KNOBS SUBTEXEL_BITS=8 LAYOUT=2 ADDRESS_LATENCY=2)
 rtl_stage(address default - -1 ${RTL_ADDRESS_DEFAULT_KNOBS})
 rtl_stage(address alt rtl/configs/address_alt.json -1 SUBTEXEL_BITS=5 LAYOUT=1 ADDRESS_LATENCY=4)
 rtl_stage(address planted - 3 ${RTL_ADDRESS_DEFAULT_KNOBS})
-set(rtl_address_wraps ${PROJECT_SOURCE_DIR}/rtl/scenes/address_wraps.json)
+set(rtl_address_wraps ${PROJECT_SOURCE_DIR}/rtl/scenes/address_wraps.json
+    ${PROJECT_SOURCE_DIR}/rtl/scenes/address_blocks.json)
 
 # The row_major layout at a third setting (subtexel_bits 7, latency 3): a third verilated
 # configuration, which CI leaves out (its time budget); -DTEXSIM_RTL_EXTRA_CONFIGS=ON adds it.
@@ -277,4 +280,5 @@ endif()
 # The planted faults: bit 3 of the fine level's wrapped i0 inverted, named as the field
 # address.fi0.
 rtl_cosim_tests(address CONFIGS ${address_configs} FIELD address.fi0 TRACED addr.o0.texture fi0
-                SCENES ${rtl_address_wraps} EQUAL_SCENE ${rtl_address_wraps})
+                SCENES ${rtl_address_wraps} EQUAL_SCENE
+                ${PROJECT_SOURCE_DIR}/rtl/scenes/address_wraps.json)

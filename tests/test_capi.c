@@ -131,6 +131,7 @@ static void stages(const char* dir) {
     for (int r = 9; r < TEXSIM_MAX_LEVELS; ++r)
         EXPECT(ac.region_base[r] == 0 && ac.row_pitch[r] == 0);
     EXPECT(texsim_address_setup(m, 0, TEXSIM_SHAPE, &ac) == TEXSIM_BAD_ARGUMENT);
+    EXPECT(texsim_address_setup(m, 0, TEXSIM_LINK0, &ac) == TEXSIM_BAD_ARGUMENT);
 
     /* Fetch, what an RTL filter is loaded with: the scene binds its checker trilinearly. The
      * checker's level 0 (256 texels, 8 squares of 32, scenes/regress/plane_checker.json) is
@@ -268,6 +269,69 @@ static void rtl_exports(const char* dir) {
     texsim_model_destroy(m);
 }
 
+/* A block-compressed texture's address constants and block addresses (docs/stage_blockcodec.md):
+ * scenes/plane_bc1.dds is 64 × 64 BC1 (8-byte blocks) with 7 levels, the scene's block grid
+ * offset (2, 1). Level L's blocks are ⌈w_L/4⌉² in row-major order, levels one after another:
+ * 16², 8², 4², 2², then one block each for 4, 2 and 1 texels. */
+static void compressed(const char* dir) {
+    char* scene = path_of(dir, "scenes/regress/plane_bc1.json");
+    texsim_model* m = NULL;
+    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
+    free(scene);
+    if (!m) return;
+    texsim_address_constants ac;
+    EXPECT(texsim_address_setup(m, 0, TEXSIM_TEXTURE, &ac) == TEXSIM_OK);
+    EXPECT(ac.compressed == 1 && ac.levels == 7 && ac.block_bytes == 8);
+    EXPECT(ac.grid_du == 2 && ac.grid_dv == 1);
+    const uint32_t blocks[7] = {256, 64, 16, 4, 1, 1, 1};
+    uint32_t base = 0;
+    for (int l = 0; l < 7; ++l) {
+        EXPECT(ac.block_base[l] == base);
+        base += 8 * blocks[l];
+    }
+    for (int l = 7; l < TEXSIM_MAX_LEVELS; ++l) EXPECT(ac.block_base[l] == 0);
+    /* Level 0 at the centre of texel (10, 20): the footprint i 10, 11 and j 20, 21. With the
+     * grid offset the stored texel is (i − 2, j − 1): blocks (2, 4) and (2, 5) of 16 a row, so
+     * byte offsets 8·(4·16 + 2) = 528 (both i) and 8·(5·16 + 2) = 656; the split's block and
+     * local are those of i − 2 = 8 and j − 1 = 19 in 8-texel blocks: (1, 0) and (2, 3). */
+    texsim_lod_out l0 = {0, 0, 1, 0, 0};
+    texsim_address_out a;
+    EXPECT(texsim_address(m, 0, TEXSIM_TEXTURE, 10 * 256 + 128, 20 * 256 + 128, &l0, &a) ==
+           TEXSIM_OK);
+    EXPECT(a.fine.i[0] == 10 && a.fine.j[0] == 20 && a.fine.border_mask == 0);
+    EXPECT(a.fine.addr[0] == 528 && a.fine.addr[1] == 528);
+    EXPECT(a.fine.addr[2] == 656 && a.fine.addr[3] == 656);
+    EXPECT(a.fine.su.block == 1 && a.fine.su.local == 0);
+    EXPECT(a.fine.sv.block == 2 && a.fine.sv.local == 3);
+    /* Texel (0, 0) stores at (0 − 2 + 64, 0 − 1 + 64) = (62, 63): block (15, 15), byte 8·255. */
+    EXPECT(texsim_address(m, 0, TEXSIM_TEXTURE, 128, 128, &l0, &a) == TEXSIM_OK);
+    EXPECT(a.fine.i[0] == 0 && a.fine.j[0] == 0 && a.fine.addr[0] == 8 * 255);
+    texsim_model_destroy(m);
+}
+
+/* A 2D chain's links as lookups of their own: scenes/regress/plane_chain.json's plane modulates
+ * its checker by "waves" (scenes/heights.png, 64 × 64, mirrored repeat, the default trilinear)
+ * and then by "bands" (a 64 × 64 checker, the default repeat, bilinear). */
+static void links(const char* dir) {
+    char* scene = path_of(dir, "scenes/regress/plane_chain.json");
+    texsim_model* m = NULL;
+    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
+    free(scene);
+    if (!m) return;
+    texsim_address_constants ac;
+    texsim_filter_constants fc;
+    EXPECT(texsim_address_setup(m, 0, TEXSIM_LINK0, &ac) == TEXSIM_OK);
+    EXPECT(ac.width == 64 && ac.height == 64 && ac.wrap_s == 1 && ac.wrap_t == 1);
+    EXPECT(ac.filter == 2 && ac.levels == 7);
+    EXPECT(texsim_filter_setup(m, 0, TEXSIM_LINK1, &fc) == TEXSIM_OK && fc.filter == 1);
+    EXPECT(texsim_address_setup(m, 0, TEXSIM_LINK1, &ac) == TEXSIM_OK);
+    EXPECT(ac.width == 64 && ac.wrap_s == 0 && ac.wrap_t == 0 && ac.filter == 1);
+    /* The main texture is the 256 × 256 checker; the contour bindings do not exist. */
+    EXPECT(texsim_address_setup(m, 0, TEXSIM_TEXTURE, &ac) == TEXSIM_OK && ac.width == 256);
+    EXPECT(texsim_address_setup(m, 0, TEXSIM_SHAPE, &ac) == TEXSIM_BAD_ARGUMENT);
+    texsim_model_destroy(m);
+}
+
 int main(int argc, char** argv) {
     if (argc != 2) {
         fprintf(stderr, "usage: test_capi SOURCE_DIR\n");
@@ -277,6 +341,8 @@ int main(int argc, char** argv) {
     errors(argv[1]);
     stages(argv[1]);
     rtl_exports(argv[1]);
+    compressed(argv[1]);
+    links(argv[1]);
     if (failures) fprintf(stderr, "%d checks failed\n", failures);
     return failures ? 1 : 0;
 }

@@ -23,7 +23,7 @@
 extern "C" {
 #endif
 
-#define TEXSIM_API_VERSION 5
+#define TEXSIM_API_VERSION 6
 
 typedef enum texsim_status {
     TEXSIM_OK = 0,
@@ -39,7 +39,9 @@ typedef enum texsim_binding {
     TEXSIM_TEXTURE = 0, /* the object's texture */
     TEXSIM_SHAPE = 1,   /* a contour's shape, inside and outside textures */
     TEXSIM_INSIDE = 2,
-    TEXSIM_OUTSIDE = 3
+    TEXSIM_OUTSIDE = 3,
+    TEXSIM_LINK0 = 4, /* a 2D chain's links (the texture's "modulate", docs/scenes.md), in order */
+    TEXSIM_LINK1 = 5
 } texsim_binding;
 
 int texsim_api_version(void);
@@ -168,6 +170,11 @@ typedef struct texsim_address_constants {
     /* Per region R (a level; mip_pair: level R's fine blocks and level R+1's coarse parents):
      * its first byte in the texture's image and its row pitch in bytes; 0 past the last level. */
     uint32_t region_base[TEXSIM_MAX_LEVELS], row_pitch[TEXSIM_MAX_LEVELS];
+    /* A compressed chain (0 otherwise): the bytes of one 4 × 4 block (8 BC1, 16 BC3), level 0's
+     * block-grid offset (du, dv), 0 … 3 each (level L's is du >> L), and per level its first
+     * block's byte offset in the block data (levels one after another, blocks row-major). */
+    uint8_t block_bytes, grid_du, grid_dv;
+    uint32_t block_base[TEXSIM_MAX_LEVELS];
 } texsim_address_constants;
 texsim_status texsim_address_setup(const texsim_model* model, int32_t object,
                                    texsim_binding binding, texsim_address_constants* out);

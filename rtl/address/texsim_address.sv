@@ -23,8 +23,9 @@
 // mask drive out_* combinationally. The handshake is rtl/common/texsim_pipe_control.sv.
 //
 // The binding's constants (setup_*: texsim_address_setup) are held stable while its pixels are
-// in flight. Not built: a block-compressed (dds) texture's block addresses (the harness refuses
-// such a lookup).
+// in flight. A block-compressed (dds) texture (setup_compressed) is split in its block grid,
+// offset by (du, dv) >> L, and addressed by its 4 × 4 blocks as the DDS stores them
+// (compressed_block_offset in texsim/address.hpp).
 module texsim_address_footprint #(
     parameter int SUBTEXEL_BITS = 8
 ) (
@@ -127,6 +128,12 @@ module texsim_address_layout #(
     input logic [21:0] frac_u, frac_v,
     input logic nearest,
     input logic [15*32-1:0] region_base, row_pitch, // per region, 32 bits each
+    // A compressed chain: its block grid and blocks (texsim_address_setup).
+    input logic compressed,
+    input logic [15:0] width, height,       // level 0's size
+    input logic [1:0] grid_du, grid_dv,     // level 0's block-grid offset
+    input logic block16,                    // 16-byte blocks (BC3); 0: 8-byte (BC1)
+    input logic [15*32-1:0] block_base,     // per level, its first block's byte
     output logic signed [15:0] block_u, block_v,
     output logic [2:0] local_u, local_v,
     output logic [21:0] drop_u, drop_v,
@@ -167,19 +174,59 @@ module texsim_address_layout #(
         end
     endfunction
 
+    // A compressed level's stored index of texel i (0 … size − 1) on an axis offset by d: i − d,
+    // below 0 only for the first d ≤ 3 texels, there taken mod size (three adds of size reach
+    // 0 … size − 1 for any size ≥ 1).
+    function automatic logic [15:0] stored(input logic signed [15:0] i, input logic [1:0] d,
+                                           input logic [15:0] size);
+        logic signed [17:0] t;
+        t = 18'(i) - 18'(d);
+        for (int k = 0; k < 3; k++) if (t < 0) t = t + 18'(size);
+        stored = t[15:0];
+    endfunction
+    // A compressed level's block row part and column part of texel (i, j) (blocks row-major,
+    // ⌈w/4⌉ a row; a side ≤ 16384 texels, so a block row or column < 2^12 and a row's blocks
+    // ≤ 2^12): the block's index is their sum.
+    function automatic logic [24:0] block_row(input logic signed [15:0] j, input logic [1:0] dv,
+                                              input logic [15:0] h, input logic [12:0] row_blocks);
+        logic [11:0] r;
+        r = 12'(stored(j, dv, h) >> 2);
+        block_row = 25'(r) * 25'(row_blocks);
+    endfunction
+    function automatic logic [11:0] block_column(input logic signed [15:0] i, input logic [1:0] du,
+                                                 input logic [15:0] w);
+        block_column = 12'(stored(i, du, w) >> 2);
+    endfunction
+
+    // A block index's byte offset.
+    function automatic logic [31:0] block_bytes(input logic [31:0] b, input logic wide);
+        block_bytes = wide ? b << 4 : b << 3;
+    endfunction
+
     logic split_fine, coarse;
     logic [3:0] p;                           // the region the addresses are in
     logic [31:0] base, pitch, col0, col1, row0, row1;
     logic [4:0] drop_bits;
     logic [21:0] drop_mask;
+    logic [1:0] du, dv;                      // the level's block-grid offset (0 uncompressed)
+    logic signed [15:0] gi, gj;              // i0 − du, j0 − dv
+    logic [15:0] w, h;                       // the level's size
+    logic [12:0] row_blocks;                 // ⌈w/4⌉
+    logic [24:0] brow0, brow1;               // block rows of j0, j1 times row_blocks
+    logic [11:0] bcol0, bcol1;               // block columns of i0, i1
+    logic [31:0] first_block;
     always_comb begin
-        // The four numbers of the wrapped i0 (j0): a level is split as its lookup's fine level
-        // (8×8 blocks) or as the coarse parent below it (4×4).
+        // The four numbers of the wrapped i0 (j0) in the level's block grid: a level is split as
+        // its lookup's fine level (8×8 blocks) or as the coarse parent below it (4×4).
         split_fine = level == region;
-        block_u = split_fine ? i0 >>> 3 : i0 >>> 2;
-        block_v = split_fine ? j0 >>> 3 : j0 >>> 2;
-        local_u = 3'(i0) & (split_fine ? 3'd7 : 3'd3);
-        local_v = 3'(j0) & (split_fine ? 3'd7 : 3'd3);
+        du = compressed ? grid_du >> level : '0;
+        dv = compressed ? grid_dv >> level : '0;
+        gi = i0 - 16'(du);
+        gj = j0 - 16'(dv);
+        block_u = split_fine ? gi >>> 3 : gi >>> 2;
+        block_v = split_fine ? gj >>> 3 : gj >>> 2;
+        local_u = 3'(gi) & (split_fine ? 3'd7 : 3'd3);
+        local_v = 3'(gj) & (split_fine ? 3'd7 : 3'd3);
         drop_bits = 5'd8 + {1'b0, level} - (nearest ? 5'd0 : 5'(SUBTEXEL_BITS));
         drop_mask = nearest ? '1 : 22'((23'd1 << drop_bits) - 23'd1);
         drop_u = frac_u & drop_mask;
@@ -199,6 +246,31 @@ module texsim_address_layout #(
         addr[32+:32] = border[1] ? '0 : col1 + row0;
         addr[64+:32] = border[2] ? '0 : col0 + row1;
         addr[96+:32] = border[3] ? '0 : col1 + row1;
+        if (compressed) begin
+            w = width >> level;
+            h = height >> level;
+            if (w == '0) w = 16'd1;
+            if (h == '0) h = 16'd1;
+            row_blocks = 13'((17'(w) + 17'd3) >> 2);
+            brow0 = block_row(j0, dv, h, row_blocks);
+            brow1 = block_row(j1, dv, h, row_blocks);
+            bcol0 = block_column(i0, du, w);
+            bcol1 = block_column(i1, du, w);
+            first_block = block_base[32*level+:32];
+            addr[0+:32] = border[0] ? '0 : first_block + block_bytes(32'(brow0) + 32'(bcol0), block16);
+            addr[32+:32] = border[1] ? '0 : first_block + block_bytes(32'(brow0) + 32'(bcol1), block16);
+            addr[64+:32] = border[2] ? '0 : first_block + block_bytes(32'(brow1) + 32'(bcol0), block16);
+            addr[96+:32] = border[3] ? '0 : first_block + block_bytes(32'(brow1) + 32'(bcol1), block16);
+        end else begin
+            w = '0;
+            h = '0;
+            row_blocks = '0;
+            brow0 = '0;
+            brow1 = '0;
+            bcol0 = '0;
+            bcol1 = '0;
+            first_block = '0;
+        end
     end
 endmodule
 
@@ -221,6 +293,10 @@ module texsim_address #(
     input logic [1:0] setup_filter,                // 0 nearest, 1 bilinear, 2 trilinear
     input logic [3:0] setup_last_level,            // levels − 1
     input logic [15*32-1:0] setup_region_base, setup_row_pitch, // region r: bits 32r … 32r+31
+    input logic setup_compressed,                  // a block-compressed chain
+    input logic [1:0] setup_grid_du, setup_grid_dv, // its block-grid offset at level 0
+    input logic setup_block16,                     // its blocks are 16 bytes (BC3), else 8 (BC1)
+    input logic [15*32-1:0] setup_block_base,      // level l: bits 32l … 32l+31
     // Pixels in: u, v from the perspective stage, the LOD's levels and γ.
     input logic in_valid,
     output logic in_ready,
@@ -310,13 +386,19 @@ module texsim_address #(
     texsim_address_layout #(.SUBTEXEL_BITS(SUBTEXEL_BITS), .LAYOUT(LAYOUT)) fine_layout (
         .level(l_f_level), .region(l_f_level), .i0(l_f_i0), .i1(l_f_i1), .j0(l_f_j0),
         .j1(l_f_j1), .frac_u(l_f_frac_u), .frac_v(l_f_frac_v), .nearest,
-        .region_base(setup_region_base), .row_pitch(setup_row_pitch), .block_u(f_block_u),
+        .region_base(setup_region_base), .row_pitch(setup_row_pitch),
+        .compressed(setup_compressed), .width(setup_width), .height(setup_height),
+        .grid_du(setup_grid_du), .grid_dv(setup_grid_dv), .block16(setup_block16),
+        .block_base(setup_block_base), .block_u(f_block_u),
         .block_v(f_block_v), .local_u(f_local_u), .local_v(f_local_v), .drop_u(f_drop_u),
         .drop_v(f_drop_v), .addr(f_addr), .border(f_border));
     texsim_address_layout #(.SUBTEXEL_BITS(SUBTEXEL_BITS), .LAYOUT(LAYOUT)) coarse_layout (
         .level(l_c_level), .region(l_f_level), .i0(l_c_i0), .i1(l_c_i1), .j0(l_c_j0),
         .j1(l_c_j1), .frac_u(l_c_frac_u), .frac_v(l_c_frac_v), .nearest,
-        .region_base(setup_region_base), .row_pitch(setup_row_pitch), .block_u(c_block_u),
+        .region_base(setup_region_base), .row_pitch(setup_row_pitch),
+        .compressed(setup_compressed), .width(setup_width), .height(setup_height),
+        .grid_du(setup_grid_du), .grid_dv(setup_grid_dv), .block16(setup_block16),
+        .block_base(setup_block_base), .block_u(c_block_u),
         .block_v(c_block_v), .local_u(c_local_u), .local_v(c_local_v), .drop_u(c_drop_u),
         .drop_v(c_drop_v), .addr(c_addr), .border(c_border));
 

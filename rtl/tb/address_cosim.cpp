@@ -89,7 +89,12 @@ public:
         for (int r = 0; r < TEXSIM_MAX_LEVELS; ++r) {
             top_->setup_region_base[r] = c.region_base[r];
             top_->setup_row_pitch[r] = c.row_pitch[r];
+            top_->setup_block_base[r] = c.block_base[r];
         }
+        top_->setup_compressed = c.compressed;
+        top_->setup_grid_du = c.grid_du;
+        top_->setup_grid_dv = c.grid_dv;
+        top_->setup_block16 = c.block_bytes == 16;
         texsim::rtl::reset(*top_);
     }
     ~AddressRtl() override { top_->final(); }
@@ -175,17 +180,18 @@ public:
         return f;
     }
     std::vector<std::string> tallies() const override {
-        return {"two levels", "with border texels", "fine level > 0", "outside the level"};
+        return {"two levels", "with border texels", "fine level > 0", "outside the level",
+                "block-compressed"};
     }
     std::unique_ptr<texsim::rtl::StageRtl>
     open(texsim_model* model, int object, texsim_binding binding, int width, int height) override {
         texsim_address_constants c{};
         if (texsim_address_setup(model, object, binding, &c) != TEXSIM_OK) return nullptr;
-        if (c.compressed)
+        if (c.compressed && c.block_bytes != 8 && c.block_bytes != 16)
             throw std::runtime_error("object " + std::to_string(object) + " binding " +
-                                     std::to_string(int(binding)) +
-                                     ": a block-compressed texture, whose block addresses the "
-                                     "RTL address stage does not form (docs/rtl.md)");
+                                     std::to_string(int(binding)) + ": a compressed block of " +
+                                     std::to_string(int(c.block_bytes)) +
+                                     " bytes (the RTL address stage forms 8 and 16)");
         // u, v and the LOD's levels at every pixel, from the model's perspective and LOD.
         std::vector<AddressIn> in;
         in.reserve(std::size_t(width) * std::size_t(height));
@@ -229,7 +235,8 @@ public:
                              std::floor(s_v) >= h;
         return (want.two_levels ? 1u : 0u) |
                ((want.fine.border_mask | want.coarse.border_mask) != 0 ? 2u : 0u) |
-               (want.fine.level > 0 ? 4u : 0u) | (outside ? 8u : 0u);
+               (want.fine.level > 0 ? 4u : 0u) | (outside ? 8u : 0u) |
+               (constants_.compressed ? 16u : 0u);
     }
 
 private:

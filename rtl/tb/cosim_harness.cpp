@@ -60,7 +60,7 @@ struct TraceRecord {
     }
 };
 
-const char* const kBindingNames[] = {"texture", "shape", "inside", "outside"};
+const char* const kBindingNames[] = {"texture", "shape", "inside", "outside", "link0", "link1"};
 
 // The waveforms' cycles without --vcd-pixels: the first ones of the pass.
 constexpr std::uint64_t kVcdCycles = 1024;
@@ -196,7 +196,7 @@ public:
             texsim_object_info oi{};
             texsim_object(model, object, &oi);
             if (!oi.plane) continue;
-            for (int b = TEXSIM_TEXTURE; b <= TEXSIM_OUTSIDE; ++b) {
+            for (int b = TEXSIM_TEXTURE; b <= TEXSIM_LINK1; ++b) {
                 const texsim_binding binding = texsim_binding(b);
                 if (!st_.open(model, object, binding, width_, height_))
                     continue; // the plane has no such lookup

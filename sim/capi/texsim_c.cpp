@@ -59,9 +59,14 @@ const texsim::BoundTexture* binding_of(const texsim_model* m, int32_t object, te
     const texsim::PlaneSetup& p = planes[std::size_t(object)];
     const std::optional<texsim::BoundTexture>* slot[] = {&p.texture, &p.shape, &p.inside,
                                                          &p.outside};
+    static_assert(TEXSIM_LINK1 - TEXSIM_LINK0 + 1 == texsim::kMaxChainLinks,
+                  "one texsim_binding per chain link");
+    const int link = int(b) - TEXSIM_LINK0;
+    if (link >= 0 && link < int(p.chain.size())) return &p.chain[std::size_t(link)];
     if (int(b) < 0 || int(b) > 3 || !*slot[int(b)]) {
         last_error = "texsim: object " + std::to_string(object) + " has no binding " +
-                     std::to_string(int(b)) + " (0 texture, 1 shape, 2 inside, 3 outside)";
+                     std::to_string(int(b)) +
+                     " (0 texture, 1 shape, 2 inside, 3 outside, 4 and 5 its chain's links)";
         return nullptr;
     }
     return &**slot[int(b)];
@@ -347,6 +352,13 @@ texsim_status texsim_address_setup(const texsim_model* model, int32_t object,
     for (std::size_t r = 0; r < s.region_base.size() && r < TEXSIM_MAX_LEVELS; ++r) {
         out->region_base[r] = uint32_t(s.region_base[r]);
         out->row_pitch[r] = uint32_t(s.row_pitch[r]);
+    }
+    if (s.grid) {
+        out->block_bytes = uint8_t(texsim::block_bytes(s.grid->format));
+        out->grid_du = uint8_t(s.grid->du);
+        out->grid_dv = uint8_t(s.grid->dv);
+        for (std::size_t l = 0; l < s.block_base.size() && l < TEXSIM_MAX_LEVELS; ++l)
+            out->block_base[l] = s.block_base[l];
     }
     return TEXSIM_OK;
 }
