@@ -99,7 +99,7 @@ function(rtl_stage stage name config plant)
     set(config_dep ${config_arg})
   endif()
   set(roms ${dir}/perspective_seeds.hex ${dir}/lod_log2.hex ${dir}/perspective.ys ${dir}/lod.ys
-      ${dir}/persp_lod.ys ${dir}/trilinear.ys)
+      ${dir}/persp_lod.ys ${dir}/trilinear.ys ${dir}/contour_gamma.hex ${dir}/contour.ys)
   add_custom_command(OUTPUT ${roms}
                      COMMAND rtl_roms ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json
                              ${config_arg} ${dir}
@@ -132,7 +132,8 @@ endfunction()
 
 # The tests of a stage's co-simulation, on the builds rtl_stage() made (docs/rtl.md):
 #   rtl_cosim_tests(STAGE CONFIGS NAME... FIELD F [TRACED TRACE_STAGE TRACE_FIELD]
-#                   [SCENES EXTRA_SCENE...] [EQUAL_SCENE SCENE])
+#                   [SCENES EXTRA_SCENE...] [EQUAL_SCENE SCENE] [BINDING B]
+#                   [FAULT_SCENE SCENE])
 # - rtl.cosim.STAGE.NAME for each build NAME: every pixel of the stage's scenes (and the EXTRA
 #   ones) through the RTL, 0 mismatching fields and 0 cycle differences;
 # - planted_fault_caught: the `planted` build's bit is caught and named as the field F, its
@@ -143,10 +144,19 @@ endfunction()
 #   timing model's;
 # - traces_and_waves_equal: without the faults the two traces of SCENE (plane_contour unless
 #   given) are equal, and so are the two waveforms, byte for byte.
+# BINDING: the lookup the faults are named in (0, the texture, unless given); FAULT_SCENE: the
+# scene of planted_fault_traced (plane_checker unless given).
 function(rtl_cosim_tests stage)
-  cmake_parse_arguments(T "" "FIELD;EQUAL_SCENE" "CONFIGS;TRACED;SCENES" ${ARGN})
+  cmake_parse_arguments(T "" "FIELD;EQUAL_SCENE;BINDING;FAULT_SCENE" "CONFIGS;TRACED;SCENES"
+                        ${ARGN})
   if(NOT T_EQUAL_SCENE)
     set(T_EQUAL_SCENE ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json)
+  endif()
+  if(NOT T_BINDING)
+    set(T_BINDING 0)
+  endif()
+  if(NOT T_FAULT_SCENE)
+    set(T_FAULT_SCENE ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json)
   endif()
   set(t rtl.cosim.${stage})
   foreach(name ${T_CONFIGS})
@@ -156,7 +166,7 @@ function(rtl_cosim_tests stage)
                          PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
   endforeach()
   add_test(NAME ${t}.planted_fault_caught
-           COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding 0 pixel ([0-9]*, [0-9]*) field ${T_FIELD}: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding 0 (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
+           COMMAND sh -c "! \"$@\" > out.txt 2>&1; cat out.txt; grep -q 'MISMATCH object [0-9]* binding ${T_BINDING} pixel ([0-9]*, [0-9]*) field ${T_FIELD}: rtl' out.txt && grep -q 'CYCLES object [0-9]* binding ${T_BINDING} (random backpressure) pixel ([0-9]*, [0-9]*) .* in cycle [0-9]* by the RTL' out.txt && ! grep -q 'CYCLES.*free-running' out.txt"
                    sh ${${stage}_planted_cosim_command}
            WORKING_DIRECTORY ${${stage}_planted_cosim_dir})
   set_tests_properties(${t}.planted_fault_caught PROPERTIES LABELS rtl)
@@ -164,7 +174,7 @@ function(rtl_cosim_tests stage)
     list(GET T_TRACED 0 trace_stage)
     list(GET T_TRACED 1 trace_field)
     add_test(NAME ${t}.planted_fault_traced
-             COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage ${trace_stage} field ${trace_field}: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
+             COMMAND sh -c "\"$1\" --trace planted --vcd planted ${T_FAULT_SCENE} > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage ${trace_stage} field ${trace_field}: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
                      sh $<TARGET_FILE:${stage}_cosim_planted> $<TARGET_FILE:texsim>
              WORKING_DIRECTORY ${${stage}_planted_cosim_dir})
     set_tests_properties(${t}.planted_fault_traced PROPERTIES LABELS rtl)
@@ -278,3 +288,31 @@ endif()
 # address.fi0.
 rtl_cosim_tests(address CONFIGS ${address_configs} FIELD address.fi0 TRACED addr.o0.texture fi0
                 SCENES ${rtl_address_wraps} EQUAL_SCENE ${rtl_address_wraps})
+
+# --- The contour stage ----------------------------------------------------------------------------
+# The default knobs (12 fraction bits, 4 guard bits, γ' = frac(−λ), mul_latency 3: latency 4);
+# another setting of every knob it has (rtl/configs/contour_alt.json: 9 fraction bits, fewer
+# than t's 8 + 2 guard bits so d is rounded; the linear γ' ROM; mul_latency 1: latency 2, the
+# multiply in the last cycle; contour.rule footprint; FIFOs of two); the defaults with a planted
+# bit (bit 10 of D). Its pixels are the contour planes' shape lookups: plane_contour and
+# rtl/scenes/contour_planes.json (λ ≥ 0 and < 0 down to −16, textured and constant layers).
+set(rtl_sources_contour common/texsim_pipe_control.sv contour/texsim_contour.sv)
+set(RTL_CONTOUR_DEFAULT_KNOBS FRAC_BITS=12 GUARD_BITS=4 GAMMA_READING=0 MUL_LATENCY=3)
+rtl_stage(contour default - -1 ${RTL_CONTOUR_DEFAULT_KNOBS})
+rtl_stage(contour alt rtl/configs/contour_alt.json -1 FRAC_BITS=9 GUARD_BITS=2 GAMMA_READING=1
+          MUL_LATENCY=1)
+rtl_stage(contour planted - 10 ${RTL_CONTOUR_DEFAULT_KNOBS})
+# With -DTEXSIM_RTL_EXTRA_CONFIGS=ON (not in CI) a third setting: 16 fraction bits (no rounding
+# of d or of a λ ≥ 0 T), 8 guard bits, 5 λ fraction bits, mul_latency 5, FIFOs of one entry.
+set(contour_configs default alt)
+if(TEXSIM_RTL_EXTRA_CONFIGS)
+  rtl_stage(contour wide rtl/configs/contour_wide.json -1 FRAC_BITS=16 GUARD_BITS=8
+            GAMMA_READING=0 MUL_LATENCY=5)
+  list(APPEND contour_configs wide)
+endif()
+set(rtl_contour_planes ${PROJECT_SOURCE_DIR}/rtl/scenes/contour_planes.json)
+# The planted faults: bit 10 of D inverted, named as the field contour.delta of the shape lookup.
+rtl_cosim_tests(contour CONFIGS ${contour_configs} FIELD contour.delta BINDING 1
+                TRACED contour.o0.shape delta SCENES ${rtl_contour_planes}
+                EQUAL_SCENE ${rtl_contour_planes}
+                FAULT_SCENE ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json)

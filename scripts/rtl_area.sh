@@ -4,15 +4,15 @@
 # Prints one line per stage: name, cells, flip-flops.
 #   scripts/rtl_area.sh [BUILD_DIR] [CONFIG.json] [STAGE...]
 # CONFIG: a hardware configuration (docs/configuration.md); none or '-': the default knobs.
-# STAGE: perspective, lod, trilinear, address (default: the four), or persp_lod (the first two
-# chained through a FIFO).
+# STAGE: perspective, lod, trilinear, address, contour (default: the five), or persp_lod (the
+# first two chained through a FIFO).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 config=${2:--}
 shift $(($# < 2 ? $# : 2))
 stages=("$@")
-[ ${#stages[@]} -gt 0 ] || stages=(perspective lod trilinear address)
+[ ${#stages[@]} -gt 0 ] || stages=(perspective lod trilinear address contour)
 roms="$build/rtl/rtl_roms"
 [ -x "$roms" ] || { echo "rtl_area.sh: $roms not built (cmake --build $build --target rtl_roms)" >&2; exit 2; }
 work=$(mktemp -d)
@@ -24,10 +24,10 @@ cfg=$config
 for stage in "${stages[@]}"; do
   # Each design's files, as rtl/CMakeLists.txt's rtl_sources_STAGE.
   case "$stage" in
-    perspective|lod|trilinear|address) files="$src/common/texsim_pipe_control.sv $src/$stage/texsim_$stage.sv" ;;
+    perspective|lod|trilinear|address|contour) files="$src/common/texsim_pipe_control.sv $src/$stage/texsim_$stage.sv" ;;
     persp_lod) files="$src/common/texsim_pipe_control.sv $src/common/texsim_fifo.sv
       $src/perspective/texsim_perspective.sv $src/lod/texsim_lod.sv $src/chain/texsim_persp_lod.sv" ;;
-    *) echo "rtl_area.sh: no design '$stage' (perspective, lod, trilinear, address, persp_lod)" >&2; exit 2 ;;
+    *) echo "rtl_area.sh: no design '$stage' (perspective, lod, trilinear, address, contour, persp_lod)" >&2; exit 2 ;;
   esac
   files=$(echo $files)
   # The design reads its ROM file relative to the working directory, as under Verilator.

@@ -3,7 +3,7 @@
 # at each value below of one knob at a time, real Yosys synthesis each time. Prints a markdown
 # table.
 #   scripts/rtl_area_study.sh [BUILD_DIR] [STAGE]
-# STAGE: perspective (the default), lod, trilinear or address.
+# STAGE: perspective (the default), lod, trilinear, address or contour.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -47,7 +47,14 @@ case "$stage" in
       "address.layout=\"row_major\",\"tiled\""
       "timing.address_latency=3,4"
     ) ;;
-  *) echo "rtl_area_study.sh: no stage '$stage' (perspective, lod, trilinear, address)" >&2; exit 2 ;;
+  contour)
+    points=(
+      "contour.frac_bits=8,16"
+      "trilinear.guard_bits=0,8"
+      "contour.gamma=\"linear\""
+      "timing.mul_latency=1,5"
+    ) ;;
+  *) echo "rtl_area_study.sh: no stage '$stage' (perspective, lod, trilinear, address, contour)" >&2; exit 2 ;;
 esac
 echo "| knob | value | cells | flip-flops |"
 echo "|---|---|---|---|"

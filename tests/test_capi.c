@@ -268,6 +268,79 @@ static void rtl_exports(const char* dir) {
     texsim_model_destroy(m);
 }
 
+/* The contour stage (docs/stage_contour.md) on inputs whose outputs follow by hand from its
+ * formulas: d = t − 0.5, n = ⌊−λ⌋, γ' = frac(−λ) (log2_fraction) or 2^frac − 1 (linear),
+ * D = d·2^n saturated to s2.16, T = D·(1 + γ') + 0.5 in [0, 1] where λ < 0 (t where λ ≥ 0),
+ * t8 = min(255, round(T·256)), colour = outside + round(w·(inside − outside)/256). */
+static void contour_stage(const char* dir) {
+    char* scene = path_of(dir, "scenes/regress/plane_contour.json");
+    char* alt = path_of(dir, "rtl/configs/contour_alt.json");
+    texsim_model* m = NULL;
+    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
+    if (!m) {
+        free(scene);
+        free(alt);
+        return;
+    }
+    const uint8_t in[4] = {250, 200, 40, 255}, out[4] = {0, 100, 200, 255};
+    texsim_contour_out o;
+    /* t = 0.5 is the edge: T = 0.5 for every λ; w = 128 blends halfway (125, 150, 120, 255). */
+    EXPECT(texsim_contour(m, 0x8000, -1408, in, out, &o) == TEXSIM_OK);
+    EXPECT(o.t_raw == 32768 && o.t8 == 128 && o.delta_raw == 0 && o.magnified == 1);
+    EXPECT(o.shift == 5 && o.gamma_raw == 32768 && o.lambda_raw == -1408); /* −λ = 5.5 */
+    EXPECT(o.rgba[0] == 125 && o.rgba[1] == 150 && o.rgba[2] == 120 && o.rgba[3] == 255);
+    /* λ = 0: an ordinary texture, T = t = 0.25 (the 4 bits below 8 + 4 guard bits dropped);
+     * w = 64: 62.5 rounds up to 63, 100 + 25, 200 − 40. */
+    EXPECT(texsim_contour(m, 0x400f, 0, in, out, &o) == TEXSIM_OK);
+    EXPECT(o.t_raw == 16384 && o.t8 == 64 && o.delta_raw == -16384 && o.magnified == 0);
+    EXPECT(o.shift == 0 && o.gamma_raw == 0);
+    EXPECT(o.rgba[0] == 63 && o.rgba[1] == 125 && o.rgba[2] == 160 && o.rgba[3] == 255);
+    /* λ = −1.5, t = 0.375: n = 1, γ' = 0.5, D = −0.25, T = 0.5 − 0.25 − 0.125 = 0.125. */
+    EXPECT(texsim_contour(m, 0x6000, -384, in, out, &o) == TEXSIM_OK);
+    EXPECT(o.t_raw == 8192 && o.t8 == 32 && o.delta_raw == -16384 && o.shift == 1);
+    EXPECT(o.gamma_raw == 32768);
+    /* λ = −16, t one guard LSB (2^−12) above or below 0.5: D = ±2^4 saturates at the s2.16
+     * limits and T at 1 (exactly inside, t8 255) or 0 (exactly outside). */
+    EXPECT(texsim_contour(m, 0x8010, -4096, in, out, &o) == TEXSIM_OK);
+    EXPECT(o.t_raw == 65536 && o.t8 == 255 && o.delta_raw == 131071 && o.shift == 16);
+    EXPECT(memcmp(o.rgba, in, 4) == 0);
+    EXPECT(texsim_contour(m, 0x7ff0, -4096, in, out, &o) == TEXSIM_OK);
+    EXPECT(o.t_raw == 0 && o.t8 == 0 && o.delta_raw == -131072 && memcmp(o.rgba, out, 4) == 0);
+    EXPECT(texsim_contour(m, 0x8000, 4096, in, out, &o) == TEXSIM_BAD_ARGUMENT);
+    EXPECT(strstr(texsim_last_error(), "4096") != NULL);
+    /* The defaults' λ is the LOD's (contour.rule paper, lod.footprint paper: no offset); no
+     * linear table. */
+    int32_t lambda = 0, count = -1;
+    EXPECT(texsim_contour_lambda(m, -300, &lambda) == TEXSIM_OK && lambda == -300);
+    EXPECT(texsim_contour_gamma_table(m, NULL, 0, &count) == TEXSIM_OK && count == 0);
+    /* The scene's layers: a constant inside colour, a textured outside. */
+    texsim_contour_constants c;
+    EXPECT(texsim_contour_setup(m, 0, &c) == TEXSIM_OK);
+    EXPECT(c.inside_textured == 0 && c.outside_textured == 1);
+    EXPECT(c.inside[0] == 250 && c.inside[1] == 200 && c.inside[2] == 40 && c.inside[3] == 255);
+    EXPECT(texsim_contour_setup(m, 1, &c) == TEXSIM_BAD_ARGUMENT);
+    texsim_model_destroy(m);
+
+    /* contour_alt.json: linear γ', 9 fraction bits, contour.rule footprint (λ one level less,
+     * saturated at −16). */
+    m = NULL;
+    EXPECT(texsim_model_create(scene, alt, &m) == TEXSIM_OK);
+    free(scene);
+    free(alt);
+    if (!m) return;
+    uint64_t table[256];
+    EXPECT(texsim_contour_gamma_table(m, table, 256, &count) == TEXSIM_OK && count == 256);
+    for (int k = 0; k < 256; ++k)
+        EXPECT(fabs(ldexp((double)table[k], -16) - (exp2(k / 256.0) - 1)) <= ldexp(1.0, -17));
+    EXPECT(texsim_contour_lambda(m, -300, &lambda) == TEXSIM_OK && lambda == -556);
+    EXPECT(texsim_contour_lambda(m, -4000, &lambda) == TEXSIM_OK && lambda == -4096);
+    /* λ = −1.5, t = 0.375: γ' = √2 − 1, T = 0.5 − 0.25·√2 = 0.14645 → 75/512 in 9 bits. */
+    EXPECT(texsim_contour(m, 0x6000, -384, in, out, &o) == TEXSIM_OK);
+    EXPECT(o.gamma_raw == (uint16_t)floor(ldexp(sqrt(2.0) - 1, 16) + 0.5));
+    EXPECT(o.t_raw == (int32_t)floor(512 * (0.5 - 0.25 * sqrt(2.0)) + 0.5) << 7);
+    texsim_model_destroy(m);
+}
+
 int main(int argc, char** argv) {
     if (argc != 2) {
         fprintf(stderr, "usage: test_capi SOURCE_DIR\n");
@@ -277,6 +350,7 @@ int main(int argc, char** argv) {
     errors(argv[1]);
     stages(argv[1]);
     rtl_exports(argv[1]);
+    contour_stage(argv[1]);
     if (failures) fprintf(stderr, "%d checks failed\n", failures);
     return failures ? 1 : 0;
 }

@@ -23,7 +23,7 @@
 extern "C" {
 #endif
 
-#define TEXSIM_API_VERSION 5
+#define TEXSIM_API_VERSION 6
 
 typedef enum texsim_status {
     TEXSIM_OK = 0,
@@ -232,6 +232,43 @@ int texsim_dpi_pixel(void* model, int x, int y, int* object, int* rgba);
 /* The texture of plane `object` at (x, y) through the stage calls one by one (numerators,
  * perspective, LOD, address, filter): its colour. */
 int texsim_dpi_texture_stages(void* model, int object, int x, int y, int* rgba);
+
+/* --- Contour (API version 6) ----------------------------------------------------------------
+ * The contour stage (docs/stage_contour.md), ContourUnit::compute on the caller's inputs: t the
+ * shape's blended T with its guard bits (texsim_filter's unrounded_raw[3] of the shape lookup,
+ * Blend raw u8.8), lambda the stage's λ (s5.8, from the shape's LOD by texsim_contour_lambda),
+ * inside and outside the layers' colours (RGBT). */
+typedef struct texsim_contour_out {
+    int32_t t_raw;      /* T, u1.16, 0 … 1 (contour.frac_bits used) */
+    uint8_t t8;         /* min(255, round(T·256)) */
+    uint8_t rgba[4];    /* outside + T·(inside − outside) */
+    int32_t lambda_raw; /* the stage's λ input, s5.8 */
+    int32_t delta_raw;  /* D = (t − 0.5) << n, s2.16, saturated; t − 0.5 where λ ≥ 0 */
+    uint8_t shift;      /* n = ⌊−λ⌋, 0 … 16 (0 where λ ≥ 0) */
+    uint16_t gamma_raw; /* γ' (contour.gamma), u0.16 (0 where λ ≥ 0) */
+    uint8_t magnified;  /* λ < 0: the shift-add ran */
+} texsim_contour_out;
+texsim_status texsim_contour(const texsim_model* model, uint16_t t_raw, int32_t lambda_raw,
+                             const uint8_t inside[4], const uint8_t outside[4],
+                             texsim_contour_out* out);
+/* The stage's λ from the shape lookup's LOD λ (texsim_lod's lambda_raw): less
+ * contour_input_offset (contour.rule, lod.footprint), saturated to s5.8, as the pipeline forms
+ * it. */
+texsim_status texsim_contour_lambda(const texsim_model* model, int32_t lod_lambda_raw,
+                                    int32_t* out);
+/* What a contour plane's layers are: textured (their colour is texsim_filter's rgba of the
+ * TEXSIM_INSIDE / TEXSIM_OUTSIDE lookup) or constant colours. */
+typedef struct texsim_contour_constants {
+    uint8_t inside_textured, outside_textured;
+    uint8_t inside[4], outside[4]; /* the constant colours (where not textured) */
+} texsim_contour_constants;
+texsim_status texsim_contour_setup(const texsim_model* model, int32_t object,
+                                   texsim_contour_constants* out);
+/* The contour unit's linear γ' table, the ROM an RTL contour stage reads with contour.gamma =
+ * linear: entry k = 2^(k/256) − 1 raw u0.16. Writes min(capacity, 256) entries to out and the
+ * table's size to *count (0 for log2_fraction: no table). */
+texsim_status texsim_contour_gamma_table(const texsim_model* model, uint64_t* out, int32_t capacity,
+                                         int32_t* count);
 
 #ifdef __cplusplus
 }

@@ -39,6 +39,11 @@ inline constexpr KnobParameter kAddressParameters[] = {
     {"SUBTEXEL_BITS", "address.subtexel_bits"},
     {"LAYOUT", "address.layout"},
     {"ADDRESS_LATENCY", "timing.address_latency"}};
+// rtl/contour/texsim_contour.sv
+inline constexpr KnobParameter kContourParameters[] = {{"FRAC_BITS", "contour.frac_bits"},
+                                                       {"GUARD_BITS", "trilinear.guard_bits"},
+                                                       {"GAMMA_READING", "contour.gamma"},
+                                                       {"MUL_LATENCY", "timing.mul_latency"}};
 // rtl/common/texsim_fifo.sv, as the chains instantiate it
 inline constexpr KnobParameter kFifoParameters[] = {{"FIFO_DEPTH", "timing.fifo_depth"}};
 
@@ -49,6 +54,7 @@ inline const char* knob_of(std::string_view name) {
           std::span<const KnobParameter>(kLodParameters),
           std::span<const KnobParameter>(kTrilinearParameters),
           std::span<const KnobParameter>(kAddressParameters),
+          std::span<const KnobParameter>(kContourParameters),
           std::span<const KnobParameter>(kFifoParameters)})
         for (const KnobParameter& p : table)
             if (name == p.name) return p.knob;

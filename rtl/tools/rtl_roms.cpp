@@ -6,7 +6,9 @@
 // The knobs are the scene's, or CONFIG's ('-': none). Writes into DIR (which must exist):
 //   perspective_seeds.hex  the perspective seed table, raw u1.persp.seed_bits
 //   lod_log2.hex           the LOD's log2 table log2(1 + i/2^k), raw u1.lod.log2_frac_bits
-//   perspective.ys, lod.ys, persp_lod.ys, trilinear.ys, address.ys
+//   contour_gamma.hex      the contour's linear γ' table 2^(k/256) − 1, raw u0.16 (empty with
+//                          contour.gamma = log2_fraction: that stage has no ROM)
+//   perspective.ys, lod.ys, persp_lod.ys, trilinear.ys, address.ys, contour.ys
 //                          the Yosys `chparam` setting each design's parameters to the knobs
 //                          (scripts/rtl_area.sh)
 // One entry a line, entry i on line i, in hex. Exit 2 on bad input (the model's message), no
@@ -77,6 +79,7 @@ int main(int argc, char** argv) {
     const std::vector<texsim::OutputText> outputs{
         {dir + "/perspective_seeds.hex", hex_table(model, texsim_perspective_seeds)},
         {dir + "/lod_log2.hex", hex_table(model, texsim_lod_log2_table)},
+        {dir + "/contour_gamma.hex", hex_table(model, texsim_contour_gamma_table)},
         {dir + "/perspective.ys",
          chparam(model, {texsim::rtl::kPerspectiveParameters}, "texsim_perspective")},
         {dir + "/lod.ys", chparam(model, {texsim::rtl::kLodParameters}, "texsim_lod")},
@@ -86,7 +89,8 @@ int main(int argc, char** argv) {
                                         {texsim::rtl::kPerspectiveParameters,
                                          texsim::rtl::kLodParameters, texsim::rtl::kFifoParameters},
                                         "texsim_persp_lod")},
-        {dir + "/address.ys", chparam(model, {texsim::rtl::kAddressParameters}, "texsim_address")}};
+        {dir + "/address.ys", chparam(model, {texsim::rtl::kAddressParameters}, "texsim_address")},
+        {dir + "/contour.ys", chparam(model, {texsim::rtl::kContourParameters}, "texsim_contour")}};
     try {
         texsim::write_outputs(outputs);
     } catch (const texsim::InputError& e) {

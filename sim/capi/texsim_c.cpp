@@ -15,12 +15,13 @@
 struct texsim_model {
     explicit texsim_model(const texsim::Scene& s)
         : pipeline(s, texsim::PipelineOptions{false}), persp(s.hardware), lod(s.hardware),
-          address(s.hardware), trilinear(s.hardware) {}
+          address(s.hardware), trilinear(s.hardware), contour(s.hardware) {}
     texsim::Pipeline pipeline;
     texsim::PerspectiveUnit persp;
     texsim::LodUnit lod;
     texsim::AddressUnit address;
     texsim::TrilinearUnit trilinear;
+    texsim::ContourUnit contour; // for the contour calls, whether or not the scene has one
 };
 
 namespace {
@@ -505,6 +506,77 @@ int texsim_dpi_texture_stages(void* model, int object, int x, int y, int* rgba) 
     if (s == TEXSIM_OK) s = texsim_filter(m, object, b, &a, l.gamma_raw, &f);
     *rgba = packed(f.rgba);
     return s;
+}
+
+// --- Contour (API version 6) -------------------------------------------------------------------
+
+texsim_status texsim_contour(const texsim_model* model, uint16_t t_raw, int32_t lambda_raw,
+                             const uint8_t inside[4], const uint8_t outside[4],
+                             texsim_contour_out* out) {
+    if (!model || !inside || !outside || !out)
+        return fail(TEXSIM_BAD_ARGUMENT, "texsim_contour: null argument");
+    using texsim::Lambda;
+    if (lambda_raw < Lambda::raw_min || lambda_raw > Lambda::raw_max)
+        return fail(TEXSIM_BAD_ARGUMENT,
+                    "texsim_contour: lambda_raw " + std::to_string(lambda_raw) + " is not s5.8");
+    texsim::Rgba8 in, outer;
+    for (std::size_t c = 0; c < 4; ++c) {
+        in[c] = inside[c];
+        outer[c] = outside[c];
+    }
+    const texsim::ContourOut o = model->contour.compute(texsim::Blend::from_raw(t_raw),
+                                                        Lambda::from_raw(lambda_raw), in, outer);
+    out->t_raw = int32_t(o.t.raw());
+    out->t8 = o.t8;
+    for (std::size_t c = 0; c < 4; ++c) out->rgba[c] = o.color[c];
+    out->lambda_raw = int32_t(o.lambda.raw());
+    out->delta_raw = int32_t(o.delta.raw());
+    out->shift = o.shift;
+    out->gamma_raw = uint16_t(o.gamma.raw());
+    out->magnified = o.magnified;
+    return TEXSIM_OK;
+}
+
+texsim_status texsim_contour_lambda(const texsim_model* model, int32_t lod_lambda_raw,
+                                    int32_t* out) {
+    if (!model || !out) return fail(TEXSIM_BAD_ARGUMENT, "texsim_contour_lambda: null argument");
+    using texsim::Lambda;
+    if (lod_lambda_raw < Lambda::raw_min || lod_lambda_raw > Lambda::raw_max)
+        return fail(TEXSIM_BAD_ARGUMENT, "texsim_contour_lambda: lod_lambda_raw " +
+                                             std::to_string(lod_lambda_raw) + " is not s5.8");
+    // Pipeline::log2_ps: the LOD's λ less contour_input_offset, saturated into Lambda.
+    const auto log2_ps = [&](Lambda lambda) -> Lambda {
+        return lambda - texsim::contour_input_offset(model->pipeline.scene().hardware);
+    };
+    *out = int32_t(log2_ps(Lambda::from_raw(lod_lambda_raw)).raw());
+    return TEXSIM_OK;
+}
+
+texsim_status texsim_contour_setup(const texsim_model* model, int32_t object,
+                                   texsim_contour_constants* out) {
+    if (!binding_of(model, object, TEXSIM_SHAPE)) return TEXSIM_BAD_ARGUMENT;
+    if (!out) return fail(TEXSIM_BAD_ARGUMENT, "texsim_contour_setup: null out");
+    const texsim::ContourBinding& cb =
+        *model->pipeline.scene().objects[std::size_t(object)].contour;
+    *out = texsim_contour_constants{};
+    out->inside_textured = cb.inside.texture.has_value();
+    out->outside_textured = cb.outside.texture.has_value();
+    for (std::size_t c = 0; c < 4; ++c) {
+        out->inside[c] = cb.inside.color[c];
+        out->outside[c] = cb.outside.color[c];
+    }
+    return TEXSIM_OK;
+}
+
+texsim_status texsim_contour_gamma_table(const texsim_model* model, uint64_t* out, int32_t capacity,
+                                         int32_t* count) {
+    if (!model || !count || (capacity > 0 && !out))
+        return fail(TEXSIM_BAD_ARGUMENT, "texsim_contour_gamma_table: null argument");
+    const std::vector<std::int64_t>& table = model->contour.gamma_table();
+    *count = int32_t(table.size());
+    for (std::size_t i = 0; i < table.size() && int64_t(i) < int64_t(capacity); ++i)
+        out[i] = uint64_t(table[i]);
+    return TEXSIM_OK;
 }
 
 } // extern "C"
