@@ -324,7 +324,7 @@ module texsim_address #(
     // the model leaves it) or the output register's.
     localparam int LO = 4 + 4 * 16 + 2 * 8 + 2 * 16 + 2 * 3 + 2 * 22 + 4 * 32 + 4; // one level
     logic [LO-1:0] f_out, c_out;
-    logic [2*LO:0] last, skid, out;
+    logic [2*LO:0] last, out;
     always_comb begin
         f_out = {l_f_level, l_f_i0, l_f_i1, l_f_j0, l_f_j1, l_f_alpha, l_f_beta, f_block_u,
                  f_block_v, f_local_u, f_local_v, f_drop_u, f_drop_v, f_addr[0+:32], f_addr[32+:32],
@@ -336,17 +336,14 @@ module texsim_address #(
     end
 
     // The output register and the handshake (rtl/common/texsim_pipe_control.sv).
-    logic skid_valid, load_skid;
     texsim_pipe_control #(
         .RANKS(RANKS),
+        .WIDTH(2 * LO + 1),
         .PLANT_NO_OUTPUT_REGISTER(PLANT_NO_OUTPUT_REGISTER)
     ) control (
         .clk, .rst_n, .in_valid, .in_ready, .out_valid, .out_ready, .moves, .valid,
-        .skid_valid, .load_skid
+        .last_data(last), .out_data(out)
     );
-    always_ff @(posedge clk)
-        if (load_skid) skid <= last;
-    assign out = skid_valid ? skid : last;
     assign {out_f_level, out_f_i0, out_f_i1, out_f_j0, out_f_j1, out_f_alpha, out_f_beta,
             out_f_block_u, out_f_block_v, out_f_local_u, out_f_local_v, out_f_drop_u,
             out_f_drop_v, out_f_addr0, out_f_addr1, out_f_addr2, out_f_addr3, out_f_border,

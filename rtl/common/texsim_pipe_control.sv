@@ -5,10 +5,13 @@
 // last rank's leaves when the output register is free or leaves (no bubbles). A pixel accepted
 // in cycle t (in_valid && in_ready) reaches the last rank in cycle t + RANKS, whose logic
 // drives the outputs combinationally, and leaves then (out_valid && out_ready) or later from
-// the output register. The stage owns the data: rank c + 1's registers load when moves[c]
-// (moves[0]: the input's pixel is taken), the output register's when load_skid.
+// the output register. The stage owns the ranks' data: rank c + 1's registers load when
+// moves[c] (moves[0]: the input's pixel is taken). The output register's data is here: the
+// stage packs its outputs into one WIDTH-bit bus, last_data (the last rank's logic), and takes
+// them from out_data, which is the output register's while it holds a pixel, else last_data.
 module texsim_pipe_control #(
     parameter int RANKS = 2,
+    parameter int WIDTH = 1,       // the stage's outputs, packed
     // A planted handshake fault (the co-simulation's own test): 1 leaves the output register
     // out (RANKS pixels held, one fewer than the timing model's stage). 0: the design.
     parameter int PLANT_NO_OUTPUT_REGISTER = 0
@@ -21,9 +24,12 @@ module texsim_pipe_control #(
     input logic out_ready,
     output logic [RANKS:0] moves,  // moves[c]: rank c's pixel leaves it (0: the input's)
     output logic [RANKS:1] valid,  // rank c holds a pixel
-    output logic skid_valid,       // the output register holds one (it drives out_*)
-    output logic load_skid         // the last rank's pixel goes into the output register
+    input logic [WIDTH-1:0] last_data,  // the last rank's outputs
+    output logic [WIDTH-1:0] out_data   // the stage's outputs
 );
+    logic skid_valid;  // the output register holds a pixel (it drives out_data)
+    logic load_skid;   // the last rank's pixel goes into the output register
+    logic [WIDTH-1:0] skid_data;
     localparam int L = RANKS;
     assign out_valid = skid_valid || valid[L];
     always_comb begin
@@ -42,4 +48,7 @@ module texsim_pipe_control #(
     always_ff @(posedge clk)
         if (!rst_n) skid_valid <= 1'b0;
         else if (!skid_valid || out_ready) skid_valid <= load_skid;
+    always_ff @(posedge clk)
+        if (load_skid) skid_data <= last_data;
+    assign out_data = skid_valid ? skid_data : last_data;
 endmodule

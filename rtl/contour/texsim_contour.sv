@@ -217,20 +217,15 @@ module texsim_contour #(
 
     // The output register and the handshake (rtl/common/texsim_pipe_control.sv).
     localparam int OW = 17 + 8 + 32 + 13 + 18 + 5 + 16 + 1;
-    logic skid_valid, load_skid;
-    logic [OW-1:0] last_bus, skid_bus, out_bus;
     texsim_pipe_control #(
         .RANKS(RANKS),
+        .WIDTH(OW),
         .PLANT_NO_OUTPUT_REGISTER(PLANT_NO_OUTPUT_REGISTER)
     ) control (
         .clk, .rst_n, .in_valid, .in_ready, .out_valid, .out_ready, .moves, .valid,
-        .skid_valid, .load_skid
+        .last_data({last_t, last_t8, last_rgba, last_lambda, last_delta, last_shift, last_gamma,
+                    l_mag}),
+        .out_data({out_t, out_t8, out_rgba, out_lambda, out_delta, out_shift, out_gamma,
+                   out_magnified})
     );
-    assign last_bus = {last_t, last_t8, last_rgba, last_lambda, last_delta, last_shift, last_gamma,
-                       l_mag};
-    always_ff @(posedge clk)
-        if (load_skid) skid_bus <= last_bus;
-    assign out_bus = skid_valid ? skid_bus : last_bus;
-    assign {out_t, out_t8, out_rgba, out_lambda, out_delta, out_shift, out_gamma, out_magnified} =
-        out_bus;
 endmodule

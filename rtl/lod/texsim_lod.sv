@@ -250,28 +250,13 @@ module texsim_lod #(
     end
 
     // The output register and the handshake (rtl/common/texsim_pipe_control.sv).
-    logic skid_valid, load_skid;
-    logic [12:0] skid_lambda;
-    logic [3:0] skid_fine, skid_coarse, skid_flags;
-    logic [7:0] skid_gamma;
     texsim_pipe_control #(
         .RANKS(RANKS),
+        .WIDTH(13 + 4 + 4 + 8 + 4),
         .PLANT_NO_OUTPUT_REGISTER(PLANT_NO_OUTPUT_REGISTER)
     ) control (
         .clk, .rst_n, .in_valid, .in_ready, .out_valid, .out_ready, .moves, .valid,
-        .skid_valid, .load_skid
+        .last_data({last_lambda, last_fine, last_coarse, last_gamma, last_flags}),
+        .out_data({out_lambda, out_fine, out_coarse, out_gamma, out_flags})
     );
-    assign out_lambda = skid_valid ? skid_lambda : last_lambda;
-    assign out_fine = skid_valid ? skid_fine : last_fine;
-    assign out_coarse = skid_valid ? skid_coarse : last_coarse;
-    assign out_gamma = skid_valid ? skid_gamma : last_gamma;
-    assign out_flags = skid_valid ? skid_flags : last_flags;
-    always_ff @(posedge clk)
-        if (load_skid) begin
-            skid_lambda <= last_lambda;
-            skid_fine <= last_fine;
-            skid_coarse <= last_coarse;
-            skid_gamma <= last_gamma;
-            skid_flags <= last_flags;
-        end
 endmodule

@@ -229,32 +229,13 @@ module texsim_perspective #(
 
     // The output register: the LATENCY-th slot, filled when the last rank's pixel cannot leave
     // (the handshake: rtl/common/texsim_pipe_control.sv, shared by the stages).
-    logic skid_valid, load_skid;
-    logic [23:0] skid_u, skid_v;
-    logic [39:0] skid_w_mant;
-    logic [31:0] skid_w_exp;
-    logic [41:0] skid_recip;
-    logic [2:0] skid_flags;
     texsim_pipe_control #(
         .RANKS(RANKS),
+        .WIDTH(24 + 24 + 40 + 32 + 42 + 3),
         .PLANT_NO_OUTPUT_REGISTER(PLANT_NO_OUTPUT_REGISTER)
     ) control (
         .clk, .rst_n, .in_valid, .in_ready, .out_valid, .out_ready, .moves, .valid,
-        .skid_valid, .load_skid
+        .last_data({last_u, last_v, last_w_mant, last_w_exp, last_recip, last_flags}),
+        .out_data({out_u, out_v, out_w_mant, out_w_exp, out_recip, out_flags})
     );
-    assign out_u = skid_valid ? skid_u : last_u;
-    assign out_v = skid_valid ? skid_v : last_v;
-    assign out_w_mant = skid_valid ? skid_w_mant : last_w_mant;
-    assign out_w_exp = skid_valid ? skid_w_exp : last_w_exp;
-    assign out_recip = skid_valid ? skid_recip : last_recip;
-    assign out_flags = skid_valid ? skid_flags : last_flags;
-    always_ff @(posedge clk)
-        if (load_skid) begin
-            skid_u <= last_u;
-            skid_v <= last_v;
-            skid_w_mant <= last_w_mant;
-            skid_w_exp <= last_w_exp;
-            skid_recip <= last_recip;
-            skid_flags <= last_flags;
-        end
 endmodule

@@ -232,21 +232,13 @@ module texsim_trilinear #(
     end
 
     // The output register and the handshake (rtl/common/texsim_pipe_control.sv).
-    logic skid_valid, load_skid;
-    logic [63:0] skid_unrounded;
-    logic [31:0] skid_rgba;
     texsim_pipe_control #(
         .RANKS(RANKS),
+        .WIDTH(64 + 32),
         .PLANT_NO_OUTPUT_REGISTER(PLANT_NO_OUTPUT_REGISTER)
     ) control (
         .clk, .rst_n, .in_valid(ctl_in_valid), .in_ready(ctl_in_ready), .out_valid, .out_ready,
-        .moves, .valid, .skid_valid, .load_skid
+        .moves, .valid, .last_data({last_unrounded, last_rgba}),
+        .out_data({out_unrounded, out_rgba})
     );
-    assign out_unrounded = skid_valid ? skid_unrounded : last_unrounded;
-    assign out_rgba = skid_valid ? skid_rgba : last_rgba;
-    always_ff @(posedge clk)
-        if (load_skid) begin
-            skid_unrounded <= last_unrounded;
-            skid_rgba <= last_rgba;
-        end
 endmodule
