@@ -423,7 +423,8 @@ module texsim_address #(
         .WIDTH(2 * LO + 1),
         .PLANT_NO_OUTPUT_REGISTER(PLANT_NO_OUTPUT_REGISTER)
     ) control (
-        .clk, .rst_n, .in_valid, .in_ready, .out_valid, .out_ready, .moves, .valid, .last, .out
+        .clk, .rst_n, .in_valid, .in_ready, .out_valid, .out_ready, .moves, .valid,
+        .last_data(last), .out_data(out)
     );
     assign {out_f_level, out_f_i0, out_f_i1, out_f_j0, out_f_j1, out_f_alpha, out_f_beta,
             out_f_block_u, out_f_block_v, out_f_local_u, out_f_local_v, out_f_drop_u,

@@ -250,14 +250,13 @@ module texsim_lod #(
     end
 
     // The output register and the handshake (rtl/common/texsim_pipe_control.sv).
-    localparam int OUT = 13 + 4 + 4 + 8 + 4;
     texsim_pipe_control #(
         .RANKS(RANKS),
-        .WIDTH(OUT),
+        .WIDTH(13 + 4 + 4 + 8 + 4),
         .PLANT_NO_OUTPUT_REGISTER(PLANT_NO_OUTPUT_REGISTER)
     ) control (
         .clk, .rst_n, .in_valid, .in_ready, .out_valid, .out_ready, .moves, .valid,
-        .last({last_lambda, last_fine, last_coarse, last_gamma, last_flags}),
-        .out({out_lambda, out_fine, out_coarse, out_gamma, out_flags})
+        .last_data({last_lambda, last_fine, last_coarse, last_gamma, last_flags}),
+        .out_data({out_lambda, out_fine, out_coarse, out_gamma, out_flags})
     );
 endmodule

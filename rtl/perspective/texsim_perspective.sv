@@ -229,14 +229,13 @@ module texsim_perspective #(
 
     // The output register: the LATENCY-th slot, filled when the last rank's pixel cannot leave
     // (the handshake: rtl/common/texsim_pipe_control.sv, shared by the stages).
-    localparam int OUT = 2 * 24 + 40 + 32 + 42 + 3;
     texsim_pipe_control #(
         .RANKS(RANKS),
-        .WIDTH(OUT),
+        .WIDTH(24 + 24 + 40 + 32 + 42 + 3),
         .PLANT_NO_OUTPUT_REGISTER(PLANT_NO_OUTPUT_REGISTER)
     ) control (
         .clk, .rst_n, .in_valid, .in_ready, .out_valid, .out_ready, .moves, .valid,
-        .last({last_u, last_v, last_w_mant, last_w_exp, last_recip, last_flags}),
-        .out({out_u, out_v, out_w_mant, out_w_exp, out_recip, out_flags})
+        .last_data({last_u, last_v, last_w_mant, last_w_exp, last_recip, last_flags}),
+        .out_data({out_u, out_v, out_w_mant, out_w_exp, out_recip, out_flags})
     );
 endmodule

@@ -238,6 +238,7 @@ module texsim_trilinear #(
         .PLANT_NO_OUTPUT_REGISTER(PLANT_NO_OUTPUT_REGISTER)
     ) control (
         .clk, .rst_n, .in_valid(ctl_in_valid), .in_ready(ctl_in_ready), .out_valid, .out_ready,
-        .moves, .valid, .last({last_unrounded, last_rgba}), .out({out_unrounded, out_rgba})
+        .moves, .valid, .last_data({last_unrounded, last_rgba}),
+        .out_data({out_unrounded, out_rgba})
     );
 endmodule
