@@ -556,11 +556,7 @@ texsim_status texsim_contour_lambda(const texsim_model* model, int32_t lod_lambd
     if (lod_lambda_raw < Lambda::raw_min || lod_lambda_raw > Lambda::raw_max)
         return fail(TEXSIM_BAD_ARGUMENT, "texsim_contour_lambda: lod_lambda_raw " +
                                              std::to_string(lod_lambda_raw) + " is not s5.8");
-    // Pipeline::log2_ps: the LOD's λ less contour_input_offset, saturated into Lambda.
-    const auto log2_ps = [&](Lambda lambda) -> Lambda {
-        return lambda - texsim::contour_input_offset(model->pipeline.scene().hardware);
-    };
-    *out = int32_t(log2_ps(Lambda::from_raw(lod_lambda_raw)).raw());
+    *out = int32_t(model->pipeline.log2_ps(Lambda::from_raw(lod_lambda_raw)).raw());
     return TEXSIM_OK;
 }
 

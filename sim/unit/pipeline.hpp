@@ -210,6 +210,9 @@ public:
     void step_row(std::vector<PerspectiveNumerators>& rows) const;
     // k steps of step_row at once.
     void step_row(std::vector<PerspectiveNumerators>& rows, int k) const;
+    // The contour stage's log2 Ps from the shape lookup's λ: λ without the filter-diameter
+    // factor (saturated into Lambda), so that an edge stays 1.5 pixels wide rather than 3.
+    Lambda log2_ps(Lambda lambda) const { return lambda - footprint_levels_; }
 
 private:
     // The visible plane (nearest in front of the eye, −1 = none) at pixel k of a span whose
@@ -281,9 +284,6 @@ private:
     PipelineOptions options_;
     std::unique_ptr<FreeformPath> freeform_;
     Lambda footprint_levels_; // contour_input_offset(): the LOD's λ less this is the contour's
-    // The contour stage's log2 Ps from the shape lookup's λ: λ without the filter-diameter
-    // factor (saturated into Lambda), so that an edge stays 1.5 pixels wide rather than 3.
-    Lambda log2_ps(Lambda lambda) const { return lambda - footprint_levels_; }
 };
 
 } // namespace texsim
