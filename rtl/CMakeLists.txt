@@ -99,7 +99,7 @@ function(rtl_stage stage name config plant)
     set(config_dep ${config_arg})
   endif()
   set(roms ${dir}/perspective_seeds.hex ${dir}/lod_log2.hex ${dir}/perspective.ys ${dir}/lod.ys
-      ${dir}/persp_lod.ys ${dir}/trilinear.ys)
+      ${dir}/persp_lod.ys ${dir}/trilinear.ys ${dir}/address.ys ${dir}/addr_filter.ys)
   add_custom_command(OUTPUT ${roms}
                      COMMAND rtl_roms ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json
                              ${config_arg} ${dir}
@@ -132,7 +132,7 @@ endfunction()
 
 # The tests of a stage's co-simulation, on the builds rtl_stage() made (docs/rtl.md):
 #   rtl_cosim_tests(STAGE CONFIGS NAME... FIELD F [TRACED TRACE_STAGE TRACE_FIELD]
-#                   [SCENES EXTRA_SCENE...] [EQUAL_SCENE SCENE])
+#                   [SCENES EXTRA_SCENE...] [EQUAL_SCENE SCENE] [TRACED_PIXELS FIRST:LAST])
 # - rtl.cosim.STAGE.NAME for each build NAME: every pixel of the stage's scenes (and the EXTRA
 #   ones) through the RTL, 0 mismatching fields and 0 cycle differences;
 # - planted_fault_caught: the `planted` build's bit is caught and named as the field F, its
@@ -140,11 +140,15 @@ endfunction()
 #   (under backpressure only, never free-running);
 # - planted_fault_traced (with TRACED): through the traces and waveforms, texsim diff names the
 #   pixel, TRACE_STAGE and TRACE_FIELD, and the RTL's handshake waveform differs from the
-#   timing model's;
+#   timing model's (in the pass's first cycles, or those of pixels FIRST … LAST);
 # - traces_and_waves_equal: without the faults the two traces of SCENE (plane_contour unless
 #   given) are equal, and so are the two waveforms, byte for byte.
 function(rtl_cosim_tests stage)
-  cmake_parse_arguments(T "" "FIELD;EQUAL_SCENE" "CONFIGS;TRACED;SCENES" ${ARGN})
+  cmake_parse_arguments(T "" "FIELD;EQUAL_SCENE;TRACED_PIXELS" "CONFIGS;TRACED;SCENES" ${ARGN})
+  set(traced_window "")
+  if(T_TRACED_PIXELS)
+    set(traced_window "--vcd-pixels ${T_TRACED_PIXELS}")
+  endif()
   if(NOT T_EQUAL_SCENE)
     set(T_EQUAL_SCENE ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json)
   endif()
@@ -164,7 +168,7 @@ function(rtl_cosim_tests stage)
     list(GET T_TRACED 0 trace_stage)
     list(GET T_TRACED 1 trace_field)
     add_test(NAME ${t}.planted_fault_traced
-             COMMAND sh -c "\"$1\" --trace planted --vcd planted ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage ${trace_stage} field ${trace_field}: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
+             COMMAND sh -c "\"$1\" --trace planted --vcd planted ${traced_window} ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage ${trace_stage} field ${trace_field}: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
                      sh $<TARGET_FILE:${stage}_cosim_planted> $<TARGET_FILE:texsim>
              WORKING_DIRECTORY ${${stage}_planted_cosim_dir})
     set_tests_properties(${t}.planted_fault_traced PROPERTIES LABELS rtl)
@@ -278,3 +282,28 @@ endif()
 # address.fi0.
 rtl_cosim_tests(address CONFIGS ${address_configs} FIELD address.fi0 TRACED addr.o0.texture fi0
                 SCENES ${rtl_address_wraps} EQUAL_SCENE ${rtl_address_wraps})
+
+# --- The address stage → texel memory port → trilinear stage ----------------------------------
+# The chain of the timing model's address, tag, fragment FIFO, read and filter stages, its memory
+# port served by the harness from the model's texture image at the timing model's latency per
+# lookup (its tag check, texel cache and memory; docs/rtl.md). The default knobs; another
+# setting (rtl/configs/addr_filter_alt.json: the address and trilinear alt knobs, FIFOs of two,
+# a fragment FIFO of 8, 32-byte lines, one cache port, a 2 KiB 2-way cache, memory latency 40,
+# 3 outstanding misses); the defaults with a planted fault in the memory path (bit 0 of the
+# fine texel 0's word address at the request port: its neighbour's word, in the same line) and
+# the trilinear stage's output register left out.
+set(rtl_sources_addr_filter common/texsim_pipe_control.sv common/texsim_fifo.sv
+    address/texsim_address.sv trilinear/texsim_trilinear.sv chain/texsim_addr_filter.sv)
+set(RTL_ADDR_FILTER_DEFAULT_KNOBS ${RTL_ADDRESS_DEFAULT_KNOBS} GUARD_BITS=4 GAMMA_BITS=8
+    FILTER_LATENCY=4 BILINEAR_UNITS=1 FIFO_DEPTH=4 FRAGMENT_FIFO=256 LINE_BYTES=64 CACHE_PORTS=4)
+rtl_stage(addr_filter default - -1 ${RTL_ADDR_FILTER_DEFAULT_KNOBS})
+rtl_stage(addr_filter alt rtl/configs/addr_filter_alt.json -1 SUBTEXEL_BITS=5 LAYOUT=1
+          ADDRESS_LATENCY=4 GUARD_BITS=0 GAMMA_BITS=5 FILTER_LATENCY=2 BILINEAR_UNITS=2
+          FIFO_DEPTH=2 FRAGMENT_FIFO=8 LINE_BYTES=32 CACHE_PORTS=1)
+rtl_stage(addr_filter planted - 0 ${RTL_ADDR_FILTER_DEFAULT_KNOBS})
+# The planted fault: named as the field addr_filter.f_word0 (and the colours it changes); the
+# missing output register shows in the waveforms of plane_checker's row 28 (pixels 1792 …),
+# where two-level pixels back the filter up.
+rtl_cosim_tests(addr_filter CONFIGS default alt FIELD addr_filter.f_word0
+                TRACED addr_filter.o0.texture f_word0 SCENES ${rtl_address_wraps}
+                TRACED_PIXELS 1792:1830)

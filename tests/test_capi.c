@@ -268,6 +268,60 @@ static void rtl_exports(const char* dir) {
     texsim_model_destroy(m);
 }
 
+/* The texel memory (version 6): plane_checker's 256 × 256 checker (8 squares of 32: white where
+ * ⌊i/32⌋ + ⌊j/32⌋ is even, docs/scenes.md) in the mip_pair layout (docs/stage_address.md): level
+ * 0's texel (i, j) at byte (i>>3)·320 + spread(i&7)·4 + (j>>3)·pitch + spread(j&7)·8, pitch
+ * 320 · 32 blocks, spread interleaving a number's bits with zeros; the image is the nine regions
+ * 320 · b² bytes (b = 32, 16, 8, 4, 2, 1, 1, 1, 1 blocks a side), one spare word after it. */
+static uint32_t spread3(uint32_t x) {
+    return (x & 1) | (x & 2) << 1 | (x & 4) << 2;
+}
+static uint32_t level0_word(uint32_t i, uint32_t j) {
+    return ((i >> 3) * 320 + spread3(i & 7) * 4 + (j >> 3) * 320 * 32 + spread3(j & 7) * 8) / 4;
+}
+static void texel_memory(const char* dir) {
+    char* scene = path_of(dir, "scenes/regress/plane_checker.json");
+    texsim_model* m = NULL;
+    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
+    free(scene);
+    if (!m) return;
+    uint32_t count = 0;
+    EXPECT(texsim_texture_words_count(m, 0, TEXSIM_TEXTURE, &count) == TEXSIM_OK);
+    EXPECT(count == 320 * (32 * 32 + 16 * 16 + 8 * 8 + 4 * 4 + 2 * 2 + 4) / 4 + 1);
+    const uint32_t texels[][2] = {{0, 0},  {1, 0},   {7, 5},  {31, 31},   {32, 0},
+                                  {0, 32}, {32, 32}, {63, 1}, {255, 255}, {100, 200}};
+    for (size_t n = 0; n < sizeof texels / sizeof texels[0]; ++n) {
+        const uint32_t i = texels[n][0], j = texels[n][1];
+        uint32_t w = 0x12345678u;
+        EXPECT(texsim_texture_words(m, 0, TEXSIM_TEXTURE, level0_word(i, j), 1, &w) == TEXSIM_OK);
+        const uint32_t rgb = ((i / 32 + j / 32) % 2 == 0) ? 0xffffffu : 0;
+        EXPECT((w & 0xffffffu) == rgb);
+    }
+    /* A range: words 0 … 5 hold texels (0, 0) (1, 0) (0, 1) (1, 1) (2, 0) (3, 0) (the spread
+     * bits), all in the first white square. */
+    uint32_t run[6];
+    EXPECT(texsim_texture_words(m, 0, TEXSIM_TEXTURE, 0, 6, run) == TEXSIM_OK);
+    for (int k = 0; k < 6; ++k) EXPECT((run[k] & 0xffffffu) == 0xffffffu);
+    /* The spare word is 0; past it is refused, naming the call. */
+    EXPECT(texsim_texture_words(m, 0, TEXSIM_TEXTURE, count - 1, 1, run) == TEXSIM_OK);
+    EXPECT(run[0] == 0);
+    EXPECT(texsim_texture_words(m, 0, TEXSIM_TEXTURE, count - 1, 2, run) == TEXSIM_BAD_ARGUMENT);
+    EXPECT(strstr(texsim_last_error(), "texsim_texture_words") != NULL);
+    EXPECT(texsim_texture_words(m, 0, TEXSIM_TEXTURE, 0xffffffffu, 2, run) == TEXSIM_BAD_ARGUMENT);
+    EXPECT(texsim_texture_words(m, 0, TEXSIM_SHAPE, 0, 1, run) == TEXSIM_BAD_ARGUMENT);
+    EXPECT(texsim_texture_words_count(m, 0, TEXSIM_TEXTURE, NULL) == TEXSIM_BAD_ARGUMENT);
+    texsim_model_destroy(m);
+    /* A block-compressed texture's memory is its blocks: refused. */
+    scene = path_of(dir, "scenes/regress/plane_bc1.json");
+    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
+    free(scene);
+    if (!m) return;
+    EXPECT(texsim_texture_words_count(m, 0, TEXSIM_TEXTURE, &count) == TEXSIM_BAD_ARGUMENT);
+    EXPECT(strstr(texsim_last_error(), "block-compressed") != NULL);
+    EXPECT(texsim_texture_words(m, 0, TEXSIM_TEXTURE, 0, 1, run) == TEXSIM_BAD_ARGUMENT);
+    texsim_model_destroy(m);
+}
+
 int main(int argc, char** argv) {
     if (argc != 2) {
         fprintf(stderr, "usage: test_capi SOURCE_DIR\n");
@@ -277,6 +331,7 @@ int main(int argc, char** argv) {
     errors(argv[1]);
     stages(argv[1]);
     rtl_exports(argv[1]);
+    texel_memory(argv[1]);
     if (failures) fprintf(stderr, "%d checks failed\n", failures);
     return failures ? 1 : 0;
 }

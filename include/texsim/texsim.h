@@ -23,7 +23,7 @@
 extern "C" {
 #endif
 
-#define TEXSIM_API_VERSION 5
+#define TEXSIM_API_VERSION 6
 
 typedef enum texsim_status {
     TEXSIM_OK = 0,
@@ -232,6 +232,20 @@ int texsim_dpi_pixel(void* model, int x, int y, int* object, int* rgba);
 /* The texture of plane `object` at (x, y) through the stage calls one by one (numerators,
  * perspective, LOD, address, filter): its colour. */
 int texsim_dpi_texture_stages(void* model, int object, int x, int y, int* rgba);
+
+/* --- The texel memory (version 6; rtl/chain/texsim_addr_filter.sv, docs/rtl.md) ---------------
+ * The binding's texture image as the model's fetch reads it (TextureImage::words, the layout
+ * address.layout): 32-bit words at word addresses (a texel's byte address / 4), each a texel
+ * packed R in the low byte, R | G<<8 | B<<16 | T<<24; slots that hold no texel are 0. What a
+ * testbench serves a memory port from. A block-compressed texture is refused
+ * (TEXSIM_BAD_ARGUMENT): its memory is its blocks, not texel words. */
+/* The image's size in words (image_bytes / 4, and one spare word after it). */
+texsim_status texsim_texture_words_count(const texsim_model* model, int32_t object,
+                                         texsim_binding binding, uint32_t* count);
+/* Words first … first + count − 1 into out[0 … count − 1]; a range past the image is refused. */
+texsim_status texsim_texture_words(const texsim_model* model, int32_t object,
+                                   texsim_binding binding, uint32_t first, uint32_t count,
+                                   uint32_t* out);
 
 #ifdef __cplusplus
 }

@@ -13,7 +13,10 @@
 #include "texsim/config.hpp"
 #include "texsim/error.hpp"
 #include "texsim/scene.hpp"
+#include "timing/memory_model.hpp"
 #include "timing/stage_timing.hpp"
+#include "timing/tag_check.hpp"
+#include "timing/texel_cache.hpp"
 #include "timing/timed_fifo.hpp"
 #include "timing/transaction_pool.hpp"
 #include "timing/vcd_writer.hpp"
@@ -168,6 +171,7 @@ public:
         Scene scene = load_scene(scene_path);
         if (!opt_.config.empty()) scene.hardware = load_config_file(opt_.config);
         timing_ = timing::stage_timing(scene.hardware);
+        hardware_ = scene.hardware;
         fifo_depth_ = int(scene.hardware.timing_fifo_depth);
 
         texsim_scene_info info{};
@@ -234,10 +238,11 @@ public:
     const Counts& counts() const { return counts_; }
 
 private:
+    // The design's input is a filter stage's (the waveforms' filter_level: the RTL's side
+    // knows the level of the pixel its input takes, not of one a filter inside takes).
     bool filter_stage() const {
-        for (timing::StageKind k : st_.kinds())
-            if (k == timing::StageKind::Filter) return true;
-        return false;
+        const std::vector<timing::StageKind> kinds = st_.kinds();
+        return !kinds.empty() && kinds.front() == timing::StageKind::Filter;
     }
 
     // The two waveforms of the pass just run, for the window of --vcd-pixels (or its first
@@ -333,15 +338,36 @@ private:
         const std::vector<StageKind> kinds = st_.kinds();
         std::vector<std::unique_ptr<TimedFifo>> fifos;
         std::vector<std::unique_ptr<PipeStage>> stages;
+        // Before a texel read stage, as in the timing model, its tag check (with the texel
+        // cache and the memory behind it) fed by a FIFO, and the fragment FIFO it fills.
+        std::size_t read_at = kinds.size();
+        for (std::size_t k = 1; k < kinds.size(); ++k)
+            if (kinds[k] == StageKind::TexelRead) read_at = k;
+        const bool tagged = read_at < kinds.size();
         for (std::size_t k = 0; k <= kinds.size(); ++k)
-            fifos.push_back(std::make_unique<TimedFifo>(fifo_depth_));
+            fifos.push_back(std::make_unique<TimedFifo>(
+                tagged && k == read_at ? timing_.fragment_fifo : fifo_depth_));
+        std::unique_ptr<TimedFifo> tag_in;
+        std::unique_ptr<TexelCache> cache;
+        std::unique_ptr<MemoryModel> memory;
+        std::unique_ptr<TagCheck> tag;
+        if (tagged) {
+            tag_in = std::make_unique<TimedFifo>(fifo_depth_);
+            const int line_bytes = int(hardware_.cache_line_bytes);
+            cache = std::make_unique<TexelCache>(hardware_.cache_size_kib * 1024,
+                                                 int(hardware_.cache_ways), line_bytes);
+            memory = std::make_unique<MemoryModel>(timing_.memory_latency, timing_.line_transfer,
+                                                   timing_.max_outstanding, line_bytes);
+            tag = std::make_unique<TagCheck>(timing_, tag_in.get(), fifos[read_at].get(),
+                                             cache.get(), memory.get());
+        }
         const bool filter = filter_stage(); // the waveforms' filter_level
         bool per_pixel = false;             // some stage's cycles depend on the pixel's work
         for (std::size_t k = 0; k < kinds.size(); ++k) {
+            TimedFifo* out = tagged && k + 1 == read_at ? tag_in.get() : fifos[k + 1].get();
             stages.push_back(std::make_unique<PipeStage>("stage" + std::to_string(k), kinds[k],
-                                                         timing_, fifos[k].get(),
-                                                         fifos[k + 1].get()));
-            per_pixel = per_pixel || stages.back()->work() == PipeStage::Work::Passes;
+                                                         timing_, fifos[k].get(), out));
+            per_pixel = per_pixel || stages.back()->work() != PipeStage::Work::Fixed;
         }
         TimedFifo& model_src = *fifos.front();
         TimedFifo& model_dst = *fifos.back();
@@ -402,16 +428,24 @@ private:
 
             // The timing model's cycle t (the head's x, y taken before the step pops it). Its
             // FIFOs' registered flags make the stages' order within a cycle irrelevant.
+            // Downstream first, as TimingModel::run: the tag check pushes an entry whose texels
+            // are in already visible at once, which the read stage takes from the next cycle.
             const FifoEntry head = model_src.has_entry() ? model_src.front() : FifoEntry{};
             const bool had = model_src.has_entry();
-            for (std::size_t k = 0; k < stages.size(); ++k) {
+            for (std::size_t k = stages.size(); k-- > 0;) {
                 StageSignals sig;
                 CycleSignals cycle;
-                const int did = stages[k]->work() == PipeStage::Work::Passes
-                                    ? stages[k]->step<true, PipeStage::Work::Passes, false>(
-                                          t, pool, no_retire, &sig, &cycle)
-                                    : stages[k]->step<true, PipeStage::Work::Fixed, false>(
-                                          t, pool, no_retire, &sig, &cycle);
+                if (tag && k + 1 == read_at) tag->step<false>(t, pool, nullptr, nullptr);
+                const PipeStage::Work work = stages[k]->work();
+                const int did =
+                    work == PipeStage::Work::Passes
+                        ? stages[k]->step<true, PipeStage::Work::Passes, false>(t, pool, no_retire,
+                                                                                &sig, &cycle)
+                    : work == PipeStage::Work::Lines
+                        ? stages[k]->step<true, PipeStage::Work::Lines, false>(t, pool, no_retire,
+                                                                               &sig, &cycle)
+                        : stages[k]->step<true, PipeStage::Work::Fixed, false>(t, pool, no_retire,
+                                                                               &sig, &cycle);
                 if (k == 0 && vcd)
                     waves->model.stage(t, 0, sig.valid, sig.ready, had, head.seq, width_);
                 if (vcd && kinds[k] == StageKind::Filter)
@@ -437,8 +471,10 @@ private:
         compare_cycles(object, binding, run, "accepted", rtl_in, model_in, n, model_accepted);
         compare_cycles(object, binding, run, "handed on", rtl_out, model_out, rtl_done, model_done);
         // Free-running, FIFOs of two or more entries sustain one pixel a cycle (one entry: one
-        // every two cycles, docs/timing.md), so the stages' own latency and II show.
-        if (run.offer == 1.0 && run.take == 1.0 && fifo_depth_ >= 2)
+        // every two cycles, docs/timing.md), so the stages' own latency and II show. Not with
+        // a texel memory: its misses' latency is the cache's, and stages of different rates
+        // decouple through the FIFOs (the cycle-by-cycle comparison above is the check).
+        if (run.offer == 1.0 && run.take == 1.0 && fifo_depth_ >= 2 && !tagged)
             check_free_running(object, binding, rtl_in, rtl_out, n, stages);
     }
 
@@ -452,6 +488,7 @@ private:
         st_.work(seq, x.work);
         x.filter_ii = 1;
         x.filter_extra_latency = 0;
+        x.lines_ii = timing_.lines_interval(x.work.lines.size()); // the tag check's and read's
         for (const auto& s : stages)
             if (s->work() == timing::PipeStage::Work::Passes) x.filter_ii = s->interval(x.work);
         pool.commit_next();
@@ -560,6 +597,7 @@ private:
     std::vector<std::string> tallies_;
     std::vector<trace::FieldSpec> fields_;
     timing::StageTiming timing_;
+    HardwareConfig hardware_;
     int fifo_depth_ = 2;
     std::string scene_;
     int width_ = 0, height_ = 0;

@@ -55,7 +55,9 @@ public:
     virtual ~StageCosim() = default;
     virtual const char* tool() const = 0; // the executable, the prefix of its lines
     // The timing model's stages the RTL stands for, in order (FIFOs of timing.fifo_depth
-    // between them, as in the timing model).
+    // between them, as in the timing model). Before a TexelRead, as in the timing model, sit
+    // a FIFO, the tag check (its texel cache and memory, cold at each pass) and the fragment
+    // FIFO (timing.fragment_fifo): the harness puts them there.
     virtual std::vector<timing::StageKind> kinds() const = 0;
     virtual const char* stage() const = 0;        // the first one's name: its input's VCD scope
     virtual const char* next_stage() const = 0;   // the stage after the last: the output FIFO's
@@ -78,8 +80,9 @@ public:
     virtual unsigned expected(texsim_model* model, int object, texsim_binding binding, int x, int y,
                               std::int64_t* fields) = 0;
     // What pixel `seq` of the lookup last opened asks of the timing model's stages whose cycles
-    // depend on the pixel (the filter's passes, as TextureMemory::describe counts them); left
-    // as given (no work) by the stages whose cycles do not.
+    // depend on the pixel (the filter's passes; the tag check's and texel read's cache lines,
+    // as TextureMemory::describe counts them); left as given (no work) by the stages whose
+    // cycles do not.
     virtual void work(std::uint64_t seq, timing::PixelWork& w) const {
         (void)seq;
         (void)w;

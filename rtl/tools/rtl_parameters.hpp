@@ -41,6 +41,10 @@ inline constexpr KnobParameter kAddressParameters[] = {
     {"ADDRESS_LATENCY", "timing.address_latency"}};
 // rtl/common/texsim_fifo.sv, as the chains instantiate it
 inline constexpr KnobParameter kFifoParameters[] = {{"FIFO_DEPTH", "timing.fifo_depth"}};
+// rtl/chain/texsim_addr_filter.sv: its fragment FIFO and its read stage's cycles
+inline constexpr KnobParameter kMemoryParameters[] = {{"FRAGMENT_FIFO", "timing.fragment_fifo"},
+                                                      {"LINE_BYTES", "cache.line_bytes"},
+                                                      {"CACHE_PORTS", "cache.ports"}};
 
 // The knob parameter `name` of any module stands for, or null.
 inline const char* knob_of(std::string_view name) {
@@ -49,7 +53,8 @@ inline const char* knob_of(std::string_view name) {
           std::span<const KnobParameter>(kLodParameters),
           std::span<const KnobParameter>(kTrilinearParameters),
           std::span<const KnobParameter>(kAddressParameters),
-          std::span<const KnobParameter>(kFifoParameters)})
+          std::span<const KnobParameter>(kFifoParameters),
+          std::span<const KnobParameter>(kMemoryParameters)})
         for (const KnobParameter& p : table)
             if (name == p.name) return p.knob;
     return nullptr;

@@ -6,7 +6,7 @@
 // The knobs are the scene's, or CONFIG's ('-': none). Writes into DIR (which must exist):
 //   perspective_seeds.hex  the perspective seed table, raw u1.persp.seed_bits
 //   lod_log2.hex           the LOD's log2 table log2(1 + i/2^k), raw u1.lod.log2_frac_bits
-//   perspective.ys, lod.ys, persp_lod.ys, trilinear.ys, address.ys
+//   perspective.ys, lod.ys, persp_lod.ys, trilinear.ys, address.ys, addr_filter.ys
 //                          the Yosys `chparam` setting each design's parameters to the knobs
 //                          (scripts/rtl_area.sh)
 // One entry a line, entry i on line i, in hex. Exit 2 on bad input (the model's message), no
@@ -86,7 +86,12 @@ int main(int argc, char** argv) {
                                         {texsim::rtl::kPerspectiveParameters,
                                          texsim::rtl::kLodParameters, texsim::rtl::kFifoParameters},
                                         "texsim_persp_lod")},
-        {dir + "/address.ys", chparam(model, {texsim::rtl::kAddressParameters}, "texsim_address")}};
+        {dir + "/address.ys", chparam(model, {texsim::rtl::kAddressParameters}, "texsim_address")},
+        {dir + "/addr_filter.ys",
+         chparam(model,
+                 {texsim::rtl::kAddressParameters, texsim::rtl::kTrilinearParameters,
+                  texsim::rtl::kFifoParameters, texsim::rtl::kMemoryParameters},
+                 "texsim_addr_filter")}};
     try {
         texsim::write_outputs(outputs);
     } catch (const texsim::InputError& e) {

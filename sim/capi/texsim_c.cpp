@@ -422,6 +422,50 @@ texsim_status texsim_fetch(const texsim_model* model, int32_t object, texsim_bin
     return TEXSIM_OK;
 }
 
+namespace {
+
+// The binding's uncompressed image (texsim_texture_words*), or null with the message set.
+const texsim::TextureImage* words_image(const texsim_model* model, int32_t object,
+                                        texsim_binding binding, const char* call) {
+    const texsim::BoundTexture* t = binding_of(model, object, binding);
+    if (!t) return nullptr;
+    if (t->image->setup.grid) {
+        last_error = std::string(call) + ": object " + std::to_string(object) + " binding " +
+                     std::to_string(int(binding)) +
+                     ": a block-compressed texture, whose memory is its blocks, not texel words";
+        return nullptr;
+    }
+    return t->image;
+}
+
+} // namespace
+
+texsim_status texsim_texture_words_count(const texsim_model* model, int32_t object,
+                                         texsim_binding binding, uint32_t* count) {
+    const texsim::TextureImage* m =
+        words_image(model, object, binding, "texsim_texture_words_count");
+    if (!m) return TEXSIM_BAD_ARGUMENT;
+    if (!count) return fail(TEXSIM_BAD_ARGUMENT, "texsim_texture_words_count: null count");
+    *count = uint32_t(m->words.size());
+    return TEXSIM_OK;
+}
+
+texsim_status texsim_texture_words(const texsim_model* model, int32_t object,
+                                   texsim_binding binding, uint32_t first, uint32_t count,
+                                   uint32_t* out) {
+    const texsim::TextureImage* m = words_image(model, object, binding, "texsim_texture_words");
+    if (!m) return TEXSIM_BAD_ARGUMENT;
+    if (!out && count != 0) return fail(TEXSIM_BAD_ARGUMENT, "texsim_texture_words: null out");
+    const std::uint64_t end = std::uint64_t(first) + count;
+    if (end > m->words.size())
+        return fail(TEXSIM_BAD_ARGUMENT, "texsim_texture_words: words " + std::to_string(first) +
+                                             " ... " + std::to_string(end) +
+                                             " reach past the image's " +
+                                             std::to_string(m->words.size()));
+    for (uint32_t k = 0; k < count; ++k) out[k] = m->words[std::size_t(first) + k];
+    return TEXSIM_OK;
+}
+
 texsim_status texsim_pixel(const texsim_model* model, int32_t x, int32_t y, texsim_pixel_out* out) {
     if (!model || !out) return fail(TEXSIM_BAD_ARGUMENT, "texsim_pixel: null argument");
     const texsim::Scene& s = model->pipeline.scene();
