@@ -307,3 +307,19 @@ rtl_stage(addr_filter planted - 0 ${RTL_ADDR_FILTER_DEFAULT_KNOBS})
 rtl_cosim_tests(addr_filter CONFIGS default alt FIELD addr_filter.f_word0
                 TRACED addr_filter.o0.texture f_word0 SCENES ${rtl_address_wraps}
                 TRACED_PIXELS 1792:1830)
+# The port served by a memory of a fixed latency instead (addr_filter_cosim --memory-latency N,
+# not the timing model's code): at latency 1 with a cache that holds every texture's image
+# (rtl/configs/addr_filter_fixed.json: 1 MiB) it is the timing model's warm cache, compared cycle
+# for cycle; at 25 cycles, a memory the timing model lacks, the values alone.
+add_test(NAME rtl.cosim.addr_filter.fixed_latency
+         COMMAND ${addr_filter_default_cosim_command} ${rtl_address_wraps} --memory-latency 1
+                 --config ${PROJECT_SOURCE_DIR}/rtl/configs/addr_filter_fixed.json
+         WORKING_DIRECTORY ${addr_filter_default_cosim_dir})
+set_tests_properties(rtl.cosim.addr_filter.fixed_latency PROPERTIES LABELS rtl
+                     PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
+add_test(NAME rtl.cosim.addr_filter.fixed_latency_values
+         COMMAND $<TARGET_FILE:addr_filter_cosim_default> --memory-latency 25
+                 ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json ${rtl_address_wraps}
+         WORKING_DIRECTORY ${addr_filter_default_cosim_dir})
+set_tests_properties(rtl.cosim.addr_filter.fixed_latency_values PROPERTIES LABELS rtl
+                     PASS_REGULAR_EXPRESSION "[1-9][0-9]* pixel passes, 0 mismatching fields, cycles not compared")

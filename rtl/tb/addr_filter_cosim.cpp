@@ -16,7 +16,10 @@
 //
 //   addr_filter_cosim [--config FILE] [--seed N] [--max-report N] [--trace PREFIX]
 //                     [--vcd PREFIX] SCENE...
+#include <algorithm>
 #include <array>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -28,7 +31,7 @@
 #include "cosim_harness.hpp"
 #include "stage_ports.hpp"
 #include "texsim/config.hpp"
-#include "texsim/scene.hpp"
+#include "texsim/error.hpp"
 #include "timing/memory_model.hpp"
 #include "timing/stage_timing.hpp"
 #include "timing/tag_check.hpp"
@@ -73,10 +76,42 @@ void add_lines(const std::array<std::uint32_t, 8>& word, unsigned fetch, int lin
             lines.add_distinct(std::uint64_t(word[std::size_t(k)]) * 4 / std::uint64_t(line_bytes));
 }
 
+// What serves the chain's memory port (docs/rtl.md): each cycle, before the chain's logic
+// settles, the response it may take (the oldest accepted request's texels, once they are
+// there); then, with the request port as it settled, whether the request is accepted; then,
+// if the chain took the response, taken().
+class TexelMemory {
+public:
+    virtual ~TexelMemory() = default;
+    virtual bool response(std::uint64_t t, std::array<std::uint32_t, 8>& data) const = 0;
+    virtual bool request(std::uint64_t t, bool valid, const std::array<std::uint32_t, 8>& word,
+                         unsigned fetch) = 0;
+    virtual void taken(std::uint64_t t) = 0;
+    // The k-th request, if the chain made it; whether all its lines hit.
+    const Request* at(std::uint64_t k) const {
+        return k < requests_.size() ? &requests_[std::size_t(k)] : nullptr;
+    }
+    virtual bool all_hits(std::uint64_t k) const = 0;
+
+protected:
+    // A new request's record: its texels from the image (0 where not read, or past the image).
+    const Request& record(const TexelImage& image, const std::array<std::uint32_t, 8>& word,
+                          unsigned fetch) {
+        Request r;
+        r.word = word;
+        r.fetch = std::uint8_t(fetch);
+        for (std::size_t k = 0; k < 8; ++k)
+            if ((fetch >> k & 1) && word[k] < image.words.size()) r.data[k] = image.words[word[k]];
+        requests_.push_back(r);
+        return requests_.back();
+    }
+    std::vector<Request> requests_;
+};
+
 // The memory port served by the timing model's tag check, cache and memory: a request is
 // accepted in the cycle its tag check is done, its texels are there from the cycle its fragment
 // FIFO entry is visible, and the response is taken in order.
-class TimedTexelMemory {
+class TimedTexelMemory final : public TexelMemory {
 public:
     TimedTexelMemory(std::shared_ptr<const TexelImage> image, std::size_t pixels)
         : image_(std::move(image)), timing_(texsim::timing::stage_timing(image_->hardware)),
@@ -87,29 +122,21 @@ public:
                   int(image_->hardware.cache_line_bytes)),
           tag_(timing_, &requests_in_, &fragments_, &cache_, &memory_), pool_(pixels + 1) {}
 
-    // Cycle t, before the chain's logic settles: the response it may take.
-    bool response(std::uint64_t t, std::array<std::uint32_t, 8>& data) const {
+    bool response(std::uint64_t t, std::array<std::uint32_t, 8>& data) const override {
         if (!fragments_.can_pop(t)) return false;
         data = requests_[std::size_t(fragments_.front().seq)].data;
         return true;
     }
-    // Cycle t with the chain's request port as it settled: whether the memory accepts.
     bool request(std::uint64_t t, bool valid, const std::array<std::uint32_t, 8>& word,
-                 unsigned fetch) {
+                 unsigned fetch) override {
         if (valid && !pending_) {
             // A new request: its texels from the image, its lines to the tag check.
-            Request r;
-            r.word = word;
-            r.fetch = std::uint8_t(fetch);
-            for (std::size_t k = 0; k < 8; ++k)
-                if ((fetch >> k & 1) && word[k] < image_->words.size())
-                    r.data[k] = image_->words[word[k]];
             texsim::timing::TimedPixel& x = pool_.fresh_next();
             add_lines(word, fetch, int(image_->hardware.cache_line_bytes), x.work.lines);
             x.lines_ii = timing_.lines_interval(x.work.lines.size());
             pool_.commit_next();
             requests_in_.push({requests_.size(), t}, t);
-            requests_.push_back(r);
+            record(*image_, word, fetch);
             pending_ = true;
         }
         if (tag_.step<false>(t, pool_, nullptr, nullptr) & texsim::timing::TagCheck::kPushed) {
@@ -118,12 +145,8 @@ public:
         }
         return false;
     }
-    void taken(std::uint64_t t) { fragments_.pop(t); }
-    // The request of the k-th pixel, if the chain made it; whether all its lines hit.
-    const Request* at(std::uint64_t k) const {
-        return k < requests_.size() ? &requests_[std::size_t(k)] : nullptr;
-    }
-    bool all_hits(std::uint64_t k) const { return pool_.at(k).all_hits; }
+    void taken(std::uint64_t t) override { fragments_.pop(t); }
+    bool all_hits(std::uint64_t k) const override { return pool_.at(k).all_hits; }
 
 private:
     std::shared_ptr<const TexelImage> image_;
@@ -134,8 +157,51 @@ private:
     texsim::timing::MemoryModel memory_;
     texsim::timing::TagCheck tag_;
     texsim::timing::TransactionPool pool_;
-    std::vector<Request> requests_;
     bool pending_ = false; // a request given to the tag check and not yet accepted
+};
+
+// A memory of a fixed latency, as an architect's own model would serve the port: a request is
+// accepted after a tag array of cache.ports lines a cycle has looked up its distinct lines
+// (max(1, ⌈lines / ports⌉) cycles from the first cycle it is presented), and its texels are
+// there `latency` cycles after it was accepted; every lookup hits. Not the timing model's code:
+// at latency 1 it is what the timing model does with a cache that holds the whole image (a
+// warm cache: the texels are usable the cycle after the tag check), which the co-simulation
+// then checks cycle for cycle.
+class FixedLatencyMemory final : public TexelMemory {
+public:
+    FixedLatencyMemory(std::shared_ptr<const TexelImage> image, int latency)
+        : image_(std::move(image)), latency_(std::uint64_t(latency)) {}
+    bool response(std::uint64_t t, std::array<std::uint32_t, 8>& data) const override {
+        if (head_ == ready_.size() || ready_[head_] > t) return false;
+        data = requests_[head_].data;
+        return true;
+    }
+    bool request(std::uint64_t t, bool valid, const std::array<std::uint32_t, 8>& word,
+                 unsigned fetch) override {
+        if (!valid) return false;
+        if (!pending_) {
+            texsim::timing::LineList lines;
+            add_lines(word, fetch, int(image_->hardware.cache_line_bytes), lines);
+            const int ports = int(image_->hardware.cache_ports);
+            accept_at_ = t + std::uint64_t(std::max(1, (lines.size() + ports - 1) / ports)) - 1;
+            record(*image_, word, fetch);
+            pending_ = true;
+        }
+        if (t < accept_at_) return false;
+        ready_.push_back(t + latency_);
+        pending_ = false;
+        return true;
+    }
+    void taken(std::uint64_t) override { ++head_; }
+    bool all_hits(std::uint64_t) const override { return true; }
+
+private:
+    std::shared_ptr<const TexelImage> image_;
+    std::uint64_t latency_;
+    std::vector<std::uint64_t> ready_; // per accepted request, the cycle its texels are there
+    std::size_t head_ = 0;             // the oldest request not taken
+    bool pending_ = false;             // a request presented and not yet accepted
+    std::uint64_t accept_at_ = 0;
 };
 
 // The chain's fields: the request port's (the address stage's addresses, as words), then the
@@ -158,9 +224,9 @@ class ChainRtl final : public texsim::rtl::StageRtl {
 public:
     ChainRtl(const texsim_address_constants& c, const texsim_filter_constants& fc,
              std::shared_ptr<const std::vector<ChainPixel>> pixels,
-             std::shared_ptr<const TexelImage> image)
+             std::unique_ptr<TexelMemory> memory)
         : top_(std::make_unique<Vtexsim_addr_filter>(context_.get(), "texsim")),
-          pixels_(std::move(pixels)), memory_(std::move(image), pixels_->size()) {
+          pixels_(std::move(pixels)), memory_(std::move(memory)) {
         top_->setup_width = std::uint16_t(c.width);
         top_->setup_height = std::uint16_t(c.height);
         top_->setup_wrap_s = c.wrap_s;
@@ -193,25 +259,25 @@ public:
         // The memory's side of cycle t: the response first (it does not depend on this cycle's
         // request), then whether the request the chain settled on is accepted.
         std::array<std::uint32_t, 8> data{};
-        const bool response = memory_.response(t_, data);
+        const bool response = memory_->response(t_, data);
         top_->mem_rsp_valid = response;
         for (int k = 0; k < 8; ++k) top_->mem_rsp_data[k] = data[std::size_t(k)];
         top_->mem_req_ready = 0;
         top_->eval();
         std::array<std::uint32_t, 8> word{};
         for (int k = 0; k < 8; ++k) word[std::size_t(k)] = top_->mem_req_word[k];
-        if (memory_.request(t_, top_->mem_req_valid, word, top_->mem_req_fetch)) {
+        if (memory_->request(t_, top_->mem_req_valid, word, top_->mem_req_fetch)) {
             top_->mem_req_ready = 1;
             top_->eval();
         }
-        if (response && top_->mem_rsp_ready) memory_.taken(t_);
+        if (response && top_->mem_rsp_ready) memory_->taken(t_);
         handing_ = top_->out_valid && out_ready;
     }
     bool in_ready() const override { return top_->in_ready; }
     bool out_valid() const override { return top_->out_valid; }
     void outputs(std::int64_t* f) const override {
         // The pixel handed on is the handed_-th: its request (in order) and the filter's output.
-        const Request* r = memory_.at(handed_);
+        const Request* r = memory_->at(handed_);
         for (int k = 0; k < 8; ++k) f[k] = r ? std::int64_t(r->word[std::size_t(k)]) : -1;
         f[8] = r ? r->fetch : -1;
         for (int c = 0; c < 4; ++c) {
@@ -225,13 +291,13 @@ public:
         handed_ += handing_ ? 1 : 0;
         ++t_;
     }
-    const TimedTexelMemory& memory() const { return memory_; }
+    const TexelMemory& memory() const { return *memory_; }
 
 private:
     std::unique_ptr<VerilatedContext> context_ = std::make_unique<VerilatedContext>();
     std::unique_ptr<Vtexsim_addr_filter> top_;
     std::shared_ptr<const std::vector<ChainPixel>> pixels_; // per pixel, scanline order
-    TimedTexelMemory memory_;
+    std::unique_ptr<TexelMemory> memory_;
     std::uint64_t t_ = 0;      // the cycle drive() is in
     bool handing_ = false;     // a pixel leaves in this cycle
     std::uint64_t handed_ = 0; // pixels handed on before this cycle
@@ -239,6 +305,8 @@ private:
 
 class AddrFilterCosim final : public texsim::rtl::StageCosim {
 public:
+    // 0: the timing model's memory; else a fixed latency (FixedLatencyMemory).
+    explicit AddrFilterCosim(int fixed_latency) : fixed_latency_(fixed_latency) {}
     const char* tool() const override { return "addr_filter_cosim"; }
     const char* stage() const override { return "address"; }
     const char* next_stage() const override { return "contour"; }
@@ -309,7 +377,12 @@ public:
             pixels_ = pixels;
         }
         width_ = width;
-        auto rtl = std::make_unique<ChainRtl>(c, fc, pixels_, image_);
+        std::unique_ptr<TexelMemory> memory;
+        if (fixed_latency_ > 0)
+            memory = std::make_unique<FixedLatencyMemory>(image_, fixed_latency_);
+        else
+            memory = std::make_unique<TimedTexelMemory>(image_, pixels_->size());
+        auto rtl = std::make_unique<ChainRtl>(c, fc, pixels_, std::move(memory));
         rtl_ = rtl.get();
         return rtl;
     }
@@ -348,6 +421,28 @@ public:
         w.level = a.fine.level;
     }
 
+    // The timing model of a memory of latency 1: a cache that holds the whole image before the
+    // pass, so that every lookup hits (its lines contiguous from 0: each set receives at most
+    // its ways' lines when the cache has as many lines as the image).
+    void warm(texsim::timing::TexelCache& cache) const override {
+        if (fixed_latency_ != 1) return;
+        const std::uint64_t lines =
+            (std::uint64_t(image_->words.size()) * 4 + std::uint64_t(line_bytes_) - 1) /
+            std::uint64_t(line_bytes_);
+        const std::uint64_t room = std::uint64_t(cache.sets()) * std::uint64_t(cache.ways());
+        if (lines > room)
+            throw texsim::InputError(
+                "--memory-latency",
+                "the texture's image is " + std::to_string(lines) + " lines, the cache (" +
+                    "cache.size_kib " + std::to_string(image_->hardware.cache_size_kib) +
+                    ") holds " + std::to_string(room) +
+                    ": the timing model's memory has a fixed latency only with a cache that "
+                    "holds the whole image (rtl/configs/addr_filter_fixed.json)");
+        for (std::uint64_t l = 0; l < lines; ++l) cache.warm(l);
+    }
+    // The timing model's memory has a fixed latency of 1 (a warm cache) and no other.
+    bool cycles_compared() const override { return fixed_latency_ <= 1; }
+
 private:
     // Bit k: texel k is read (not the border's; the coarse level only where two_levels).
     static unsigned fetch_mask(const texsim_address_out& a) {
@@ -362,11 +457,33 @@ private:
     int width_ = 1;
     int line_bytes_ = 64;
     const ChainRtl* rtl_ = nullptr;
+    int fixed_latency_ = 0;
 };
 
 } // namespace
 
+// Its own option, then the harness's (cosim_harness.hpp):
+//   --memory-latency N   serve the port at a fixed latency of N ≥ 1 cycles (FixedLatencyMemory)
+//                        instead of the timing model's cache and memory
 int main(int argc, char** argv) {
-    AddrFilterCosim stage;
-    return texsim::rtl::cosim_main(stage, argc, argv);
+    int fixed_latency = 0;
+    std::vector<char*> args;
+    for (int i = 0; i < argc; ++i) {
+        if (std::string(argv[i]) == "--memory-latency" && i + 1 < argc) {
+            char* end = nullptr;
+            const long v = std::strtol(argv[++i], &end, 10);
+            if (*argv[i] == '\0' || *end != '\0' || v < 1 || v > 10000) {
+                std::fprintf(stderr,
+                             "addr_filter_cosim: --memory-latency: bad value '%s' (1 ... 10000 "
+                             "cycles)\n",
+                             argv[i]);
+                return 2;
+            }
+            fixed_latency = int(v);
+        } else {
+            args.push_back(argv[i]);
+        }
+    }
+    AddrFilterCosim stage(fixed_latency);
+    return texsim::rtl::cosim_main(stage, int(args.size()), args.data());
 }

@@ -226,16 +226,20 @@ public:
         for (std::size_t i = 0; i < tallies_.size(); ++i)
             hard += (i ? ", " : "") + std::to_string(counts_.tallies[i] - before.tallies[i]) + " " +
                     tallies_[i];
-        std::printf("%s: %s: %d lookups, %llu pixel passes (%s), %llu mismatching fields, %llu "
-                    "cycle differences\n",
+        std::printf("%s: %s: %d lookups, %llu pixel passes (%s), %llu mismatching fields, %s\n",
                     st_.tool(), scene_path.c_str(), lookups,
                     (unsigned long long)(counts_.pixels - before.pixels), hard.c_str(),
                     (unsigned long long)(counts_.field_mismatches - before.field_mismatches),
-                    (unsigned long long)(counts_.cycle_differences - before.cycle_differences));
+                    cycles_text(counts_.cycle_differences - before.cycle_differences).c_str());
         return 0;
     }
 
     const Counts& counts() const { return counts_; }
+    // "N cycle differences", or that the cycles were not compared.
+    std::string cycles_text(std::uint64_t differences) const {
+        return st_.cycles_compared() ? std::to_string(differences) + " cycle differences"
+                                     : "cycles not compared (a memory the timing model lacks)";
+    }
 
 private:
     // The design's input is a filter stage's (the waveforms' filter_level: the RTL's side
@@ -358,6 +362,7 @@ private:
                                                  int(hardware_.cache_ways), line_bytes);
             memory = std::make_unique<MemoryModel>(timing_.memory_latency, timing_.line_transfer,
                                                    timing_.max_outstanding, line_bytes);
+            st_.warm(*cache);
             tag = std::make_unique<TagCheck>(timing_, tag_in.get(), fifos[read_at].get(),
                                              cache.get(), memory.get());
         }
@@ -468,6 +473,7 @@ private:
                 waves->handed_on[i] = std::max(rtl_out[i], model_out[i]);
             }
         }
+        if (!st_.cycles_compared()) return;
         compare_cycles(object, binding, run, "accepted", rtl_in, model_in, n, model_accepted);
         compare_cycles(object, binding, run, "handed on", rtl_out, model_out, rtl_done, model_done);
         // Free-running, FIFOs of two or more entries sustain one pixel a cycle (one entry: one
@@ -689,9 +695,9 @@ int cosim_main(StageCosim& stage, int argc, char** argv) {
         return 1;
     }
     const Counts& c = cosim.counts();
-    std::printf("%s: %llu pixel passes, %llu mismatching fields, %llu cycle differences\n", tool,
+    std::printf("%s: %llu pixel passes, %llu mismatching fields, %s\n", tool,
                 (unsigned long long)c.pixels, (unsigned long long)c.field_mismatches,
-                (unsigned long long)c.cycle_differences);
+                cosim.cycles_text(c.cycle_differences).c_str());
     return c.field_mismatches == 0 && c.cycle_differences == 0 && c.pixels > 0 ? 0 : 1;
 }
 

@@ -23,6 +23,7 @@
 #include "texsim/texsim.h"
 #include "texsim/trace.hpp"
 #include "timing/pipe_stage.hpp"
+#include "timing/texel_cache.hpp"
 
 namespace texsim::rtl {
 
@@ -87,6 +88,12 @@ public:
         (void)seq;
         (void)w;
     }
+    // The lines the timing model's texel cache holds before each pass (a tag check's, above):
+    // none unless the design's memory is one the timing model has only with a warm cache.
+    virtual void warm(timing::TexelCache& cache) const { (void)cache; }
+    // Whether the cycles are compared with the timing model's: not for a memory the timing
+    // model does not have (the values still are).
+    virtual bool cycles_compared() const { return true; }
 };
 
 // The command line of docs/rtl.md:
