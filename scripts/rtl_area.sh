@@ -5,7 +5,7 @@
 #   scripts/rtl_area.sh [BUILD_DIR] [CONFIG.json] [STAGE...]
 # CONFIG: a hardware configuration (docs/configuration.md); none or '-': the default knobs.
 # STAGE: perspective, lod, trilinear, address (default: the four), or persp_lod (the first two
-# chained through a FIFO).
+# chained through a FIFO), or addr_filter (the address stage → texel memory port → trilinear).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
@@ -27,7 +27,9 @@ for stage in "${stages[@]}"; do
     perspective|lod|trilinear|address) files="$src/common/texsim_pipe_control.sv $src/$stage/texsim_$stage.sv" ;;
     persp_lod) files="$src/common/texsim_pipe_control.sv $src/common/texsim_fifo.sv
       $src/perspective/texsim_perspective.sv $src/lod/texsim_lod.sv $src/chain/texsim_persp_lod.sv" ;;
-    *) echo "rtl_area.sh: no design '$stage' (perspective, lod, trilinear, address, persp_lod)" >&2; exit 2 ;;
+    addr_filter) files="$src/common/texsim_pipe_control.sv $src/common/texsim_fifo.sv
+      $src/address/texsim_address.sv $src/trilinear/texsim_trilinear.sv $src/chain/texsim_addr_filter.sv" ;;
+    *) echo "rtl_area.sh: no design '$stage' (perspective, lod, trilinear, address, persp_lod, addr_filter)" >&2; exit 2 ;;
   esac
   files=$(echo $files)
   # The design reads its ROM file relative to the working directory, as under Verilator.
