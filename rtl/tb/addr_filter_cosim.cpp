@@ -14,8 +14,11 @@
 // addr_filter.oOBJECT.BINDING per lookup. Waveforms: texsim.address (the chain's input) and
 // texsim.contour (its output FIFO's consumer).
 //
-//   addr_filter_cosim [--config FILE] [--seed N] [--max-report N] [--trace PREFIX]
-//                     [--vcd PREFIX] SCENE...
+// With --memory-latency N the port is served by a memory of a fixed latency instead
+// (FixedLatencyMemory), compared cycle for cycle with the timing model's warm cache at N = 1.
+//
+//   addr_filter_cosim [--memory-latency N] [--config FILE] [--seed N] [--max-report N]
+//                     [--trace PREFIX] [--vcd PREFIX [--vcd-pixels FIRST:LAST]] SCENE...
 #include <algorithm>
 #include <array>
 #include <cstdio>
