@@ -99,7 +99,8 @@ function(rtl_stage stage name config plant)
     set(config_dep ${config_arg})
   endif()
   set(roms ${dir}/perspective_seeds.hex ${dir}/lod_log2.hex ${dir}/perspective.ys ${dir}/lod.ys
-      ${dir}/persp_lod.ys ${dir}/trilinear.ys ${dir}/contour_gamma.hex ${dir}/contour.ys)
+      ${dir}/persp_lod.ys ${dir}/trilinear.ys ${dir}/contour_gamma.hex ${dir}/contour.ys
+      ${dir}/address.ys ${dir}/addr_filter.ys)
   add_custom_command(OUTPUT ${roms}
                      COMMAND rtl_roms ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json
                              ${config_arg} ${dir}
@@ -133,7 +134,7 @@ endfunction()
 # The tests of a stage's co-simulation, on the builds rtl_stage() made (docs/rtl.md):
 #   rtl_cosim_tests(STAGE CONFIGS NAME... FIELD F [TRACED TRACE_STAGE TRACE_FIELD]
 #                   [SCENES EXTRA_SCENE...] [EQUAL_SCENE SCENE] [BINDING B]
-#                   [FAULT_SCENE SCENE])
+#                   [FAULT_SCENE SCENE] [TRACED_PIXELS FIRST:LAST])
 # - rtl.cosim.STAGE.NAME for each build NAME: every pixel of the stage's scenes (and the EXTRA
 #   ones) through the RTL, 0 mismatching fields and 0 cycle differences;
 # - planted_fault_caught: the `planted` build's bit is caught and named as the field F, its
@@ -141,14 +142,18 @@ endfunction()
 #   (under backpressure only, never free-running);
 # - planted_fault_traced (with TRACED): through the traces and waveforms, texsim diff names the
 #   pixel, TRACE_STAGE and TRACE_FIELD, and the RTL's handshake waveform differs from the
-#   timing model's;
+#   timing model's (in the pass's first cycles, or those of pixels FIRST … LAST);
 # - traces_and_waves_equal: without the faults the two traces of SCENE (plane_contour unless
 #   given) are equal, and so are the two waveforms, byte for byte.
 # BINDING: the lookup the faults are named in (0, the texture, unless given); FAULT_SCENE: the
 # scene of planted_fault_traced (plane_checker unless given).
 function(rtl_cosim_tests stage)
-  cmake_parse_arguments(T "" "FIELD;EQUAL_SCENE;BINDING;FAULT_SCENE" "CONFIGS;TRACED;SCENES"
-                        ${ARGN})
+  cmake_parse_arguments(T "" "FIELD;EQUAL_SCENE;BINDING;FAULT_SCENE;TRACED_PIXELS"
+                        "CONFIGS;TRACED;SCENES" ${ARGN})
+  set(traced_window "")
+  if(T_TRACED_PIXELS)
+    set(traced_window "--vcd-pixels ${T_TRACED_PIXELS}")
+  endif()
   if(NOT T_EQUAL_SCENE)
     set(T_EQUAL_SCENE ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json)
   endif()
@@ -174,7 +179,7 @@ function(rtl_cosim_tests stage)
     list(GET T_TRACED 0 trace_stage)
     list(GET T_TRACED 1 trace_field)
     add_test(NAME ${t}.planted_fault_traced
-             COMMAND sh -c "\"$1\" --trace planted --vcd planted ${T_FAULT_SCENE} > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage ${trace_stage} field ${trace_field}: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
+             COMMAND sh -c "\"$1\" --trace planted --vcd planted ${traced_window} ${T_FAULT_SCENE} > /dev/null; \"$2\" diff planted.rtl.trace planted.model.trace > diff.txt; rc=$?; cat diff.txt; [ $rc -eq 1 ] && grep -q '^pixel ([0-9]*, [0-9]*) stage ${trace_stage} field ${trace_field}: A=' diff.txt && ! cmp planted.rtl.vcd planted.model.vcd"
                      sh $<TARGET_FILE:${stage}_cosim_planted> $<TARGET_FILE:texsim>
              WORKING_DIRECTORY ${${stage}_planted_cosim_dir})
     set_tests_properties(${t}.planted_fault_traced PROPERTIES LABELS rtl)
@@ -320,3 +325,50 @@ rtl_cosim_tests(contour CONFIGS ${contour_configs} FIELD contour.delta BINDING 1
                 TRACED contour.o0.shape delta SCENES ${rtl_contour_planes}
                 EQUAL_SCENE ${rtl_contour_planes}
                 FAULT_SCENE ${PROJECT_SOURCE_DIR}/scenes/regress/plane_contour.json)
+
+# --- The address stage → texel memory port → trilinear stage ----------------------------------
+# The chain of the timing model's address, tag, fragment FIFO, read and filter stages, its memory
+# port served by the harness from the model's texture image at the timing model's latency per
+# lookup (its tag check, texel cache and memory; docs/rtl.md). The default knobs; another
+# setting (rtl/configs/addr_filter_alt.json: the address and trilinear alt knobs, FIFOs of two,
+# a fragment FIFO of 8, 32-byte lines, one cache port, a 2 KiB 2-way cache, memory latency 40,
+# 3 outstanding misses); the defaults with a planted fault in the memory path (bit 0 of the
+# fine texel 0's word address at the request port: its neighbour's word, in the same line) and
+# the trilinear stage's output register left out. Its scenes are the other stages' less the
+# block-compressed ones (plane_bc1, address_blocks.json): its read stage takes texel words and
+# has no block decoder, and the co-simulation refuses such a lookup.
+set(rtl_scene_paths_all ${rtl_scene_paths})
+list(REMOVE_ITEM rtl_scene_paths ${PROJECT_SOURCE_DIR}/scenes/regress/plane_bc1.json)
+set(rtl_addr_filter_extra ${PROJECT_SOURCE_DIR}/rtl/scenes/address_wraps.json)
+set(rtl_sources_addr_filter common/texsim_pipe_control.sv common/texsim_fifo.sv
+    address/texsim_address.sv trilinear/texsim_trilinear.sv chain/texsim_addr_filter.sv)
+set(RTL_ADDR_FILTER_DEFAULT_KNOBS ${RTL_ADDRESS_DEFAULT_KNOBS} GUARD_BITS=4 GAMMA_BITS=8
+    FILTER_LATENCY=4 BILINEAR_UNITS=1 FIFO_DEPTH=4 FRAGMENT_FIFO=256 LINE_BYTES=64 CACHE_PORTS=4)
+rtl_stage(addr_filter default - -1 ${RTL_ADDR_FILTER_DEFAULT_KNOBS})
+rtl_stage(addr_filter alt rtl/configs/addr_filter_alt.json -1 SUBTEXEL_BITS=5 LAYOUT=1
+          ADDRESS_LATENCY=4 GUARD_BITS=0 GAMMA_BITS=5 FILTER_LATENCY=2 BILINEAR_UNITS=2
+          FIFO_DEPTH=2 FRAGMENT_FIFO=8 LINE_BYTES=32 CACHE_PORTS=1)
+rtl_stage(addr_filter planted - 0 ${RTL_ADDR_FILTER_DEFAULT_KNOBS})
+set(rtl_scene_paths ${rtl_scene_paths_all})
+# The planted fault: named as the field addr_filter.f_word0 (and the colours it changes); the
+# missing output register shows in the waveforms of plane_checker's row 28 (pixels 1792 …),
+# where two-level pixels back the filter up.
+rtl_cosim_tests(addr_filter CONFIGS default alt FIELD addr_filter.f_word0
+                TRACED addr_filter.o0.texture f_word0 SCENES ${rtl_addr_filter_extra}
+                TRACED_PIXELS 1792:1830)
+# The port served by a memory of a fixed latency instead (addr_filter_cosim --memory-latency N,
+# not the timing model's code): at latency 1 with a cache that holds every texture's image
+# (rtl/configs/addr_filter_fixed.json: 1 MiB) it is the timing model's warm cache, compared cycle
+# for cycle; at 25 cycles, a memory the timing model lacks, the values alone.
+add_test(NAME rtl.cosim.addr_filter.fixed_latency
+         COMMAND ${addr_filter_default_cosim_command} ${rtl_addr_filter_extra} --memory-latency 1
+                 --config ${PROJECT_SOURCE_DIR}/rtl/configs/addr_filter_fixed.json
+         WORKING_DIRECTORY ${addr_filter_default_cosim_dir})
+set_tests_properties(rtl.cosim.addr_filter.fixed_latency PROPERTIES LABELS rtl
+                     PASS_REGULAR_EXPRESSION "pixel passes, 0 mismatching fields, 0 cycle differences")
+add_test(NAME rtl.cosim.addr_filter.fixed_latency_values
+         COMMAND $<TARGET_FILE:addr_filter_cosim_default> --memory-latency 25
+                 ${PROJECT_SOURCE_DIR}/scenes/regress/plane_checker.json ${rtl_addr_filter_extra}
+         WORKING_DIRECTORY ${addr_filter_default_cosim_dir})
+set_tests_properties(rtl.cosim.addr_filter.fixed_latency_values PROPERTIES LABELS rtl
+                     PASS_REGULAR_EXPRESSION "[1-9][0-9]* pixel passes, 0 mismatching fields, cycles not compared")

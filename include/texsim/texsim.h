@@ -277,6 +277,20 @@ texsim_status texsim_contour_setup(const texsim_model* model, int32_t object,
 texsim_status texsim_contour_gamma_table(const texsim_model* model, uint64_t* out, int32_t capacity,
                                          int32_t* count);
 
+/* --- The texel memory (version 6; rtl/chain/texsim_addr_filter.sv, docs/rtl.md) ---------------
+ * The binding's texture image as the model's fetch reads it (TextureImage::words, the layout
+ * address.layout): 32-bit words at word addresses (a texel's byte address / 4), each a texel
+ * packed R in the low byte, R | G<<8 | B<<16 | T<<24; slots that hold no texel are 0. What a
+ * testbench serves a memory port from. A block-compressed texture is refused
+ * (TEXSIM_BAD_ARGUMENT): its memory is its blocks, not texel words. */
+/* The image's size in words (image_bytes / 4, and one spare word after it). */
+texsim_status texsim_texture_words_count(const texsim_model* model, int32_t object,
+                                         texsim_binding binding, uint32_t* count);
+/* Words first … first + count − 1 into out[0 … count − 1]; a range past the image is refused. */
+texsim_status texsim_texture_words(const texsim_model* model, int32_t object,
+                                   texsim_binding binding, uint32_t first, uint32_t count,
+                                   uint32_t* out);
+
 #ifdef __cplusplus
 }
 #endif

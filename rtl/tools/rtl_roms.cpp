@@ -8,7 +8,8 @@
 //   lod_log2.hex           the LOD's log2 table log2(1 + i/2^k), raw u1.lod.log2_frac_bits
 //   contour_gamma.hex      the contour's linear γ' table 2^(k/256) − 1, raw u0.16 (empty with
 //                          contour.gamma = log2_fraction: that stage has no ROM)
-//   perspective.ys, lod.ys, persp_lod.ys, trilinear.ys, address.ys, contour.ys
+//   perspective.ys, lod.ys, persp_lod.ys, trilinear.ys, address.ys, contour.ys,
+//   addr_filter.ys
 //                          the Yosys `chparam` setting each design's parameters to the knobs
 //                          (scripts/rtl_area.sh)
 // One entry a line, entry i on line i, in hex. Exit 2 on bad input (the model's message), no
@@ -90,7 +91,12 @@ int main(int argc, char** argv) {
                                          texsim::rtl::kLodParameters, texsim::rtl::kFifoParameters},
                                         "texsim_persp_lod")},
         {dir + "/address.ys", chparam(model, {texsim::rtl::kAddressParameters}, "texsim_address")},
-        {dir + "/contour.ys", chparam(model, {texsim::rtl::kContourParameters}, "texsim_contour")}};
+        {dir + "/contour.ys", chparam(model, {texsim::rtl::kContourParameters}, "texsim_contour")},
+        {dir + "/addr_filter.ys",
+         chparam(model,
+                 {texsim::rtl::kAddressParameters, texsim::rtl::kTrilinearParameters,
+                  texsim::rtl::kFifoParameters, texsim::rtl::kMemoryParameters},
+                 "texsim_addr_filter")}};
     try {
         texsim::write_outputs(outputs);
     } catch (const texsim::InputError& e) {
