@@ -26,6 +26,11 @@
 // in flight. A block-compressed (dds) texture (setup_compressed) is split in its block grid,
 // offset by (du, dv) >> L, and addressed by its 4 × 4 blocks as the DDS stores them
 // (compressed_block_offset in texsim/address.hpp).
+// A level's side max(1, size >> L), as every mip chain is built (the model's mip_sizes).
+function automatic logic [15:0] texsim_level_size(input logic [15:0] size, input logic [3:0] level);
+    texsim_level_size = size >> level == '0 ? 16'd1 : size >> level;
+endfunction
+
 module texsim_address_footprint #(
     parameter int SUBTEXEL_BITS = 8
 ) (
@@ -107,10 +112,8 @@ module texsim_address_footprint #(
         alpha = nearest ? '0 : 8'((frac_u >> (fb - 5'(SUBTEXEL_BITS))) << (8 - SUBTEXEL_BITS));
         beta = nearest ? '0 : 8'((frac_v >> (fb - 5'(SUBTEXEL_BITS))) << (8 - SUBTEXEL_BITS));
         // The level's size max(1, size >> L).
-        size_s = width >> level;
-        size_t = height >> level;
-        if (size_s == '0) size_s = 16'd1;
-        if (size_t == '0) size_t = 16'd1;
+        size_s = texsim_level_size(width, level);
+        size_t = texsim_level_size(height, level);
         step = !nearest;
         {i1, i0} = wrap_pair(18'(first_u), step, size_s, wrap_s, masked_s);
         {j1, j0} = wrap_pair(18'(first_v), step, size_t, wrap_t, masked_t);
@@ -247,10 +250,8 @@ module texsim_address_layout #(
         addr[64+:32] = border[2] ? '0 : col0 + row1;
         addr[96+:32] = border[3] ? '0 : col1 + row1;
         if (compressed) begin
-            w = width >> level;
-            h = height >> level;
-            if (w == '0) w = 16'd1;
-            if (h == '0) h = 16'd1;
+            w = texsim_level_size(width, level);
+            h = texsim_level_size(height, level);
             row_blocks = 13'((17'(w) + 17'd3) >> 2);
             brow0 = block_row(j0, dv, h, row_blocks);
             brow1 = block_row(j1, dv, h, row_blocks);

@@ -230,18 +230,7 @@ public:
              std::unique_ptr<TexelMemory> memory)
         : top_(std::make_unique<Vtexsim_addr_filter>(context_.get(), "texsim")),
           pixels_(std::move(pixels)), memory_(std::move(memory)) {
-        top_->setup_width = std::uint16_t(c.width);
-        top_->setup_height = std::uint16_t(c.height);
-        top_->setup_wrap_s = c.wrap_s;
-        top_->setup_wrap_t = c.wrap_t;
-        top_->setup_masked_s = c.masked_s;
-        top_->setup_masked_t = c.masked_t;
-        top_->setup_filter = c.filter;
-        top_->setup_last_level = std::uint8_t(c.levels - 1);
-        for (int r = 0; r < TEXSIM_MAX_LEVELS; ++r) {
-            top_->setup_region_base[r] = c.region_base[r];
-            top_->setup_row_pitch[r] = c.row_pitch[r];
-        }
+        texsim::rtl::load_address_setup(*top_, c);
         top_->setup_border = std::uint32_t(fc.border[0]) | std::uint32_t(fc.border[1]) << 8 |
                              std::uint32_t(fc.border[2]) << 16 | std::uint32_t(fc.border[3]) << 24;
         top_->mem_req_ready = 0;

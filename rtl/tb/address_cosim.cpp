@@ -78,19 +78,8 @@ class AddressRtl final : public texsim::rtl::StageRtl {
 public:
     AddressRtl(const texsim_address_constants& c, std::vector<AddressIn> in)
         : top_(std::make_unique<Vtexsim_address>(context_.get())), in_(std::move(in)) {
-        top_->setup_width = std::uint16_t(c.width);
-        top_->setup_height = std::uint16_t(c.height);
-        top_->setup_wrap_s = c.wrap_s;
-        top_->setup_wrap_t = c.wrap_t;
-        top_->setup_masked_s = c.masked_s;
-        top_->setup_masked_t = c.masked_t;
-        top_->setup_filter = c.filter;
-        top_->setup_last_level = std::uint8_t(c.levels - 1);
-        for (int r = 0; r < TEXSIM_MAX_LEVELS; ++r) {
-            top_->setup_region_base[r] = c.region_base[r];
-            top_->setup_row_pitch[r] = c.row_pitch[r];
-            top_->setup_block_base[r] = c.block_base[r];
-        }
+        texsim::rtl::load_address_setup(*top_, c);
+        for (int l = 0; l < TEXSIM_MAX_LEVELS; ++l) top_->setup_block_base[l] = c.block_base[l];
         top_->setup_compressed = c.compressed;
         top_->setup_grid_du = c.grid_du;
         top_->setup_grid_dv = c.grid_dv;

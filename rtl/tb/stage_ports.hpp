@@ -1,6 +1,6 @@
 // What the stage co-simulations share about their Verilated ports and the model's side
-// (docs/rtl.md): loading a lookup's perspective rows and LOD constants into any top that has
-// the stage's ports (a stage alone, or chained), its reset, reading the LOD's outputs, and the
+// (docs/rtl.md): loading a lookup's perspective rows, LOD and address constants into any top that
+// has the stage's ports (a stage alone, or chained), its reset, reading the LOD's outputs, and the
 // LOD's fields, tallies and model outputs. Templates over the Verilated top: each build's
 // class differs, its port names do not.
 #pragma once
@@ -46,6 +46,24 @@ void load_lod_constants(Top& top, const texsim_lod_constants& c) {
     top.setup_height = std::uint16_t(c.height);
     top.setup_trilinear = c.trilinear;
     top.setup_last_level = std::uint8_t(c.levels - 1);
+}
+
+// The address stage's constants of a lookup (texsim_address_setup), uncompressed part: the
+// level sizes, wraps, filter, levels and each region's base and pitch.
+template <class Top>
+void load_address_setup(Top& top, const texsim_address_constants& c) {
+    top.setup_width = std::uint16_t(c.width);
+    top.setup_height = std::uint16_t(c.height);
+    top.setup_wrap_s = c.wrap_s;
+    top.setup_wrap_t = c.wrap_t;
+    top.setup_masked_s = c.masked_s;
+    top.setup_masked_t = c.masked_t;
+    top.setup_filter = c.filter;
+    top.setup_last_level = std::uint8_t(c.levels - 1);
+    for (int r = 0; r < TEXSIM_MAX_LEVELS; ++r) {
+        top.setup_region_base[r] = c.region_base[r];
+        top.setup_row_pitch[r] = c.row_pitch[r];
+    }
 }
 
 // One clock edge with reset asserted and nothing offered or taken, then reset released.
