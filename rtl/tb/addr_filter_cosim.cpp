@@ -45,10 +45,9 @@
 namespace {
 
 using texsim::rtl::bits;
-
-void throw_on_error(texsim_status s) {
-    if (s != TEXSIM_OK) throw std::runtime_error(texsim_last_error());
-}
+using texsim::rtl::model_front;
+using texsim::rtl::ModelFront;
+using texsim::rtl::throw_on_error;
 
 // A pixel's inputs (the perspective and LOD stages' outputs) and the model's address for it.
 struct ChainPixel {
@@ -242,11 +241,7 @@ public:
         const ChainPixel& p = (*pixels_)[in_valid ? seq : 0];
         top_->clk = 0;
         top_->in_valid = in_valid;
-        top_->in_u = std::uint32_t(bits(p.u_raw, 24));
-        top_->in_v = std::uint32_t(bits(p.v_raw, 24));
-        top_->in_fine = p.lod.fine;
-        top_->in_coarse = p.lod.coarse;
-        top_->in_gamma = std::uint8_t(p.lod.gamma_raw);
+        texsim::rtl::drive_address_inputs(*top_, p.u_raw, p.v_raw, p.lod);
         top_->out_ready = out_ready;
         // The memory's side of cycle t: the response first (it does not depend on this cycle's
         // request), then whether the request the chain settled on is accepted.
@@ -353,17 +348,13 @@ public:
             pixels->reserve(std::size_t(width) * std::size_t(height));
             for (int y = 0; y < height; ++y)
                 for (int x = 0; x < width; ++x) {
-                    texsim_numerators num{};
-                    texsim_perspective_out p{};
+                    const ModelFront front = model_front(model, object, binding, x, y);
                     ChainPixel px{};
-                    throw_on_error(texsim_numerators_at(model, object, binding, x, y, &num));
-                    throw_on_error(texsim_perspective(model, object, binding, &num, &p));
-                    throw_on_error(
-                        texsim_lod(model, object, binding, p.w_mant_raw, p.w_exp, x, y, &px.lod));
-                    px.u_raw = p.u_raw;
-                    px.v_raw = p.v_raw;
-                    throw_on_error(texsim_address(model, object, binding, p.u_raw, p.v_raw, &px.lod,
-                                                  &px.address));
+                    px.lod = front.lod;
+                    px.u_raw = front.persp.u_raw;
+                    px.v_raw = front.persp.v_raw;
+                    throw_on_error(texsim_address(model, object, binding, px.u_raw, px.v_raw,
+                                                  &px.lod, &px.address));
                     pixels->push_back(px);
                 }
             pixels_ = pixels;

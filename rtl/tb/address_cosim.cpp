@@ -91,11 +91,7 @@ public:
         const AddressIn& p = in_[in_valid ? seq : 0];
         top_->clk = 0;
         top_->in_valid = in_valid;
-        top_->in_u = std::uint32_t(bits(p.u_raw, 24));
-        top_->in_v = std::uint32_t(bits(p.v_raw, 24));
-        top_->in_fine = p.lod.fine;
-        top_->in_coarse = p.lod.coarse;
-        top_->in_gamma = std::uint8_t(p.lod.gamma_raw);
+        texsim::rtl::drive_address_inputs(*top_, p.u_raw, p.v_raw, p.lod);
         top_->out_ready = out_ready;
         top_->eval();
     }
@@ -186,17 +182,9 @@ public:
         in.reserve(std::size_t(width) * std::size_t(height));
         for (int y = 0; y < height; ++y)
             for (int x = 0; x < width; ++x) {
-                texsim_numerators num{};
-                texsim_perspective_out p{};
-                AddressIn a{};
-                if (texsim_numerators_at(model, object, binding, x, y, &num) != TEXSIM_OK ||
-                    texsim_perspective(model, object, binding, &num, &p) != TEXSIM_OK ||
-                    texsim_lod(model, object, binding, p.w_mant_raw, p.w_exp, x, y, &a.lod) !=
-                        TEXSIM_OK)
-                    throw std::runtime_error(texsim_last_error());
-                a.u_raw = p.u_raw;
-                a.v_raw = p.v_raw;
-                in.push_back(a);
+                const texsim::rtl::ModelFront front =
+                    texsim::rtl::model_front(model, object, binding, x, y);
+                in.push_back(AddressIn{front.persp.u_raw, front.persp.v_raw, front.lod});
             }
         in_ = in;
         width_ = width;

@@ -24,16 +24,16 @@
 
 namespace {
 
+using texsim::rtl::model_front;
+using texsim::rtl::ModelFront;
+using texsim::rtl::throw_on_error;
+
 // A pixel's input to the stage, as the model's stages give it.
 struct ContourPixel {
     std::uint16_t t_raw;     // Blend raw u8.8
     std::int32_t lambda_raw; // the stage's λ, s5.8
     std::uint8_t inside[4], outside[4];
 };
-
-void throw_on_error(texsim_status s) {
-    if (s != TEXSIM_OK) throw std::runtime_error(texsim_last_error());
-}
 
 std::uint32_t packed(const std::uint8_t (&c)[4]) {
     return std::uint32_t(c[0]) | std::uint32_t(c[1]) << 8 | std::uint32_t(c[2]) << 16 |
@@ -43,14 +43,12 @@ std::uint32_t packed(const std::uint8_t (&c)[4]) {
 // The filtered lookup of `binding` at (x, y) through the model's stages, and its LOD output.
 texsim_filter_out lookup(texsim_model* model, int object, texsim_binding binding, int x, int y,
                          texsim_lod_out& l) {
-    texsim_numerators num{};
-    texsim_perspective_out p{};
+    const ModelFront front = model_front(model, object, binding, x, y);
     texsim_address_out a{};
     texsim_filter_out f{};
-    throw_on_error(texsim_numerators_at(model, object, binding, x, y, &num));
-    throw_on_error(texsim_perspective(model, object, binding, &num, &p));
-    throw_on_error(texsim_lod(model, object, binding, p.w_mant_raw, p.w_exp, x, y, &l));
-    throw_on_error(texsim_address(model, object, binding, p.u_raw, p.v_raw, &l, &a));
+    l = front.lod;
+    throw_on_error(
+        texsim_address(model, object, binding, front.persp.u_raw, front.persp.v_raw, &l, &a));
     throw_on_error(texsim_filter(model, object, binding, &a, l.gamma_raw, &f));
     return f;
 }

@@ -1,9 +1,24 @@
-// The LOD's side of the co-simulations that end in the LOD stage (rtl/tb/stage_ports.hpp).
+// What the stage co-simulations share (rtl/tb/stage_ports.hpp): the model's front stages for a
+// pixel, and the LOD's side of the co-simulations that end in the LOD stage.
 #include "stage_ports.hpp"
 
 #include <stdexcept>
 
 namespace texsim::rtl {
+
+void throw_on_error(texsim_status s) {
+    if (s != TEXSIM_OK) throw std::runtime_error(texsim_last_error());
+}
+
+ModelFront model_front(texsim_model* model, int object, texsim_binding binding, int x, int y) {
+    texsim_numerators num{};
+    ModelFront f{};
+    throw_on_error(texsim_numerators_at(model, object, binding, x, y, &num));
+    throw_on_error(texsim_perspective(model, object, binding, &num, &f.persp));
+    throw_on_error(
+        texsim_lod(model, object, binding, f.persp.w_mant_raw, f.persp.w_exp, x, y, &f.lod));
+    return f;
+}
 
 std::vector<trace::FieldSpec> lod_fields() {
     using trace::FieldSpec;

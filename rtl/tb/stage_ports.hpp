@@ -1,6 +1,7 @@
 // What the stage co-simulations share about their Verilated ports and the model's side
-// (docs/rtl.md): loading a lookup's perspective rows, LOD and address constants into any top that
-// has the stage's ports (a stage alone, or chained), its reset, reading the LOD's outputs, and the
+// (docs/rtl.md): the model's front stages for a lookup's pixel; loading a lookup's perspective
+// rows, LOD and address constants and the address stage's inputs into any top that has the
+// stage's ports (a stage alone, or chained), its reset, reading the LOD's outputs, and the
 // LOD's fields, tallies and model outputs. Templates over the Verilated top: each build's
 // class differs, its port names do not.
 #pragma once
@@ -46,6 +47,28 @@ void load_lod_constants(Top& top, const texsim_lod_constants& c) {
     top.setup_height = std::uint16_t(c.height);
     top.setup_trilinear = c.trilinear;
     top.setup_last_level = std::uint8_t(c.levels - 1);
+}
+
+// A C API call's status as an exception with the model's message.
+void throw_on_error(texsim_status s);
+
+// What the model's perspective and LOD stages give a lookup at pixel (x, y) (texsim_numerators_at,
+// texsim_perspective, texsim_lod): the inputs of the stages after them.
+struct ModelFront {
+    texsim_perspective_out persp;
+    texsim_lod_out lod;
+};
+ModelFront model_front(texsim_model* model, int object, texsim_binding binding, int x, int y);
+
+// The address stage's pixel inputs: u, v (s16.8) and the LOD's levels and γ.
+template <class Top>
+void drive_address_inputs(Top& top, std::int32_t u_raw, std::int32_t v_raw,
+                          const texsim_lod_out& lod) {
+    top.in_u = std::uint32_t(bits(u_raw, 24));
+    top.in_v = std::uint32_t(bits(v_raw, 24));
+    top.in_fine = lod.fine;
+    top.in_coarse = lod.coarse;
+    top.in_gamma = std::uint8_t(lod.gamma_raw);
 }
 
 // The address stage's constants of a lookup (texsim_address_setup), uncompressed part: the

@@ -27,6 +27,10 @@
 
 namespace {
 
+using texsim::rtl::model_front;
+using texsim::rtl::ModelFront;
+using texsim::rtl::throw_on_error;
+
 // A pixel's input: the address stage's output and γ (for the model's filter) and the texels the
 // fetch gives (the RTL's input).
 struct TriPixel {
@@ -39,10 +43,6 @@ struct TriPixel {
 std::uint32_t texel_bits(const std::uint8_t (&q)[4][4], int k) {
     return std::uint32_t(q[k][0]) | std::uint32_t(q[k][1]) << 8 | std::uint32_t(q[k][2]) << 16 |
            std::uint32_t(q[k][3]) << 24;
-}
-
-void throw_on_error(texsim_status s) {
-    if (s != TEXSIM_OK) throw std::runtime_error(texsim_last_error());
 }
 
 class TrilinearRtl final : public texsim::rtl::StageRtl {
@@ -153,15 +153,11 @@ public:
         pixels->reserve(std::size_t(width) * std::size_t(height));
         for (int y = 0; y < height; ++y)
             for (int x = 0; x < width; ++x) {
-                texsim_numerators num{};
-                texsim_perspective_out p{};
-                texsim_lod_out l{};
+                const ModelFront front = model_front(model, object, binding, x, y);
+                const texsim_lod_out& l = front.lod;
                 TriPixel px{};
-                throw_on_error(texsim_numerators_at(model, object, binding, x, y, &num));
-                throw_on_error(texsim_perspective(model, object, binding, &num, &p));
-                throw_on_error(texsim_lod(model, object, binding, p.w_mant_raw, p.w_exp, x, y, &l));
-                throw_on_error(
-                    texsim_address(model, object, binding, p.u_raw, p.v_raw, &l, &px.address));
+                throw_on_error(texsim_address(model, object, binding, front.persp.u_raw,
+                                              front.persp.v_raw, &l, &px.address));
                 px.gamma_raw = l.gamma_raw;
                 throw_on_error(texsim_fetch(model, object, binding, &px.address.fine, px.fine));
                 if (px.address.two_levels)
