@@ -33,6 +33,27 @@ texsim_status fail(texsim_status s, std::string message) {
     return s;
 }
 
+// A model table (a ROM an RTL stage reads) into out[0 … min(capacity, size)), its size to
+// *count: the *_table calls.
+template <class T>
+texsim_status copy_table(const char* call, const std::vector<T>& table, uint64_t* out,
+                         int32_t capacity, int32_t* count) {
+    if (!count || (capacity > 0 && !out))
+        return fail(TEXSIM_BAD_ARGUMENT, std::string(call) + ": null argument");
+    *count = int32_t(table.size());
+    for (std::size_t i = 0; i < table.size() && int64_t(i) < int64_t(capacity); ++i)
+        out[i] = uint64_t(table[i]);
+    return TEXSIM_OK;
+}
+
+// A raw λ outside s5.8 refused, naming the call and argument.
+bool lambda_in_range(int32_t raw, const char* call, const char* name) {
+    if (raw >= texsim::Lambda::raw_min && raw <= texsim::Lambda::raw_max) return true;
+    fail(TEXSIM_BAD_ARGUMENT,
+         std::string(call) + ": " + name + " " + std::to_string(raw) + " is not s5.8");
+    return false;
+}
+
 // Runs f, turning exceptions into a status and the thread's message.
 template <class F>
 texsim_status guarded(F f) {
@@ -253,13 +274,8 @@ texsim_status texsim_perspective_setup(const texsim_model* model, int32_t object
 
 texsim_status texsim_perspective_seeds(const texsim_model* model, uint64_t* out, int32_t capacity,
                                        int32_t* count) {
-    if (!model || !count || (capacity > 0 && !out))
-        return fail(TEXSIM_BAD_ARGUMENT, "texsim_perspective_seeds: null argument");
-    const std::vector<std::uint64_t>& seeds = model->persp.seed_table();
-    *count = int32_t(seeds.size());
-    for (std::size_t i = 0; i < seeds.size() && int64_t(i) < int64_t(capacity); ++i)
-        out[i] = seeds[i];
-    return TEXSIM_OK;
+    if (!model) return fail(TEXSIM_BAD_ARGUMENT, "texsim_perspective_seeds: null argument");
+    return copy_table("texsim_perspective_seeds", model->persp.seed_table(), out, capacity, count);
 }
 
 texsim_status texsim_lod(const texsim_model* model, int32_t object, texsim_binding binding,
@@ -298,13 +314,8 @@ texsim_status texsim_lod_setup(const texsim_model* model, int32_t object, texsim
 
 texsim_status texsim_lod_log2_table(const texsim_model* model, uint64_t* out, int32_t capacity,
                                     int32_t* count) {
-    if (!model || !count || (capacity > 0 && !out))
-        return fail(TEXSIM_BAD_ARGUMENT, "texsim_lod_log2_table: null argument");
-    const std::vector<std::int64_t>& table = model->lod.log2_table();
-    *count = int32_t(table.size());
-    for (std::size_t i = 0; i < table.size() && int64_t(i) < int64_t(capacity); ++i)
-        out[i] = uint64_t(table[i]);
-    return TEXSIM_OK;
+    if (!model) return fail(TEXSIM_BAD_ARGUMENT, "texsim_lod_log2_table: null argument");
+    return copy_table("texsim_lod_log2_table", model->lod.log2_table(), out, capacity, count);
 }
 
 texsim_status texsim_address(const texsim_model* model, int32_t object, texsim_binding binding,
@@ -572,9 +583,7 @@ texsim_status texsim_contour(const texsim_model* model, uint16_t t_raw, int32_t 
     if (!model || !inside || !outside || !out)
         return fail(TEXSIM_BAD_ARGUMENT, "texsim_contour: null argument");
     using texsim::Lambda;
-    if (lambda_raw < Lambda::raw_min || lambda_raw > Lambda::raw_max)
-        return fail(TEXSIM_BAD_ARGUMENT,
-                    "texsim_contour: lambda_raw " + std::to_string(lambda_raw) + " is not s5.8");
+    if (!lambda_in_range(lambda_raw, "texsim_contour", "lambda_raw")) return TEXSIM_BAD_ARGUMENT;
     texsim::Rgba8 in, outer;
     for (std::size_t c = 0; c < 4; ++c) {
         in[c] = inside[c];
@@ -597,9 +606,8 @@ texsim_status texsim_contour_lambda(const texsim_model* model, int32_t lod_lambd
                                     int32_t* out) {
     if (!model || !out) return fail(TEXSIM_BAD_ARGUMENT, "texsim_contour_lambda: null argument");
     using texsim::Lambda;
-    if (lod_lambda_raw < Lambda::raw_min || lod_lambda_raw > Lambda::raw_max)
-        return fail(TEXSIM_BAD_ARGUMENT, "texsim_contour_lambda: lod_lambda_raw " +
-                                             std::to_string(lod_lambda_raw) + " is not s5.8");
+    if (!lambda_in_range(lod_lambda_raw, "texsim_contour_lambda", "lod_lambda_raw"))
+        return TEXSIM_BAD_ARGUMENT;
     *out = int32_t(model->pipeline.log2_ps(Lambda::from_raw(lod_lambda_raw)).raw());
     return TEXSIM_OK;
 }
@@ -622,13 +630,9 @@ texsim_status texsim_contour_setup(const texsim_model* model, int32_t object,
 
 texsim_status texsim_contour_gamma_table(const texsim_model* model, uint64_t* out, int32_t capacity,
                                          int32_t* count) {
-    if (!model || !count || (capacity > 0 && !out))
-        return fail(TEXSIM_BAD_ARGUMENT, "texsim_contour_gamma_table: null argument");
-    const std::vector<std::int64_t>& table = model->contour.gamma_table();
-    *count = int32_t(table.size());
-    for (std::size_t i = 0; i < table.size() && int64_t(i) < int64_t(capacity); ++i)
-        out[i] = uint64_t(table[i]);
-    return TEXSIM_OK;
+    if (!model) return fail(TEXSIM_BAD_ARGUMENT, "texsim_contour_gamma_table: null argument");
+    return copy_table("texsim_contour_gamma_table", model->contour.gamma_table(), out, capacity,
+                      count);
 }
 
 } // extern "C"
