@@ -93,13 +93,22 @@ for _ in $(seq 300); do
 done
 [ "$(sinfo -h -o %t)" = idle ] || { cat "$work/log/"*.log >&2; echo "Slurm did not come up" >&2; exit 1; }
 
-# Kills (SIGKILL, every step) the first task of job NAME whose id matches the regex PATTERN the
-# moment Slurm reports it running, polling every 50 ms for up to a minute; prints its id.
+# Checks that FILE has a line matching PATTERN; prints FILE when not, so that a failure says why.
+expect() {
+    grep -q -- "$2" "$1" || { echo "slurm test: no line '$2' in $1:" >&2; cat "$1" >&2; exit 1; }
+}
+
+# Kills (SIGKILL, every step) the first task of job NAME whose id matches the regex PATTERN once
+# Slurm reports it running and its batch step has started: its Slurm log LOG_DIR/slurm-ID.log
+# exists and, when given, so does the file STARTED (written by the task itself). A signal sent
+# while Slurm still launches the step can be lost, and the task would then run to its end.
+# Polls every 50 ms for up to a minute; prints the task's id.
+#   kill_when_running NAME PATTERN LOG_DIR [STARTED]
 kill_when_running() {
     local task
     for _ in $(seq 1200); do
         task=$(squeue -h -t R -n "$1" -o %i | grep -m 1 -- "$2" || true)
-        if [ -n "$task" ]; then
+        if [ -n "$task" ] && [ -e "$3/slurm-$task.log" ] && { [ -z "${4:-}" ] || [ -e "$4" ]; }; then
             scancel --signal=KILL --full "$task" ||
                 { echo "task $task of $1 ended before it could be killed" >&2; exit 1; }
             echo "$task"
@@ -141,27 +150,31 @@ slow_index=$((items + 1))
 "$texsim" regress "$work/manifest.json" --out "$work/slurm" --slurm > "$work/slurm.out" &
 regress_pid=$!
 pids+=("$regress_pid")
-killed=$(kill_when_running texsim-regress "_${slow_index}\$")
+# The slow task has started its trace once that trace's log exists (several seconds to go).
+killed=$(kill_when_running texsim-regress "_${slow_index}\$" "$work/slurm/logs" \
+    "$work/slurm/logs/slow.trace.log")
 wait "$regress_pid"
 
 # Every item passed in both runs, the killed one on its second attempt, and equal traces.
-grep -q "^$items items: $items passed, 0 failed, 0 errors" "$work/local/summary.txt"
-grep -q "^$items items: $items passed, 0 failed, 0 errors; 1 retried" "$work/slurm/summary.txt"
-grep -q "^slow pass attempts 2" "$work/slurm/summary.txt"
-grep -q "^sharded pass attempts 1: traces equal (3 bands joined)" "$work/slurm/summary.txt"
+expect "$work/local/summary.txt" "^$items items: $items passed, 0 failed, 0 errors"
+expect "$work/slurm/summary.txt" "^$items items: $items passed, 0 failed, 0 errors; 1 retried"
+expect "$work/slurm/summary.txt" "^slow pass attempts 2"
+expect "$work/slurm/summary.txt" "^sharded pass attempts 1: traces equal (3 bands joined)"
 ls "$work/slurm/results/sharded.band-"{0,1,2}.json > /dev/null
-grep -q "tests=\"$items\" failures=\"0\" errors=\"0\"" "$work/slurm/junit.xml"
+expect "$work/slurm/junit.xml" "tests=\"$items\" failures=\"0\" errors=\"0\""
 for t in "$work/local/traces/"*.trace.zst; do
     cmp "$t" "$work/slurm/traces/$(basename "$t")"
 done
 # Only what did not pass is run again.
 "$texsim" regress "$work/manifest.json" --out "$work/slurm" --slurm --rerun-failed > /dev/null
-grep -q "0 retried; $items kept from the previous run" "$work/slurm/summary.txt"
+expect "$work/slurm/summary.txt" "0 retried; $items kept from the previous run"
 # A submission Slurm refuses is an error (exit 2), not tasks to retry.
 status=0
 "$texsim" regress "$work/manifest.json" --out "$work/refused" --slurm \
     --sbatch-args "--partition=no_such_partition" > /dev/null 2> "$work/refused.err" || status=$?
-[ "$status" -eq 2 ] && grep -q "the job array was not submitted" "$work/refused.err"
+# (A failed `[ ]` before `&&` would not stop the script under set -e: two checks.)
+[ "$status" -eq 2 ] || { echo "slurm test: a refused submission exited $status, not 2" >&2; exit 1; }
+expect "$work/refused.err" "the job array was not submitted"
 
 # A sweep's points as one job array, one point's task killed mid-run (scancel) and run again in
 # a second round: the same sweep.csv and sweep.svg as the local sweep.
@@ -170,10 +183,10 @@ sweep=(sweep scenes/plane_checker.json --vary memory.latency=0,50,400)
 "$texsim" "${sweep[@]}" -o "$work/sweep-slurm" --slurm > /dev/null 2> "$work/sweep-slurm.err" &
 sweep_pid=$!
 pids+=("$sweep_pid")
-killed_point=$(kill_when_running texsim-sweep "")
+killed_point=$(kill_when_running texsim-sweep "" "$work/sweep-slurm/logs")
 wait "$sweep_pid"
-grep -q "sweep: Slurm round 1: 2/3 points done" "$work/sweep-slurm.err"
-grep -q "sweep: Slurm round 2: 1/1 points done" "$work/sweep-slurm.err"
+expect "$work/sweep-slurm.err" "sweep: Slurm round 1: 2/3 points done"
+expect "$work/sweep-slurm.err" "sweep: Slurm round 2: 1/1 points done"
 cmp "$work/sweep-local/sweep.csv" "$work/sweep-slurm/sweep.csv"
 cmp "$work/sweep-local/sweep.svg" "$work/sweep-slurm/sweep.svg"
 echo "slurm regression: $items items (one in 3 bands), task $killed killed and run again;" \
