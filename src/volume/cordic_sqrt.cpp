@@ -57,18 +57,14 @@ CordicAngle CordicAtan2::atan2_turns(std::int64_t y, std::int64_t x) const {
         yr = -yr;
     }
     // Vectoring: drive y to 0; z accumulates the angle turned. |x|, |y| stay below
-    // 2^P · √2 · 1.647 < 2^(P+2).
+    // 2^P · √2 · 1.647 < 2^(P+2). Each step's direction is y's sign, taken as a mask (0 or −1)
+    // that negates the step's terms: no branch, whose direction a CPU cannot predict.
     for (int i = 0; i < int(table_.size()); ++i) {
         const std::int64_t xs = xr >> i, ys = yr >> i;
-        if (yr >= 0) {
-            xr += ys;
-            yr -= xs;
-            z += table_[std::size_t(i)];
-        } else {
-            xr -= ys;
-            yr += xs;
-            z -= table_[std::size_t(i)];
-        }
+        const std::int64_t down = yr >> 63; // −1 where y < 0: rotate the other way
+        xr += (ys ^ down) - down;
+        yr -= (xs ^ down) - down;
+        z += (table_[std::size_t(i)] ^ down) - down;
     }
     return {z, false};
 }
