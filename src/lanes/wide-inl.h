@@ -119,14 +119,25 @@ HWY_INLINE VU floor_log2(const Wide& x) {
     return hn::IfThenElse(high, in_hi, floor_log2(hn::IfThenElse(high, hn::Set(du, 1), x.lo)));
 }
 
+// a < b on unsigned lanes: AVX-512 compares them natively; the other targets compare signed
+// lanes with the sign bits flipped (the same order).
+HWY_INLINE hn::Mask<DU> lt_unsigned(VU a, VU b) {
+#if HWY_TARGET <= HWY_AVX3
+    return hn::Lt(a, b);
+#else
+    const DI di;
+    const VU sign = hn::Set(DU(), std::uint64_t(1) << 63);
+    return hn::RebindMask(
+        DU(), hn::Lt(hn::BitCast(di, hn::Xor(a, sign)), hn::BitCast(di, hn::Xor(b, sign))));
+#endif
+}
+
 // x + y (128 bits, wrapping).
 HWY_INLINE Wide add_wide(const Wide& x, const Wide& y) {
     const VU lo = hn::Add(x.lo, y.lo);
-    // The carry out of the low words, without an unsigned 64-bit compare.
-    const VU carry =
-        hn::ShiftRight<63>(hn::Add(hn::Add(hn::ShiftRight<1>(x.lo), hn::ShiftRight<1>(y.lo)),
-                                   hn::And(hn::And(x.lo, y.lo), hn::Set(DU(), 1))));
-    return {lo, hn::Add(hn::Add(x.hi, y.hi), carry)};
+    // The carry out of the low words: the sum wrapped below x.lo. Its mask is all ones (−1).
+    const VU carry = hn::VecFromMask(DU(), lt_unsigned(lo, x.lo));
+    return {lo, hn::Sub(hn::Add(x.hi, y.hi), carry)};
 }
 
 // ⌊x / 2^k⌋ for a per-lane 0 ≤ k ≤ 127: the low 64 bits, and in `over` the lanes where the

@@ -101,19 +101,27 @@ HWY_INLINE VI texcoord_lanes(VI num, VU r, VI k, int up, MI ignore, MI& saturate
     return texcoord_saturate(q, over, neg, up, saturated);
 }
 
-// (a·b) / 2^s, floor, for a, b < 2^43 and a uniform 8 ≤ s ≤ 40 with a result below 2^64.
-HWY_INLINE VU mul_shift(VU a, VU b, int s) {
-    if (s <= 32) {
-        // ⌊a0·b0 / 2^s⌋ + (a0·b1 + a1·b0)·2^(32−s) + a1·b1·2^(64−s) with a = a1·2^32 + a0:
-        // every term after the first is an integer, so their sum mod 2^64 is the result.
-        const VU a_hi = hn::ShiftRight<32>(a), b_hi = hn::ShiftRight<32>(b);
-        const VU low = hn::ShiftRightSame(mul32(a, b), s);
-        const VU mid = hn::Add(mul32(a, b_hi), mul32(a_hi, b));
-        return hn::Add(hn::Add(low, hn::ShiftLeftSame(mid, 32 - s)),
-                       hn::ShiftLeftSame(mul32(a_hi, b_hi), 64 - s));
+// (a·b) / 2^s, floor, for a, b < 2^43 and a uniform 8 ≤ s ≤ 40 with a result below 2^64;
+// `a_narrow`: every a is below 2^32 (its high word's products are 0 and skipped).
+HWY_INLINE VU mul_shift(VU a, VU b, int s, bool a_narrow) {
+    // a·b = p00 + (p01 + p10)·2^32 + p11·2^64 with a = a1·2^32 + a0, b = b1·2^32 + b0.
+    const VU b_hi = hn::ShiftRight<32>(b);
+    const VU p00 = mul32(a, b);
+    VU mid = mul32(a, b_hi), p11 = hn::Zero(DU());
+    if (!a_narrow) {
+        const VU a_hi = hn::ShiftRight<32>(a);
+        mid = hn::Add(mid, mul32(a_hi, b));
+        p11 = mul32(a_hi, b_hi);
     }
-    const Wide p = mul_wide(a, b);
-    return hn::Or(hn::ShiftRightSame(p.lo, s), hn::ShiftLeftSame(p.hi, 64 - s));
+    if (s <= 32) {
+        // ⌊p00 / 2^s⌋ + mid·2^(32−s) + p11·2^(64−s): every term after the first is an
+        // integer, so their sum mod 2^64 is the result.
+        const VU low = hn::Add(hn::ShiftRightSame(p00, s), hn::ShiftLeftSame(mid, 32 - s));
+        return a_narrow ? low : hn::Add(low, hn::ShiftLeftSame(p11, 64 - s));
+    }
+    // ⌊a·b / 2^32⌋ = ⌊p00 / 2^32⌋ + mid + p11·2^32 exactly (below 2^54), then the rest of s.
+    const VU q = hn::Add(hn::Add(hn::ShiftRight<32>(p00), mid), hn::ShiftLeft<32>(p11));
+    return hn::ShiftRightSame(q, s - 32);
 }
 
 // PerspectiveUnit::divide on a lane of accumulators N_u, N_v, N_w.
@@ -137,8 +145,8 @@ HWY_INLINE DividedLanes divide_lanes(const DivideConstants& c, VI n_u, VI n_v, V
     // below 2, so 2 − Wn·r > 0.
     const VU two = hn::Set(du, std::uint64_t(2) << R);
     for (int i = 0; i < c.newton_steps; ++i) {
-        const VU t = mul_shift(wn, r, R);
-        r = mul_shift(r, hn::Sub(two, t), R);
+        const VU t = mul_shift(wn, r, R, R <= 32); // Wn < 2^R
+        r = mul_shift(r, hn::Sub(two, t), R, false);
     }
     o.w_mant = hn::IfThenZeroElse(o.behind,
                                   hn::BitCast(di, hn::ShiftLeftSame(wn, WMantissa::frac_bits - R)));
