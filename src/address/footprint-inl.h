@@ -72,12 +72,12 @@ HWY_INLINE FootprintLanes footprint_lanes(const FootprintConstants& c, VI u, VI 
         // The top subtexel_bits of the fraction (truncated), as TexelWeight raw.
         const VI drop = hn::Sub(frac_bits, hn::Set(di, c.subtexel_bits));
         const int up = TexelWeight::frac_bits - c.subtexel_bits;
-        f.alpha = hn::ShiftLeftSame(f.frac_u >> drop, up);
-        f.beta = hn::ShiftLeftSame(f.frac_v >> drop, up);
+        f.alpha = hn::ShiftLeftSame(shift_right_nonnegative(f.frac_u, drop), up);
+        f.beta = hn::ShiftLeftSame(shift_right_nonnegative(f.frac_v, drop), up);
     }
     // The level's size: max(1, size >> L).
-    f.width = hn::Max(hn::Set(di, c.width) >> f.level, one);
-    const VI height = hn::Max(hn::Set(di, c.height) >> f.level, one);
+    f.width = hn::Max(shift_right_nonnegative(hn::Set(di, c.width), f.level), one);
+    const VI height = hn::Max(shift_right_nonnegative(hn::Set(di, c.height), f.level), one);
     const VI mask_s = hn::Sub(f.width, one), mask_t = hn::Sub(height, one);
     const VI step = c.nearest ? hn::Zero(di) : one;
     f.i0 = wrap_lanes(c.wrap_s, c.masked_s, first_u, f.width, mask_s);

@@ -179,6 +179,13 @@ HWY_INLINE VU shift_signed(VU x, VI k) {
     return hn::IfThenElse(right, (x >> kr), (x << kl));
 }
 
+// v >> k for v ≥ 0 and 0 ≤ k ≤ 63, as an unsigned shift: the same value, and one instruction
+// on AVX2 and SSE4, which have no 64-bit arithmetic shift.
+HWY_INLINE VI shift_right_nonnegative(VI v, VI k) {
+    const DU du;
+    return hn::BitCast(DI(), hn::BitCast(du, v) >> hn::BitCast(du, k));
+}
+
 // v·2^k for a signed v, computed on the unsigned bits (no signed overflow in any target).
 template <int k>
 HWY_INLINE VI shift_left_signed(VI v) {
