@@ -65,25 +65,30 @@ struct ChainLookup {
     SampleResult sample;
 };
 
+// Laid out by how often a pixel writes a member: reset() and compose() of a textured plane's
+// pixel write only the first ~10 cache lines (the scalars, perspective values, colours and the
+// texture's lookup with its std::optional flag); the big, rarely engaged members (a contour, a
+// free form, volume features, the chain's links) come last. Only the layout is chosen for
+// speed: every field means the same, whatever the order.
 struct PixelResult {
     int x = 0, y = 0;
     int object = -1; // visible object, −1 = background
+    int chain_count = 0; // the texture's chain: its links' lookups chain[0, chain_count)
+    Rgba8 color{};
     PerspectiveOut persp;
     PerspectiveGolden persp_local, persp_e2e;
-    // The texture's chain: its links' lookups [0, chain_count), the offsets they give and the
-    // coordinates the texture's address stage reads (persp.u + du, persp.v + dv, saturated).
-    int chain_count = 0;
+    std::array<double, 4> color_e2e{}; // end-to-end golden final colour, 0 … 255
+    std::optional<SampleResult> texture;
+    std::optional<ContourResult> contour;
+    std::optional<FreeformResult> freeform; // a free form is visible (persp is then unused)
+    std::optional<VolumePixel> volume;      // its volume features (volume_path.hpp), if it has any
+    // The chain's links' lookups [0, chain_count), the offsets they give and the coordinates
+    // the texture's address stage reads (persp.u + du, persp.v + dv, saturated).
     std::array<ChainLookup, kMaxChainLinks> chain;
     ChainOffset offset;
     TexCoord moved_u, moved_v;
     std::array<double, 2> offset_local{}; // the offsets in double from the same 8-bit samples
     std::array<double, 2> offset_e2e{};   // from the links' end-to-end goldens, texels
-    std::optional<SampleResult> texture;
-    std::optional<ContourResult> contour;
-    std::optional<FreeformResult> freeform; // a free form is visible (persp is then unused)
-    std::optional<VolumePixel> volume;      // its volume features (volume_path.hpp), if it has any
-    Rgba8 color{};
-    std::array<double, 4> color_e2e{}; // end-to-end golden final colour, 0 … 255
 };
 
 // A texture's chain from its links' lookups px.chain[0 … px.chain_count): px.offset and, with
