@@ -14,6 +14,20 @@ std::array<double, 4> golden_level(const BoundTexture& t, double u, double v, in
     return texsim::golden_level(t.address, *t.chain, t.binding, u, v, level);
 }
 
+// A lookup's SampleResult from its stage outputs, the goldens 0, made in its slot: the
+// texture's optional constructed in place, a link's or a contour's member assigned. No field
+// is left from another pixel.
+SampleResult& place(std::optional<SampleResult>& slot, const LodOut& lod, const AddressOut& addr,
+                    const TrilinearOut& tri) {
+    return slot.emplace(lod, addr, tri);
+}
+
+SampleResult& place(SampleResult& slot, const LodOut& lod, const AddressOut& addr,
+                    const TrilinearOut& tri) {
+    slot = SampleResult(lod, addr, tri);
+    return slot;
+}
+
 // Nearest visible plane first: the larger W = 1/τ is the nearer hit. Compared on the
 // normalised (exponent, mantissa) pair, in integers.
 bool nearer(const PerspectiveOut& a, const PerspectiveOut& b) {
@@ -227,16 +241,18 @@ void Pipeline::step_row(std::vector<PerspectiveNumerators>& rows) const {
         PerspectiveUnit::step_x(*row_sets_[i], rows[i]);
 }
 
+template <class Slot>
 Pipeline::Lookup Pipeline::sample(const BoundTexture& t, const PerspectiveNumerators& n, int x,
-                                  int y, SampleResult& r, const Moved* moved) const {
+                                  int y, Slot& slot, const Moved* moved) const {
     Lookup l;
     l.persp = persp_.divide(t.persp, n);
-    r.lod = lod_.compute(t.lod, LodIn{l.persp.w_mant, l.persp.w_exp, x, y});
+    const LodOut lod = lod_.compute(t.lod, LodIn{l.persp.w_mant, l.persp.w_exp, x, y});
     // The address reads the coordinates the chain moved (the LOD the unmoved pixel's).
     const TexCoord u = moved ? offset_coord(l.persp.u, moved->offset.du) : l.persp.u;
     const TexCoord v = moved ? offset_coord(l.persp.v, moved->offset.dv) : l.persp.v;
-    r.addr = address_.compute(t.address, u, v, r.lod);
-    r.tri = t.filter(trilinear_, *t.image, t.binding.border, r.addr, r.lod.gamma);
+    const AddressOut addr = address_.compute(t.address, u, v, lod);
+    SampleResult& r =
+        place(slot, lod, addr, t.filter(trilinear_, *t.image, t.binding.border, addr, lod.gamma));
     if (options_.goldens) add_goldens(t, n, x, y, l, r, moved);
     return l;
 }
@@ -263,17 +279,16 @@ ChainOffset Pipeline::chain_offset_of(const PlaneSetup& p, const Rgba8* links) c
     return chain_offset(p.links.data(), links, int(p.chain.size()), l0.width, l0.height);
 }
 
+template <class Slot>
 Pipeline::Lookup Pipeline::batched(const BoundTexture& t, const PerspectiveNumerators& n, int x,
-                                   int y, const StageSample& s, SampleResult& r,
+                                   int y, const StageSample& s, Slot& slot,
                                    const Moved* moved) const {
     Lookup l;
     l.persp = s.persp;
-    r.lod = s.lod;
-    r.addr = s.addr;
+    SampleResult& r = place(slot, s.lod, s.addr, s.tri);
     address_.complete(t.address, r.addr.fine, s.fine_frac, r.addr.fine.level);
     if (t.address.filter == Filter::Trilinear)
         address_.complete(t.address, r.addr.coarse, s.coarse_frac, r.addr.fine.level);
-    r.tri = s.tri;
     if (options_.goldens) add_goldens(t, n, x, y, l, r, moved);
     return l;
 }
@@ -362,7 +377,6 @@ void Pipeline::compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const {
             px.chain_count = int(plane.chain.size());
             for (std::size_t k = 0; k < plane.chain.size(); ++k) {
                 ChainLookup& c = px.chain[k];
-                c.sample = {}; // as the texture's emplace(): no field left from another pixel
                 const Lookup l = lookup(plane.chain[k], c.sample, nullptr);
                 c.persp = l.persp;
                 c.persp_local = l.persp_local;
@@ -372,8 +386,8 @@ void Pipeline::compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const {
             set_chain_offsets(plane.links.data(), l0.width, l0.height, options_.goldens, px);
             moved = {px.offset, px.offset_e2e};
         }
-        const SampleResult& r = px.texture.emplace();
-        report(lookup(*plane.texture, px.texture.value(), chained ? &moved : nullptr));
+        report(lookup(*plane.texture, px.texture, chained ? &moved : nullptr));
+        const SampleResult& r = *px.texture;
         if (chained) {
             px.moved_u = offset_coord(px.persp.u, moved.offset.du);
             px.moved_v = offset_coord(px.persp.v, moved.offset.dv);
@@ -437,8 +451,8 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
     if (px.object < 0) return px;
     compose(
         px, [&](std::size_t set) -> const PerspectiveNumerators& { return rows[set]; },
-        [&](const BoundTexture& t, SampleResult& r, const Moved* moved) {
-            return sample(t, rows[t.rows], x, y, r, moved);
+        [&](const BoundTexture& t, auto& slot, const Moved* moved) {
+            return sample(t, rows[t.rows], x, y, slot, moved);
         });
     return px;
 }
@@ -514,12 +528,11 @@ void Pipeline::evaluate_span(int x0, int y, int count, PixelResult* out) const {
                 const auto rows_at = [&](std::size_t set) {
                     return PerspectiveUnit::ahead(*row_sets_[set], rows[set], k);
                 };
-                const auto lookup = [&](const BoundTexture& t, SampleResult& r,
-                                        const Moved* moved) {
+                const auto lookup = [&](const BoundTexture& t, auto& slot, const Moved* moved) {
                     std::size_t s = 0;
                     while (slots[s] != &t) ++s;
                     return batched(t, rows_at(t.rows), x0 + base + k, y,
-                                   sc.stages[s][std::size_t(c)], r, moved);
+                                   sc.stages[s][std::size_t(c)], slot, moved);
                 };
                 compose(out[base + k], rows_at, lookup);
             }

@@ -39,6 +39,11 @@ namespace texsim {
 
 // One texture lookup of a pixel: the bit-exact stages and both goldens.
 struct SampleResult {
+    SampleResult() = default;
+    // The bit-exact stages' outputs, the goldens 0 (add_goldens fills them when asked): a
+    // lookup's result written once, not cleared and then overwritten.
+    SampleResult(const LodOut& l, const AddressOut& a, const TrilinearOut& t)
+        : lod(l), addr(a), tri(t) {}
     LodOut lod;
     AddressOut addr;
     TrilinearOut tri;
@@ -72,7 +77,7 @@ struct ChainLookup {
 // speed: every field means the same, whatever the order.
 struct PixelResult {
     int x = 0, y = 0;
-    int object = -1; // visible object, −1 = background
+    int object = -1;     // visible object, −1 = background
     int chain_count = 0; // the texture's chain: its links' lookups chain[0, chain_count)
     Rgba8 color{};
     PerspectiveOut persp;
@@ -236,11 +241,15 @@ private:
         std::array<double, 2> e2e{};
     };
     // A lookup through the units (numerators n), or from a batch's stage outputs `s` (whose
-    // batch was given the same offsets), into r; `moved` null for a binding without a chain.
-    Lookup sample(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y,
-                  SampleResult& r, const Moved* moved) const;
+    // batch was given the same offsets), its SampleResult made in `slot` (an
+    // std::optional<SampleResult> or a SampleResult, pipeline.cpp's place()); `moved` null for
+    // a binding without a chain.
+    template <class Slot>
+    Lookup sample(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y, Slot& slot,
+                  const Moved* moved) const;
+    template <class Slot>
     Lookup batched(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y,
-                   const StageSample& s, SampleResult& r, const Moved* moved) const;
+                   const StageSample& s, Slot& slot, const Moved* moved) const;
     void add_goldens(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y, Lookup& l,
                      SampleResult& r, const Moved* moved) const;
     // The offsets of plane p's chain from its links' colours (links[k]: link k's sample).
@@ -260,9 +269,10 @@ private:
     }
     // A pixel of (x, y) as the background leaves it: no object, the background colour.
     void reset(PixelResult& px, int x, int y) const;
-    // The rest of a pixel whose visible plane px.object is set: its lookups (`lookup(t, r,
-    // moved)` for binding t, into its SampleResult r; the texture's chain links first), the contour
-    // stage, the colours and goldens. rows_at(set): the pixel's accumulators of row set `set`.
+    // The rest of a pixel whose visible plane px.object is set: its lookups (`lookup(t, slot,
+    // moved)` for binding t, its SampleResult made in slot; the texture's chain links first), the
+    // contour stage, the colours and goldens. rows_at(set): the pixel's accumulators of row set
+    // `set`.
     template <class RowsAt, class LookupOf>
     void compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const;
     // The contour stage's colour from the shape's lookup (raw unrounded T and λ) and the
