@@ -268,7 +268,8 @@ void set_chain_offsets(const ChainLink* links, int width, int height, bool golde
         e2e[std::size_t(k)] = s.color_e2e;
     }
     px.offset = chain_offset(links, samples.data(), px.chain_count, width, height);
-    px.offset_local = px.offset_e2e = {};
+    px.offset_local = {}; // each on its own, as in reset()
+    px.offset_e2e = {};
     if (!goldens) return;
     px.offset_local = chain_offset_golden(links, fixed.data(), px.chain_count, width, height);
     px.offset_e2e = chain_offset_golden(links, e2e.data(), px.chain_count, width, height);
@@ -345,7 +346,10 @@ void Pipeline::reset(PixelResult& px, int x, int y) const {
     px.y = y;
     px.object = -1;
     px.persp = {};
-    px.persp_local = px.persp_e2e = {};
+    // Each cleared on its own: `a = b = {}` copies b back into a, a load that waits for b's
+    // stores to reach a line that is not yet in the cache (a stall on every pixel).
+    px.persp_local = {};
+    px.persp_e2e = {};
     px.chain_count = 0;
     px.texture.reset();
     px.contour.reset();
