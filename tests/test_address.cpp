@@ -4,12 +4,15 @@
 // (tiled, row-major, mip pair) as bijections with the documented bit fields.
 
 #include <texsim/address.hpp>
+#include <texsim/golden_scale.hpp>
 
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <set>
 #include <vector>
@@ -433,4 +436,39 @@ TEST_CASE("mip-pair layout: fine 8×8 region and its coarse 4×4 parent share on
         INFO("size ", sz[0], "x", sz[1]);
         CHECK(bad == 0);
     }
+}
+
+TEST_CASE("the goldens' x·2^e is std::ldexp's value bit for bit (subnormal, huge, NaN, any e)") {
+    // address_golden and perspective_golden_local scale by a power of two with a product;
+    // std::ldexp is the reference.
+    std::vector<double> xs{0.0,
+                           -0.0,
+                           1.0,
+                           -1.5,
+                           0x1p-1074,
+                           -0x1p-1074,
+                           0x1.8p-1073,
+                           0x1p-1022,
+                           0x1.fffffffffffffp-1023,
+                           0x1.fffffffffffffp1023,
+                           std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN(),
+                           22922.94683,
+                           -0.5};
+    std::mt19937_64 gen(20261218);
+    for (int k = 0; k < 4000; ++k) xs.push_back(std::bit_cast<double>(gen())); // every class
+    std::vector<int> es;
+    for (int e = -1100; e <= 1100; e += 7) es.push_back(e);
+    for (int e : {-1075, -1074, -1023, -1022, -1, 0, 1, 1023, 1024, 2000, -2000}) es.push_back(e);
+    long bad = 0, n = 0;
+    for (double x : xs) {
+        for (int e : es) {
+            bad += std::bit_cast<std::uint64_t>(detail::ldexp_by_multiply(x, e)) !=
+                   std::bit_cast<std::uint64_t>(std::ldexp(x, e));
+            ++n;
+        }
+    }
+    INFO(n, " pairs");
+    CHECK(bad == 0);
 }

@@ -2,6 +2,7 @@
 // level-0 texels, the wrap modes, the paper's four-number split and the memory layouts.
 // Integer arithmetic only per pixel; the golden at the end is double.
 #include "texsim/address.hpp"
+#include "texsim/golden_scale.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -95,8 +96,8 @@ AddressGolden address_golden(const AddressSetup& s, double u, double v, int leve
     // Coordinates (from the exact plane, toward a horizon) may be huge or infinite: limited to
     // ±2^62 texels, so that every index below converts to int64 (NaN counts as −2^62).
     const auto limit = [](double x) { return x >= -0x1p62 ? std::min(x, 0x1p62) : -0x1p62; };
-    const double su = limit(std::ldexp(u, -level) - (nearest ? 0.0 : 0.5));
-    const double sv = limit(std::ldexp(v, -level) - (nearest ? 0.0 : 0.5));
+    const double su = limit(detail::ldexp_by_multiply(u, -level) - (nearest ? 0.0 : 0.5));
+    const double sv = limit(detail::ldexp_by_multiply(v, -level) - (nearest ? 0.0 : 0.5));
     const double i0 = std::floor(su), j0 = std::floor(sv);
     AddressGolden g;
     const double step = nearest ? 0 : 1;

@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "perspective/plane_inverse.hpp"
+#include "texsim/golden_scale.hpp"
 #include "texsim/perspective.hpp"
 
 namespace texsim {
@@ -103,12 +104,12 @@ PerspectiveSetup make_perspective_setup(const View& view, const Object& plane, i
 PerspectiveGolden perspective_golden_local(const PerspectiveSetup& s,
                                            const PerspectiveNumerators& n) {
     PerspectiveGolden g;
-    g.w = std::ldexp(double(n.n[2]), -s.exp[2] - s.scale_exp);
+    g.w = detail::ldexp_by_multiply(double(n.n[2]), -s.exp[2] - s.scale_exp);
     g.behind = n.n[2] <= 0;
     if (g.behind) return g;
     // Numerators are below 2^53: exact in double; one rounding in the division.
-    g.u = std::ldexp(double(n.n[0]) / double(n.n[2]), s.exp[2] - s.exp[0]);
-    g.v = std::ldexp(double(n.n[1]) / double(n.n[2]), s.exp[2] - s.exp[1]);
+    g.u = detail::ldexp_by_multiply(double(n.n[0]) / double(n.n[2]), s.exp[2] - s.exp[0]);
+    g.v = detail::ldexp_by_multiply(double(n.n[1]) / double(n.n[2]), s.exp[2] - s.exp[1]);
     return g;
 }
 
