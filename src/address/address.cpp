@@ -18,25 +18,27 @@ constexpr std::int64_t ceil_div(std::int64_t a, std::int64_t b) {
     return (a + b - 1) / b;
 }
 
-// Golden wraps: the same modes written as periodic tiling in floating point (independent of
-// the integer formulas above). i is an integer-valued double; std::fmod is exact, so the result
-// is exact and inside the level for any such i (i − n·⌊i/n⌋ is not, beyond 2^53).
-double golden_wrap(Wrap w, double i, int size) {
-    const double n = size;
+// Golden wraps: the same modes written as periodic tiling (independent of the integer
+// formulas above) on a texel index, an integer-valued double within ±2^62 (address_golden
+// limits the coordinates), which converts to int64 exactly. The remainder of the integer
+// division is exact, as std::fmod on the double was: the same value, the sign of i and a
+// magnitude below the divisor (i − n·⌊i/n⌋ in double would not be exact beyond 2^53).
+std::int64_t golden_wrap(Wrap w, double index, int size) {
+    const std::int64_t i = std::int64_t(index), n = size;
     switch (w) {
     case Wrap::Repeat: {
-        const double r = std::fmod(i, n);
+        const std::int64_t r = i % n;
         return r < 0 ? r + n : r;
     }
     case Wrap::MirroredRepeat: {
-        double m = std::fmod(i, 2 * n); // position in a 2n period
+        std::int64_t m = i % (2 * n); // position in a 2n period
         if (m < 0) m += 2 * n;
         return m < n ? m : 2 * n - 1 - m;
     }
     case Wrap::ClampToEdge:
-        return std::min(std::max(i, 0.0), n - 1);
+        return std::clamp<std::int64_t>(i, 0, n - 1);
     case Wrap::ClampToBorder:
-        return i < 0 || i > n - 1 ? -1.0 : i;
+        return i < 0 || i > n - 1 ? -1 : i;
     }
     return i;
 }
@@ -101,10 +103,8 @@ AddressGolden address_golden(const AddressSetup& s, double u, double v, int leve
     const double i0 = std::floor(su), j0 = std::floor(sv);
     AddressGolden g;
     const double step = nearest ? 0 : 1;
-    g.i = {std::int64_t(golden_wrap(s.wrap_s, i0, w)),
-           std::int64_t(golden_wrap(s.wrap_s, i0 + step, w))};
-    g.j = {std::int64_t(golden_wrap(s.wrap_t, j0, h)),
-           std::int64_t(golden_wrap(s.wrap_t, j0 + step, h))};
+    g.i = {golden_wrap(s.wrap_s, i0, w), golden_wrap(s.wrap_s, i0 + step, w)};
+    g.j = {golden_wrap(s.wrap_t, j0, h), golden_wrap(s.wrap_t, j0 + step, h)};
     g.alpha = nearest ? 0 : su - i0;
     g.beta = nearest ? 0 : sv - j0;
     return g;
