@@ -535,8 +535,11 @@ void Pipeline::evaluate_span(int x0, int y, int count, PixelResult* out) const {
                 const auto lookup = [&](const BoundTexture& t, auto& slot, const Moved* moved) {
                     std::size_t s = 0;
                     while (slots[s] != &t) ++s;
-                    return batched(t, rows_at(t.rows), x0 + base + k, y,
-                                   sc.stages[s][std::size_t(c)], slot, moved);
+                    // The numerators only the goldens read (the batch divided already).
+                    const PerspectiveNumerators n =
+                        options_.goldens ? rows_at(t.rows) : PerspectiveNumerators{};
+                    return batched(t, n, x0 + base + k, y, sc.stages[s][std::size_t(c)], slot,
+                                   moved);
                 };
                 compose(out[base + k], rows_at, lookup);
             }

@@ -241,9 +241,9 @@ private:
         std::array<double, 2> e2e{};
     };
     // A lookup through the units (numerators n), or from a batch's stage outputs `s` (whose
-    // batch was given the same offsets), its SampleResult made in `slot` (an
-    // std::optional<SampleResult> or a SampleResult, pipeline.cpp's place()); `moved` null for
-    // a binding without a chain.
+    // batch was given the same offsets; n is then read by the goldens only), its SampleResult
+    // made in `slot` (an std::optional<SampleResult> or a SampleResult, pipeline.cpp's
+    // place()); `moved` null for a binding without a chain.
     template <class Slot>
     Lookup sample(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y, Slot& slot,
                   const Moved* moved) const;
