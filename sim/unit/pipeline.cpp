@@ -360,8 +360,8 @@ void Pipeline::reset(PixelResult& px, int x, int y) const {
 }
 
 template <class RowsAt, class LookupOf>
-void Pipeline::compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const {
-    const PlaneSetup& plane = planes_[std::size_t(px.object)];
+void Pipeline::compose(PixelResult& px, int object, RowsAt rows_at, LookupOf lookup) const {
+    const PlaneSetup& plane = planes_[std::size_t(object)];
     px.color = plane.color;
     px.color_e2e = to_double(plane.color);
     // The first lookup's perspective values are the pixel's; without one, the plane's (s, t).
@@ -400,7 +400,7 @@ void Pipeline::compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const {
         px.color_e2e = r.color_e2e;
     }
     if (plane.shape) {
-        const ContourBinding& cb = *scene_.objects[std::size_t(px.object)].contour;
+        const ContourBinding& cb = *scene_.objects[std::size_t(object)].contour;
         ContourResult& c = px.contour.emplace();
         report(lookup(*plane.shape, c.shape, nullptr));
         Rgba8 in = cb.inside.color, out = cb.outside.color;
@@ -454,7 +454,7 @@ PixelResult Pipeline::evaluate(int x, int y, const std::vector<PerspectiveNumera
     if (freeform_ && freeform_->evaluate(x, y, px, options_.goldens)) return px;
     if (px.object < 0) return px;
     compose(
-        px, [&](std::size_t set) -> const PerspectiveNumerators& { return rows[set]; },
+        px, px.object, [&](std::size_t set) -> const PerspectiveNumerators& { return rows[set]; },
         [&](const BoundTexture& t, auto& slot, const Moved* moved) {
             return sample(t, rows[t.rows], x, y, slot, moved);
         });
@@ -541,7 +541,7 @@ void Pipeline::evaluate_span(int x0, int y, int count, PixelResult* out) const {
                     return batched(t, n, x0 + base + k, y, sc.stages[s][std::size_t(c)], slot,
                                    moved);
                 };
-                compose(out[base + k], rows_at, lookup);
+                compose(out[base + k], int(p), rows_at, lookup);
             }
         }
         step_row(rows, m);

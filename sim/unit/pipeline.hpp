@@ -269,12 +269,13 @@ private:
     }
     // A pixel of (x, y) as the background leaves it: no object, the background colour.
     void reset(PixelResult& px, int x, int y) const;
-    // The rest of a pixel whose visible plane px.object is set: its lookups (`lookup(t, slot,
-    // moved)` for binding t, its SampleResult made in slot; the texture's chain links first), the
-    // contour stage, the colours and goldens. rows_at(set): the pixel's accumulators of row set
-    // `set`.
+    // The rest of a pixel whose visible plane px.object is set (and given as `object`, so that
+    // composing does not first wait to read it back from the result's cache line): its lookups
+    // (`lookup(t, slot, moved)` for binding t, its SampleResult made in slot; the texture's
+    // chain links first), the contour stage, the colours and goldens. rows_at(set): the pixel's
+    // accumulators of row set `set`.
     template <class RowsAt, class LookupOf>
-    void compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const;
+    void compose(PixelResult& px, int object, RowsAt rows_at, LookupOf lookup) const;
     // The contour stage's colour from the shape's lookup (raw unrounded T and λ) and the
     // inside and outside colours.
     Rgba8 contour_color(std::uint16_t t_unrounded, std::int32_t lambda, const Rgba8& in,
