@@ -39,6 +39,11 @@ namespace texsim {
 
 // One texture lookup of a pixel: the bit-exact stages and both goldens.
 struct SampleResult {
+    SampleResult() = default;
+    // The bit-exact stages' outputs, the goldens 0 (add_goldens fills them when asked): a
+    // lookup's result written once, not cleared and then overwritten.
+    SampleResult(const LodOut& l, const AddressOut& a, const TrilinearOut& t)
+        : lod(l), addr(a), tri(t) {}
     LodOut lod;
     AddressOut addr;
     TrilinearOut tri;
@@ -65,25 +70,30 @@ struct ChainLookup {
     SampleResult sample;
 };
 
+// Laid out by how often a pixel writes a member: reset() and compose() of a textured plane's
+// pixel write only the first ~10 cache lines (the scalars, perspective values, colours and the
+// texture's lookup with its std::optional flag); the big, rarely engaged members (a contour, a
+// free form, volume features, the chain's links) come last. Only the layout is chosen for
+// speed: every field means the same, whatever the order.
 struct PixelResult {
     int x = 0, y = 0;
-    int object = -1; // visible object, −1 = background
+    int object = -1;     // visible object, −1 = background
+    int chain_count = 0; // the texture's chain: its links' lookups chain[0, chain_count)
+    Rgba8 color{};
     PerspectiveOut persp;
     PerspectiveGolden persp_local, persp_e2e;
-    // The texture's chain: its links' lookups [0, chain_count), the offsets they give and the
-    // coordinates the texture's address stage reads (persp.u + du, persp.v + dv, saturated).
-    int chain_count = 0;
+    std::array<double, 4> color_e2e{}; // end-to-end golden final colour, 0 … 255
+    std::optional<SampleResult> texture;
+    std::optional<ContourResult> contour;
+    std::optional<FreeformResult> freeform; // a free form is visible (persp is then unused)
+    std::optional<VolumePixel> volume;      // its volume features (volume_path.hpp), if it has any
+    // The chain's links' lookups [0, chain_count), the offsets they give and the coordinates
+    // the texture's address stage reads (persp.u + du, persp.v + dv, saturated).
     std::array<ChainLookup, kMaxChainLinks> chain;
     ChainOffset offset;
     TexCoord moved_u, moved_v;
     std::array<double, 2> offset_local{}; // the offsets in double from the same 8-bit samples
     std::array<double, 2> offset_e2e{};   // from the links' end-to-end goldens, texels
-    std::optional<SampleResult> texture;
-    std::optional<ContourResult> contour;
-    std::optional<FreeformResult> freeform; // a free form is visible (persp is then unused)
-    std::optional<VolumePixel> volume;      // its volume features (volume_path.hpp), if it has any
-    Rgba8 color{};
-    std::array<double, 4> color_e2e{}; // end-to-end golden final colour, 0 … 255
 };
 
 // A texture's chain from its links' lookups px.chain[0 … px.chain_count): px.offset and, with
@@ -231,11 +241,15 @@ private:
         std::array<double, 2> e2e{};
     };
     // A lookup through the units (numerators n), or from a batch's stage outputs `s` (whose
-    // batch was given the same offsets), into r; `moved` null for a binding without a chain.
-    Lookup sample(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y,
-                  SampleResult& r, const Moved* moved) const;
+    // batch was given the same offsets; n is then read by the goldens only), its SampleResult
+    // made in `slot` (an std::optional<SampleResult> or a SampleResult, pipeline.cpp's
+    // place()); `moved` null for a binding without a chain.
+    template <class Slot>
+    Lookup sample(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y, Slot& slot,
+                  const Moved* moved) const;
+    template <class Slot>
     Lookup batched(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y,
-                   const StageSample& s, SampleResult& r, const Moved* moved) const;
+                   const StageSample& s, Slot& slot, const Moved* moved) const;
     void add_goldens(const BoundTexture& t, const PerspectiveNumerators& n, int x, int y, Lookup& l,
                      SampleResult& r, const Moved* moved) const;
     // The offsets of plane p's chain from its links' colours (links[k]: link k's sample).
@@ -255,11 +269,13 @@ private:
     }
     // A pixel of (x, y) as the background leaves it: no object, the background colour.
     void reset(PixelResult& px, int x, int y) const;
-    // The rest of a pixel whose visible plane px.object is set: its lookups (`lookup(t, r,
-    // moved)` for binding t, into its SampleResult r; the texture's chain links first), the contour
-    // stage, the colours and goldens. rows_at(set): the pixel's accumulators of row set `set`.
+    // The rest of a pixel whose visible plane px.object is set (and given as `object`, so that
+    // composing does not first wait to read it back from the result's cache line): its lookups
+    // (`lookup(t, slot, moved)` for binding t, its SampleResult made in slot; the texture's
+    // chain links first), the contour stage, the colours and goldens. rows_at(set): the pixel's
+    // accumulators of row set `set`.
     template <class RowsAt, class LookupOf>
-    void compose(PixelResult& px, RowsAt rows_at, LookupOf lookup) const;
+    void compose(PixelResult& px, int object, RowsAt rows_at, LookupOf lookup) const;
     // The contour stage's colour from the shape's lookup (raw unrounded T and λ) and the
     // inside and outside colours.
     Rgba8 contour_color(std::uint16_t t_unrounded, std::int32_t lambda, const Rgba8& in,

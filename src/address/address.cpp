@@ -2,6 +2,7 @@
 // level-0 texels, the wrap modes, the paper's four-number split and the memory layouts.
 // Integer arithmetic only per pixel; the golden at the end is double.
 #include "texsim/address.hpp"
+#include "texsim/golden_scale.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,25 +18,27 @@ constexpr std::int64_t ceil_div(std::int64_t a, std::int64_t b) {
     return (a + b - 1) / b;
 }
 
-// Golden wraps: the same modes written as periodic tiling in floating point (independent of
-// the integer formulas above). i is an integer-valued double; std::fmod is exact, so the result
-// is exact and inside the level for any such i (i − n·⌊i/n⌋ is not, beyond 2^53).
-double golden_wrap(Wrap w, double i, int size) {
-    const double n = size;
+// Golden wraps: the same modes written as periodic tiling (independent of the integer
+// formulas above) on a texel index, an integer-valued double within ±2^62 (address_golden
+// limits the coordinates), which converts to int64 exactly. The remainder of the integer
+// division is exact, as std::fmod on the double was: the same value, the sign of i and a
+// magnitude below the divisor (i − n·⌊i/n⌋ in double would not be exact beyond 2^53).
+std::int64_t golden_wrap(Wrap w, double index, int size) {
+    const std::int64_t i = std::int64_t(index), n = size;
     switch (w) {
     case Wrap::Repeat: {
-        const double r = std::fmod(i, n);
+        const std::int64_t r = i % n;
         return r < 0 ? r + n : r;
     }
     case Wrap::MirroredRepeat: {
-        double m = std::fmod(i, 2 * n); // position in a 2n period
+        std::int64_t m = i % (2 * n); // position in a 2n period
         if (m < 0) m += 2 * n;
         return m < n ? m : 2 * n - 1 - m;
     }
     case Wrap::ClampToEdge:
-        return std::min(std::max(i, 0.0), n - 1);
+        return std::clamp<std::int64_t>(i, 0, n - 1);
     case Wrap::ClampToBorder:
-        return i < 0 || i > n - 1 ? -1.0 : i;
+        return i < 0 || i > n - 1 ? -1 : i;
     }
     return i;
 }
@@ -95,15 +98,13 @@ AddressGolden address_golden(const AddressSetup& s, double u, double v, int leve
     // Coordinates (from the exact plane, toward a horizon) may be huge or infinite: limited to
     // ±2^62 texels, so that every index below converts to int64 (NaN counts as −2^62).
     const auto limit = [](double x) { return x >= -0x1p62 ? std::min(x, 0x1p62) : -0x1p62; };
-    const double su = limit(std::ldexp(u, -level) - (nearest ? 0.0 : 0.5));
-    const double sv = limit(std::ldexp(v, -level) - (nearest ? 0.0 : 0.5));
+    const double su = limit(detail::ldexp_by_multiply(u, -level) - (nearest ? 0.0 : 0.5));
+    const double sv = limit(detail::ldexp_by_multiply(v, -level) - (nearest ? 0.0 : 0.5));
     const double i0 = std::floor(su), j0 = std::floor(sv);
     AddressGolden g;
     const double step = nearest ? 0 : 1;
-    g.i = {std::int64_t(golden_wrap(s.wrap_s, i0, w)),
-           std::int64_t(golden_wrap(s.wrap_s, i0 + step, w))};
-    g.j = {std::int64_t(golden_wrap(s.wrap_t, j0, h)),
-           std::int64_t(golden_wrap(s.wrap_t, j0 + step, h))};
+    g.i = {golden_wrap(s.wrap_s, i0, w), golden_wrap(s.wrap_s, i0 + step, w)};
+    g.j = {golden_wrap(s.wrap_t, j0, h), golden_wrap(s.wrap_t, j0 + step, h)};
     g.alpha = nearest ? 0 : su - i0;
     g.beta = nearest ? 0 : sv - j0;
     return g;
