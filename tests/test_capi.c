@@ -26,6 +26,16 @@ static char* path_of(const char* dir, const char* rel) {
     return p;
 }
 
+/* The model of scene `rel` (under the source folder) with the default configuration, or NULL
+   (a failure counted) when it cannot be made. */
+static texsim_model* open_model(const char* dir, const char* rel) {
+    char* scene = path_of(dir, rel);
+    texsim_model* m = NULL;
+    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
+    free(scene);
+    return m;
+}
+
 static void errors(const char* dir) {
     texsim_model* m = (texsim_model*)1;
     char* missing = path_of(dir, "scenes/regress/no_such_scene.json");
@@ -52,10 +62,7 @@ static void chain(const texsim_model* m, int object, int x, int y, texsim_filter
 }
 
 static void stages(const char* dir) {
-    char* scene = path_of(dir, "scenes/regress/plane_checker.json");
-    texsim_model* m = NULL;
-    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
-    free(scene);
+    texsim_model* m = open_model(dir, "scenes/regress/plane_checker.json");
     if (!m) return;
     texsim_scene_info info;
     EXPECT(texsim_scene(m, &info) == TEXSIM_OK);
@@ -196,10 +203,7 @@ static void stages(const char* dir) {
 /* What an RTL stage is loaded with: the knobs, the seed ROM and the plane's rows, checked
  * against their definitions (docs/stage_perspective.md, docs/configuration.md's defaults). */
 static void rtl_exports(const char* dir) {
-    char* scene = path_of(dir, "scenes/regress/plane_checker.json");
-    texsim_model* m = NULL;
-    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
-    free(scene);
+    texsim_model* m = open_model(dir, "scenes/regress/plane_checker.json");
     if (!m) return;
     int64_t k = 0, bits = 0;
     EXPECT(texsim_knob(m, "persp.seed_index_bits", &k) == TEXSIM_OK && k == 7);
@@ -274,10 +278,7 @@ static void rtl_exports(const char* dir) {
  * offset (2, 1). Level L's blocks are ⌈w_L/4⌉² in row-major order, levels one after another:
  * 16², 8², 4², 2², then one block each for 4, 2 and 1 texels. */
 static void compressed(const char* dir) {
-    char* scene = path_of(dir, "scenes/regress/plane_bc1.json");
-    texsim_model* m = NULL;
-    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
-    free(scene);
+    texsim_model* m = open_model(dir, "scenes/regress/plane_bc1.json");
     if (!m) return;
     texsim_address_constants ac;
     EXPECT(texsim_address_setup(m, 0, TEXSIM_TEXTURE, &ac) == TEXSIM_OK);
@@ -313,10 +314,7 @@ static void compressed(const char* dir) {
  * its checker by "waves" (scenes/heights.png, 64 × 64, mirrored repeat, the default trilinear)
  * and then by "bands" (a 64 × 64 checker, the default repeat, bilinear). */
 static void links(const char* dir) {
-    char* scene = path_of(dir, "scenes/regress/plane_chain.json");
-    texsim_model* m = NULL;
-    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
-    free(scene);
+    texsim_model* m = open_model(dir, "scenes/regress/plane_chain.json");
     if (!m) return;
     texsim_address_constants ac;
     texsim_filter_constants fc;
@@ -417,10 +415,7 @@ static uint32_t level0_word(uint32_t i, uint32_t j) {
     return ((i >> 3) * 320 + spread3(i & 7) * 4 + (j >> 3) * 320 * 32 + spread3(j & 7) * 8) / 4;
 }
 static void texel_memory(const char* dir) {
-    char* scene = path_of(dir, "scenes/regress/plane_checker.json");
-    texsim_model* m = NULL;
-    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
-    free(scene);
+    texsim_model* m = open_model(dir, "scenes/regress/plane_checker.json");
     if (!m) return;
     uint32_t count = 0;
     EXPECT(texsim_texture_words_count(m, 0, TEXSIM_TEXTURE, &count) == TEXSIM_OK);
@@ -449,9 +444,7 @@ static void texel_memory(const char* dir) {
     EXPECT(texsim_texture_words_count(m, 0, TEXSIM_TEXTURE, NULL) == TEXSIM_BAD_ARGUMENT);
     texsim_model_destroy(m);
     /* A block-compressed texture's memory is its blocks: refused. */
-    scene = path_of(dir, "scenes/regress/plane_bc1.json");
-    EXPECT(texsim_model_create(scene, NULL, &m) == TEXSIM_OK);
-    free(scene);
+    m = open_model(dir, "scenes/regress/plane_bc1.json");
     if (!m) return;
     EXPECT(texsim_texture_words_count(m, 0, TEXSIM_TEXTURE, &count) == TEXSIM_BAD_ARGUMENT);
     EXPECT(strstr(texsim_last_error(), "block-compressed") != NULL);
